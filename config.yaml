@@ -139,7 +139,12 @@ roads:
     type: iso8608
     class: E
     seed: 8608
-    coherence: 0.0         # left/right tracks independent as in the paper's Fig. 16
+    coherence: isotropic   # tracks of an isotropic road surface (the paper's reading is `independent`)
+  iso_E_independent:       # the same road class and seed with the paper's independent tracks (Fig. 16)
+    type: iso8608
+    class: E
+    seed: 8608
+    coherence: independent
 
 # A sprayer that empties while it drives (time-varying liquid mass). One run per scenario: results/drain/<name>.nc.
 drain:
@@ -178,7 +183,7 @@ sweep:
     road_classes: [A, B, C, D, E]
     speeds: [1.0, 1.4, 2.0, 3.0]   # m/s
     seeds: [1, 2, 3, 4, 5]
-    coherence: 0.0         # left/right tracks independent
+    coherence: isotropic   # tracks of an isotropic road surface (the paper's reading is `independent`)
     duration: 20.0         # s
     dt: 0.001              # s
     batches: 4

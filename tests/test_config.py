@@ -42,3 +42,30 @@ def test_defaults_are_filled():
     filled = config.with_defaults(cfg, SCHEMA)
     assert filled["datasets"]["paper"]["format"] == "auto"
     assert "format" not in cfg["datasets"]["paper"]  # input not modified
+
+
+def test_road_and_sweep_coherence_default_to_isotropic():
+    cfg = copy.deepcopy(SHIPPED)
+    del cfg["roads"]["iso_E"]["coherence"], cfg["sweep"]["field"]["coherence"]
+    config.validate(cfg, SCHEMA)
+    filled = config.with_defaults(cfg, SCHEMA)
+    assert filled["roads"]["iso_E"]["coherence"] == "isotropic"
+    assert filled["sweep"]["field"]["coherence"] == "isotropic"
+    assert "coherence" not in filled["roads"]["bump"]  # the bump branch has no coherence
+
+
+@pytest.mark.parametrize("where, value", [("roads", "isotropc"), ("roads", 1.5), ("sweep", "coherent"),
+                                          ("sweep", -0.1)])
+def test_bad_coherence_names_the_key_and_the_allowed_values(where, value):
+    cfg = copy.deepcopy(SHIPPED)
+    key = "roads.iso_E.coherence" if where == "roads" else "sweep.field.coherence"
+    (cfg["roads"]["iso_E"] if where == "roads" else cfg["sweep"]["field"])["coherence"] = value
+    with pytest.raises(config.ConfigError, match=rf"{key} = {value!r}: .*isotropic .*independent .*number in \[0, 1\]"):
+        config.validate(cfg, SCHEMA)
+
+
+def test_negative_track_width_names_the_key():
+    cfg = copy.deepcopy(SHIPPED)
+    cfg["halfcar"]["vehicle"]["track_width"] = -0.75
+    with pytest.raises(config.ConfigError, match=r"halfcar.vehicle.track_width = -0.75"):
+        config.validate(cfg, SCHEMA)

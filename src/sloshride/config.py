@@ -140,6 +140,9 @@ def with_defaults(instance: object, schema: Mapping) -> object:
     """Copy of `instance` with every missing key that has a schema ``default`` filled in."""
     if not isinstance(instance, Mapping):
         return instance
+    for branch in schema.get("oneOf", []):  # a oneOf over {type: const}: the branch of the instance's type
+        if branch.get("properties", {}).get("type", {}).get("const", object()) == instance.get("type"):
+            return with_defaults(instance, branch)
     props = schema.get("properties", {})
     extra = schema.get("additionalProperties")
     out = {}

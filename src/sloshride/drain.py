@@ -197,7 +197,8 @@ def run_scenario(params: xr.Dataset, *, method: str, scenario: Mapping, road_spe
         duration = np.floor(duration / dt + 1e-9) * dt  # the last sample must not pass final_fill
     vehicle = replace(vehicle, speed=float(scenario["speed"]))
     spec = {**road_spec, **({"seed": scenario["seed"]} if "seed" in scenario else {})}
-    tracks = road_tracks(spec, name=road_name, speed=vehicle.speed, duration=duration, dt=dt)
+    tracks = road_tracks(spec, name=road_name, speed=vehicle.speed, duration=duration, dt=dt,
+                         track_width=vehicle.track_width)
     common = dict(method=method, tank=tank, vehicle=vehicle, tracks=tracks, dt=dt, hold=hold,
                   gravity_roll_stiffness=gravity_roll_stiffness)
     h = simulate_drain(params, initial_fill=scenario["initial_fill"], flow_rate=flow, segment=segment, **common)

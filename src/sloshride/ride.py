@@ -25,8 +25,13 @@ HISTORIES = ("body_acceleration", "roll_angle", "roll_rate", "roll_acceleration"
 ROAD_TYPES = ("bump", "iso8608")
 
 
-def road_tracks(spec: Mapping, *, name: str, speed: float, duration: float, dt: float) -> np.ndarray:
-    """Left and right road displacements (2, n), m, for the road `spec` of config.yaml ``roads``."""
+def road_tracks(spec: Mapping, *, name: str, speed: float, duration: float, dt: float,
+                track_width: float) -> np.ndarray:
+    """Left and right road displacements (2, n), m, for the road `spec` of config.yaml ``roads``.
+
+    `track_width` (m, ``halfcar.vehicle.track_width``) is the distance between
+    the wheel tracks of the isotropic two-track road model.
+    """
     kind = spec.get("type")
     if kind == "bump":
         t = road.time_grid(duration, dt)
@@ -35,7 +40,7 @@ def road_tracks(spec: Mapping, *, name: str, speed: float, duration: float, dt: 
                                    shape=spec["shape"])
     if kind == "iso8608":
         return road.two_track_profiles(spec["class"], speed, duration, dt, spec["seed"],
-                                       coherence=spec["coherence"])
+                                       coherence=spec["coherence"], track_width=track_width)
     raise ValueError(f"roads.{name}.type = {kind!r} is not known; allowed: {', '.join(ROAD_TYPES)}")
 
 
@@ -78,7 +83,8 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
                    gravity_roll_stiffness: bool, attrs: Mapping) -> xr.Dataset:
     """Time histories over (fill, road, slosh, time) for every scenario, simulated in one batch."""
     fills, names, sloshes = params.fill.values, list(roads), [0, 1]
-    tracks = {n: road_tracks(roads[n], name=n, speed=vehicle.speed, duration=duration, dt=dt) for n in names}
+    tracks = {n: road_tracks(roads[n], name=n, speed=vehicle.speed, duration=duration, dt=dt,
+                             track_width=vehicle.track_width) for n in names}
     systems, inputs = [], []
     for fill in fills:
         liquid = liquid_at(tank, fill, params.sel(fill=fill))

@@ -18,11 +18,14 @@ it needs.
 
 from __future__ import annotations
 
+from numbers import Real
 from types import MappingProxyType
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy import fft
 from scipy.signal import lfilter
+from scipy.special import kv
 
 #: ISO 8608 reference spatial frequency n0, cycles/m.
 ISO8608_N0 = 0.1
@@ -35,6 +38,12 @@ ISO8608_GD0 = MappingProxyType({
 })
 #: Spatial cut-off n00 of the filtered white noise, cycles/m (ISO 8608's lowest n).
 DEFAULT_N00 = 0.011
+#: Named left/right track models of :func:`two_track_profiles` (besides a number in [0, 1]).
+COHERENCE_MODELS = ("isotropic", "independent")
+#: Shortest circulant embedding of the isotropic generator, in correlation lengths 1 / (2 pi n00).
+EMBEDDING_CORRELATION_LENGTHS = 10.0
+#: Relative tolerance on the embedding's eigenvalues: above it, round-off (clipped to 0); below, enlarge.
+EMBEDDING_TOLERANCE = 1e-10
 #: Bump shapes accepted by :func:`bump_profile`.
 BUMP_SHAPES = ("cosine", "trapezoid", "rectangle")
 
@@ -145,32 +154,106 @@ def iso8608_profile(road_class: str, speed: float, duration: float, dt: float,
     return _ar1_road(np.random.default_rng(seed), road_class, speed, n, dt, n00=n00, n0=n0)
 
 
-def two_track_profiles(road_class: str, speed: float, duration: float, dt: float,
-                       seed: int | np.random.Generator, *, coherence: float = 0.0,
-                       n00: float = DEFAULT_N00, n0: float = ISO8608_N0) -> np.ndarray:
-    """Left and right wheel-track profiles, m, shape ``(2, n)`` (left, right).
+def isotropic_coherence(n: ArrayLike, track_width: float, *, n00: float = DEFAULT_N00) -> np.ndarray:
+    """Left/right coherence of an isotropic road surface, ``gamma(n) = x K1(x)``.
 
-    The left track equals ``iso8608_profile`` with the same seed. The right
-    track is ``z_R = rho z_L + sqrt(1 - rho^2) z_I`` with ``z_I`` an independent
-    profile of the same class, so each track keeps the exact ISO PSD and the
-    two are correlated with coefficient ``rho`` at every wavelength
-    (squared coherence ``rho^2``).
+    ``x = 2 pi B sqrt(n^2 + n00^2)``, ``K1`` the modified Bessel function of
+    the second kind, ``B`` the track width. It is the ratio of the (real)
+    cross-spectrum of two parallel tracks ``B`` apart to the track PSD
+    ``Gd(n0) n0^2 / (n^2 + n00^2)`` of the corrected Eq. 25, for the
+    isotropic surface whose tracks have exactly that PSD
+    (``docs/model/road-metrics.md`` section 3, Eq. R3). Dimensionless, from
+    ``x0 K1(x0)`` (x0 = 2 pi B n00) at n = 0 down to 0.
 
     Parameters
     ----------
-    coherence : float
-        Correlation coefficient rho in [0, 1]: 0 gives independent tracks (the
-        paper's Fig. 16), 1 identical tracks (no roll excitation).
+    n : array_like
+        Spatial frequency, cycles/m, >= 0.
+    track_width : float
+        Distance B between the wheel tracks, m, > 0.
+    n00 : float
+        Spatial cut-off frequency of the track PSD, cycles/m.
+    """
+    n = np.asarray(n, dtype=float)
+    _check_positive(track_width, "track_width")
+    _check_positive(n00, "n00")
+    x = 2.0 * np.pi * track_width * np.hypot(n, n00)
+    return x * kv(1, x)
+
+
+def isotropic_covariance(distance: ArrayLike, road_class: str, *, n00: float = DEFAULT_N00,
+                         n0: float = ISO8608_N0) -> np.ndarray:
+    """Covariance of the isotropic road surface at horizontal distance r, m^2 (Eq. R4).
+
+    ``R(r) = sigma^2 exp(-2 pi n00 r)``, ``sigma^2`` = :func:`iso8608_variance`:
+    along one track it is the covariance of the corrected Eq. 25; between
+    points ``dx`` apart along the road on tracks ``B`` apart,
+    ``r = sqrt(dx^2 + B^2)``.
+    """
+    r = np.asarray(distance, dtype=float)
+    return iso8608_variance(road_class, n00=n00, n0=n0) * np.exp(-2.0 * np.pi * n00 * r)
+
+
+def cross_level_variance(road_class: str, track_width: float, *, coherence: str | float = "isotropic",
+                         n00: float = DEFAULT_N00, n0: float = ISO8608_N0) -> float:
+    """Variance of the cross-level ``z_L - z_R`` of :func:`two_track_profiles`, m^2 (Eq. R5).
+
+    ``2 integral_0^inf G(n) (1 - gamma(n)) dn``, in closed form:
+
+    - ``"isotropic"``: ``2 sigma^2 (1 - exp(-2 pi n00 B))``;
+    - ``"independent"``: ``2 sigma^2``;
+    - a number rho: ``2 sigma^2 (1 - rho)``.
+
+    The r.m.s. cross-slope is ``atan(sqrt(variance) / B)``.
+    """
+    kind, rho = _coherence_kind(coherence)
+    _check_positive(track_width, "track_width")
+    var = iso8608_variance(road_class, n00=n00, n0=n0)
+    if kind == "isotropic":
+        return float(2.0 * var * -np.expm1(-2.0 * np.pi * n00 * track_width))
+    return float(2.0 * var * (1.0 - rho))
+
+
+def two_track_profiles(road_class: str, speed: float, duration: float, dt: float,
+                       seed: int | np.random.Generator, *, coherence: str | float = "isotropic",
+                       track_width: float = 0.75, n00: float = DEFAULT_N00,
+                       n0: float = ISO8608_N0) -> np.ndarray:
+    """Left and right wheel-track profiles, m, shape ``(2, n)`` (left, right).
+
+    The left track equals ``iso8608_profile`` with the same seed, and the
+    right track has the same ISO PSD. ``coherence`` sets how they relate:
+
+    - ``"isotropic"`` (default): the two tracks, ``track_width`` apart, of an
+      isotropic road surface (Dodds and Robson 1973) whose tracks have the PSD
+      of the corrected Eq. 25: coherence ``gamma(n) = x K1(x)``
+      (:func:`isotropic_coherence`), cross-covariance
+      ``sigma^2 exp(-2 pi n00 sqrt(dx^2 + B^2))``. Generated by conditional
+      simulation (``docs/model/road-metrics.md`` section 3, Eq. R6): exact
+      samples of the continuous bivariate process on the grid, any record length.
+    - ``"independent"``: independent tracks (the paper's Fig. 16), identical
+      to a number 0.
+    - a number rho in [0, 1]: ``z_R = rho z_L + sqrt(1 - rho^2) z_I`` with
+      ``z_I`` an independent profile of the same class (correlation rho at
+      every wavelength); 1 gives identical tracks.
+
+    Parameters
+    ----------
+    coherence : str or float
+        ``"isotropic"``, ``"independent"`` or a number in [0, 1].
+    track_width : float
+        Distance B between the wheel tracks, m, > 0 (used by ``"isotropic"``).
     Other parameters as in :func:`iso8608_profile`.
     """
-    rho = float(coherence)
-    if not 0.0 <= rho <= 1.0:
-        raise ValueError(f"coherence={coherence!r} is outside the allowed range [0, 1]")
+    kind, rho = _coherence_kind(coherence)
+    _check_positive(track_width, "track_width")
     n = time_grid(duration, dt).size
     rng = np.random.default_rng(seed)
     left = _ar1_road(rng, road_class, speed, n, dt, n00=n00, n0=n0)
-    independent = _ar1_road(rng, road_class, speed, n, dt, n00=n00, n0=n0)
-    right = rho * left + np.sqrt(1.0 - rho**2) * independent
+    if kind == "isotropic":
+        right = _isotropic_right(rng, left, road_class, speed, dt, track_width, n00=n00, n0=n0)
+    else:
+        independent = _ar1_road(rng, road_class, speed, n, dt, n00=n00, n0=n0)
+        right = rho * left + np.sqrt(1.0 - rho**2) * independent
     return np.stack([left, right])
 
 
@@ -249,6 +332,82 @@ def _ar1_road(rng: np.random.Generator, road_class: str, speed: float, n: int, d
     drive = sigma * np.sqrt(-np.expm1(-4.0 * np.pi * n00 * speed * dt)) * z  # 1 - phi^2
     drive[0] = sigma * z[0]
     return lfilter([1.0], [1.0, -phi], drive)
+
+
+def _coherence_kind(coherence: str | float) -> tuple[str, float]:
+    """``("isotropic", nan)`` or ``("correlation", rho)`` for a coherence option; clear error otherwise."""
+    allowed = f"allowed: {', '.join(repr(c) for c in COHERENCE_MODELS)} or a number in [0, 1]"
+    if isinstance(coherence, str):
+        if coherence == "isotropic":
+            return "isotropic", float("nan")
+        if coherence == "independent":
+            return "correlation", 0.0
+        raise ValueError(f"coherence={coherence!r} is not a track-coherence model; {allowed}")
+    if isinstance(coherence, bool) or not isinstance(coherence, Real):
+        raise TypeError(f"coherence={coherence!r} is not allowed; {allowed}")
+    rho = float(coherence)
+    if not 0.0 <= rho <= 1.0:
+        raise ValueError(f"coherence={coherence!r} is outside the allowed range [0, 1]; {allowed}")
+    return "correlation", rho
+
+
+def _isotropic_right(rng: np.random.Generator, left: np.ndarray, road_class: str, speed: float, dt: float,
+                     track_width: float, *, n00: float, n0: float) -> np.ndarray:
+    """Right track given the left one, isotropic surface, by conditional simulation (Eq. R6), m.
+
+    ``z_R = R_c + S_RL S_LL^-1 (z_L - L_c)``: ``(L_c, R_c)`` an independent
+    exact sample of the pair (circulant embedding, Dietrich and Newsam
+    1997), ``S_LL^-1`` the tridiagonal inverse of the AR(1) covariance,
+    ``S_RL`` the Toeplitz cross-covariance applied by FFT.
+    """
+    n = left.size
+    step = speed * dt  # m between samples
+    half = max(n - 1, 1, int(np.ceil(EMBEDDING_CORRELATION_LENGTHS / (2.0 * np.pi * n00 * step))))
+    half = fft.next_fast_len(half)
+    for _ in range(8):  # enlarge the embedding until it is non-negative definite
+        distance = np.arange(half + 1) * step
+        c_ll = isotropic_covariance(distance, road_class, n00=n00, n0=n0)
+        c_lr = isotropic_covariance(np.hypot(distance, track_width), road_class, n00=n00, n0=n0)
+        lam_sum = fft.rfft(_mirror(2.0 * (c_ll + c_lr))).real  # spectrum of L + R on the circle
+        lam_dif = fft.rfft(_mirror(2.0 * (c_ll - c_lr))).real  # of L - R; independent of L + R
+        tol = -EMBEDDING_TOLERANCE * lam_sum.max()
+        if min(lam_sum.min(), lam_dif.min()) >= tol:
+            break
+        half = fft.next_fast_len(2 * half)
+    else:
+        raise RuntimeError(f"no non-negative circulant embedding up to {2 * half} points "
+                           f"(speed={speed}, dt={dt}, track_width={track_width})")
+    total = _circulant_sample(rng, np.maximum(lam_sum, 0.0))[:n]
+    diff = _circulant_sample(rng, np.maximum(lam_dif, 0.0))[:n]
+    left_c, right_c = 0.5 * (total + diff), 0.5 * (total - diff)
+    # S_LL^-1 e for S_LL = sigma^2 phi^|i-j|: (T e) / (sigma^2 (1 - phi^2)), T tridiagonal, via innovations
+    e = left - left_c
+    one_minus_phi2 = -np.expm1(-4.0 * np.pi * n00 * step)
+    phi = np.exp(-2.0 * np.pi * n00 * step)
+    innov = np.concatenate([[one_minus_phi2 * e[0]], e[1:] - phi * e[:-1]])
+    w = innov.copy()
+    w[:-1] -= phi * innov[1:]
+    w /= c_ll[0] * one_minus_phi2
+    m = 2 * half
+    gain = fft.irfft(fft.rfft(_mirror(c_lr)) * fft.rfft(w, m), m)[:n]  # S_RL w, exact Toeplitz product
+    return right_c + gain
+
+
+def _mirror(c: np.ndarray) -> np.ndarray:
+    """First row ``c_0 .. c_h, c_(h-1) .. c_1`` of the symmetric circulant of length 2 h."""
+    return np.concatenate([c, c[-2:0:-1]])
+
+
+def _circulant_sample(rng: np.random.Generator, eigenvalues: np.ndarray) -> np.ndarray:
+    """Real Gaussian sample with the circulant covariance of half-spectrum `eigenvalues` (length h + 1).
+
+    ``Re(FFT(sqrt(lambda / m) (z1 + i z2)))`` over the full circle ``m = 2 h``:
+    exactly the covariance ``irfft(lambda)``.
+    """
+    m = 2 * (eigenvalues.size - 1)
+    lam = np.concatenate([eigenvalues, eigenvalues[-2:0:-1]])
+    xi = rng.standard_normal(m) + 1j * rng.standard_normal(m)
+    return fft.fft(np.sqrt(lam / m) * xi).real
 
 
 def _check_positive(value: ArrayLike, name: str) -> None:

@@ -81,9 +81,9 @@ def cases_per_chunk(n_fills: int) -> int:
     return max(1, simulate.CALLABLE_CHUNK // (n_fills * len(SLOSH)))
 
 
-def road_spec(road_class: str, seed: int, *, coherence: float) -> dict:
+def road_spec(road_class: str, seed: int, *, coherence: str | float) -> dict:
     """config.yaml ``roads`` entry of one road case (the form :func:`sloshride.ride.road_tracks` reads)."""
-    return {"type": "iso8608", "class": road_class, "seed": int(seed), "coherence": float(coherence)}
+    return {"type": "iso8608", "class": road_class, "seed": int(seed), "coherence": coherence}
 
 
 def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
@@ -122,7 +122,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     if not isinstance(batch, int | np.integer) or not 0 <= batch < len(slices):
         raise ValueError(f"batch={batch!r} is not allowed; allowed: 0 .. {len(slices) - 1}")
     mine = list(range(len(cases)))[slices[batch]]
-    duration, dt, coherence = float(spec["duration"]), float(spec["dt"]), float(spec["coherence"])
+    duration, dt, coherence = float(spec["duration"]), float(spec["dt"]), spec["coherence"]
     time = time_grid(duration, dt)
 
     per_case = [halfcar.build_system(vehicle, ride.liquid_at(tank, f, params.sel(fill=f)), slosh=bool(s),
@@ -136,7 +136,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     def tracks(k: int) -> np.ndarray:
         road_class, speed, seed = cases[k]
         return ride.road_tracks(road_spec(road_class, seed, coherence=coherence), name=case_name(k),
-                                speed=speed, duration=duration, dt=dt)
+                                speed=speed, duration=duration, dt=dt, track_width=vehicle.track_width)
 
     def chunk_cases(sl: slice) -> list[int]:  # a chunk holds whole road cases
         return mine[sl.start // len(per_case):sl.stop // len(per_case)]

@@ -12,6 +12,15 @@ $defs:
   positive:
     type: number
     exclusiveMinimum: 0
+  coherence:
+    anyOf:
+      - {enum: [isotropic, independent]}
+      - {type: number, minimum: 0, maximum: 1}
+    default: isotropic
+    description: >-
+      left/right wheel-track model, one of: isotropic (tracks halfcar.vehicle.track_width apart on an isotropic
+      road surface, coherence x K1(x), docs/model/road-metrics.md), independent (the paper's Fig. 16 reading), or a
+      number in [0, 1] (the same correlation at every wavelength; 1 identical tracks)
 properties:
   dataset:
     type: string
@@ -287,13 +296,12 @@ properties:
             right_start: {type: number, minimum: 0, description: "time the right wheel reaches the bump, s"}
         - type: object
           additionalProperties: false
-          required: [type, class, seed, coherence]
+          required: [type, class, seed]
           properties:
             type: {const: iso8608}
             class: {enum: [A, B, C, D, E, F, G, H], description: "ISO 8608 road class"}
             seed: {type: integer, minimum: 0, description: "random seed of the profile"}
-            coherence: {type: number, minimum: 0, maximum: 1,
-                        description: "correlation of left and right tracks (0 independent, 1 identical)"}
+            coherence: {$ref: "#/$defs/coherence"}
   drain:
     type: object
     additionalProperties: false
@@ -373,8 +381,7 @@ properties:
           minItems: 1
           uniqueItems: true
           description: road seeds; one seed gives the same normal draws at every class and speed
-        coherence: {type: number, minimum: 0, maximum: 1, default: 0.0,
-                    description: "correlation of left and right tracks (0 independent, 1 identical)"}
+        coherence: {$ref: "#/$defs/coherence"}
         duration: {type: number, minimum: 2, description: "simulated time, s (at least 2: the roll lag searches +-1 s)"}
         dt: {type: number, exclusiveMinimum: 0, maximum: 0.005,
              description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
