@@ -31,7 +31,7 @@ halfcar:
             speed: 1.4, frame_cog_height: 0.0}
 roads:
   bump: {type: bump, shape: cosine, height: 0.05, length: 0.5, left_start: 0.5, right_start: 1.0}
-  iso_E: {type: iso8608, class: E, seed: 1, coherence: 0.0}
+  iso_E: {type: iso8608, class: E, seed: 1, coherence: isotropic}
 drain:
   source: paper_table4
   window: 2.0
