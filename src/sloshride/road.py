@@ -11,6 +11,12 @@ first-order filtered white noise, the paper's Eq. 25 corrected (see
 with ``w`` white noise of unit *one-sided* PSD. The process is sampled exactly
 (an AR(1) recursion) and starts from its stationary distribution.
 
+Two wheel tracks (:func:`two_track_profiles`) are by default the tracks,
+``track_width`` apart, of an isotropic road surface whose tracks have that
+PSD: coherence ``x K1(x)``, ``x = 2 pi B sqrt(n^2 + n00^2)``, generated
+exactly by conditional simulation (docs/model/road-metrics.md, section 3,
+Eqs. R1-R6); ``"independent"`` and constant correlations remain options.
+
 Every profile is a road displacement in m on the grid ``t_k = k dt``,
 ``k = 0 .. round(duration / dt)``; the simulator differentiates or holds it as
 it needs.

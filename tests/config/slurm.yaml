@@ -9,7 +9,7 @@ sweep:
     road_classes: [C, E]
     speeds: [1.4, 2.8]
     seeds: [1, 2, 3]
-    coherence: 0.0
+    coherence: isotropic
     duration: 4.0
     dt: 0.002
     batches: 3
