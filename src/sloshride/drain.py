@@ -66,7 +66,8 @@ def _check_range(fills: np.ndarray, times: np.ndarray, known: np.ndarray) -> Non
 
 def simulate_drain(params: xr.Dataset, *, method: str, tank: Tank, vehicle: halfcar.VehicleParameters,
                    tracks: np.ndarray, dt: float, initial_fill: float, flow_rate: float, segment: float,
-                   hold: str = "foh", gravity_roll_stiffness: bool = True) -> xr.Dataset:
+                   hold: str = "foh", gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral"
+                   ) -> xr.Dataset:
     """Time histories (time) of a draining pass over the road `tracks` (2, n), with the fill."""
     n = tracks.shape[-1]
     time = np.arange(n) * dt
@@ -92,7 +93,8 @@ def simulate_drain(params: xr.Dataset, *, method: str, tank: Tank, vehicle: half
             initial[: q_static.size] += q_prev - q_static  # absolute positions are continuous
             initial = initial[None]
         res = simulate.simulate([system], tracks[None, :, a:b + 1], dt, hold=hold,
-                                outputs=[*HISTORIES, "static_tyre_load_left"], initial=initial, states=True)
+                                outputs=[*HISTORIES, "static_tyre_load_left"], initial=initial, states=True,
+                                tyre_contact=tyre_contact)
         for name in HISTORIES:
             out[name][a:b + 1] = res[name][0]
         static[a:b + 1] = res["static_tyre_load_left"][0]
@@ -152,7 +154,7 @@ def window_metrics(h: xr.Dataset, *, window: float) -> xr.Dataset:
 
 def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicle: halfcar.VehicleParameters,
                           tracks: np.ndarray, dt: float, windows: xr.Dataset, hold: str = "foh",
-                          gravity_roll_stiffness: bool = True) -> xr.Dataset:
+                          gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral") -> xr.Dataset:
     """Each window again, with the fill frozen at the window's mean fill over the whole pass so far.
 
     Window i's frozen run drives the same road from t = 0 (from static equilibrium, like the drain), so
@@ -174,7 +176,8 @@ def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicl
         return {k: v[own] for k, v in values.items()}
 
     road = np.broadcast_to(tracks[:, :length], (n_win, 2, length))
-    res = simulate.simulate(systems, road, dt, hold=hold, outputs=list(HISTORIES), reduce=reduce)
+    res = simulate.simulate(systems, road, dt, hold=hold, outputs=list(HISTORIES), reduce=reduce,
+                            tyre_contact=tyre_contact)
     out = xr.Dataset(coords={"window": windows.window, "window_start": windows.window_start})
     out["fill"] = windows.fill
     for name, (unit, long_name) in WINDOW_METRICS.items():
@@ -184,7 +187,8 @@ def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicl
 
 def run_scenario(params: xr.Dataset, *, method: str, scenario: Mapping, road_spec: Mapping, road_name: str,
                  tank: Tank, vehicle: halfcar.VehicleParameters, dt: float, window: float, segment: float,
-                 output_dt: float, hold: str, gravity_roll_stiffness: bool) -> xr.Dataset:
+                 output_dt: float, hold: str, gravity_roll_stiffness: bool, tyre_contact: str = "unilateral"
+                 ) -> xr.Dataset:
     """One draining pass: stored histories (every `output_dt`), window indicators, frozen-fill indicators."""
     flow = float(scenario["flow_rate"])
     if "duration" in scenario:
@@ -199,7 +203,7 @@ def run_scenario(params: xr.Dataset, *, method: str, scenario: Mapping, road_spe
     spec = {**road_spec, **({"seed": scenario["seed"]} if "seed" in scenario else {})}
     tracks = road_tracks(spec, name=road_name, speed=vehicle.speed, duration=duration, dt=dt)
     common = dict(method=method, tank=tank, vehicle=vehicle, tracks=tracks, dt=dt, hold=hold,
-                  gravity_roll_stiffness=gravity_roll_stiffness)
+                  gravity_roll_stiffness=gravity_roll_stiffness, tyre_contact=tyre_contact)
     h = simulate_drain(params, initial_fill=scenario["initial_fill"], flow_rate=flow, segment=segment, **common)
     windows = window_metrics(h, window=window)
     frozen = frozen_window_metrics(params, windows=windows, **common)

@@ -46,6 +46,8 @@ from .tank import Tank, check_fill
 
 #: Allowed interpretations of the paper's sprung mass and inertia (Table 7).
 SPRUNG_MASS_MODES = ("frame_plus_liquid", "total")
+#: Tyre contact laws: a spring that can pull (``linear``) or one that carries load only in compression.
+TYRE_CONTACTS = ("linear", "unilateral")
 
 #: Generalised coordinates, in the order of the mass, damping and stiffness matrices.
 DOF_NAMES = ("body_displacement", "roll_angle", "wheel_displacement_left", "wheel_displacement_right",
@@ -74,12 +76,17 @@ OUTPUTS = {
                            ("scenario", "time")),
     "load_transfer_ratio": ("1", "load transfer ratio (F_zR - F_zL) / (F_zR + F_zL), static + dynamic loads",
                             ("scenario", "time")),
+    "tyre_contact_left": ("1", "1 while the left tyre's total load (static + dynamic) is > 0, 0 while it is off "
+                               "the ground (or, with the linear tyre, pulling it)", ("scenario", "time")),
+    "tyre_contact_right": ("1", "1 while the right tyre's total load (static + dynamic) is > 0, 0 while it is off "
+                                "the ground (or, with the linear tyre, pulling it)", ("scenario", "time")),
     "static_tyre_load_left": ("N", "static load of the left tyre", ("scenario",)),
     "static_tyre_load_right": ("N", "static load of the right tyre", ("scenario",)),
 }
 #: Outputs that are linear in (x, u): rows of the output matrices C and D, in this order.
 LINEAR_OUTPUTS = tuple(name for name, (_, _, dims) in OUTPUTS.items()
-                       if dims == ("scenario", "time") and name != "load_transfer_ratio")
+                       if dims == ("scenario", "time") and name != "load_transfer_ratio"
+                       and not name.startswith("tyre_contact_"))
 
 
 def _require(condition: bool, name: str, value: object, allowed: str) -> None:
@@ -333,7 +340,7 @@ def _output_matrices(a: np.ndarray, b: np.ndarray, vehicle: VehicleParameters) -
     """Rows of ``y = C x + D u`` for :data:`LINEAR_OUTPUTS`."""
     n = a.shape[0] // 2
     half, kt = vehicle.track_width / 2, vehicle.tyre_stiffness
-    c, d = np.zeros((len(LINEAR_OUTPUTS), 2 * n)), np.zeros((len(LINEAR_OUTPUTS), 2))
+    c, d = np.zeros((len(LINEAR_OUTPUTS), 2 * n)), np.zeros((len(LINEAR_OUTPUTS), b.shape[1]))
     rows = dict(zip(LINEAR_OUTPUTS, range(len(LINEAR_OUTPUTS))))
     c[rows["body_acceleration"]], d[rows["body_acceleration"]] = a[n], b[n]
     c[rows["roll_angle"], 1] = 1.0
@@ -346,6 +353,50 @@ def _output_matrices(a: np.ndarray, b: np.ndarray, vehicle: VehicleParameters) -
     c[rows["tyre_load_dynamic_right"], 3], d[rows["tyre_load_dynamic_right"], 1] = -kt, kt
     c[rows["slosh_displacement"], 4] = 1.0
     return c, d
+
+
+def contact_system(system: HalfCarSystem, contact: tuple[bool, bool]
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Affine state space of `system` with each tyre in contact or off the ground.
+
+    The unilateral tyre carries ``F_t = max(0, F_s + k_t (z_t - Z_w))`` (``F_s``
+    its static load, ``Z_w`` the wheel's deviation from equilibrium). While a
+    tyre is off the ground its force is 0, so in the deviation coordinates its
+    row loses ``k_t`` in K and E and gains the constant force ``-F_s`` that the
+    static tyre load no longer balances::
+
+        M q'' + C q' + K_c q = E_c u + f_c,   f_c = -F_s on the lifted wheel's row.
+
+    The constant enters as a third input held at 1: ``x' = A x + B [u; 1]``,
+    ``y = C_out x + D_out [u; 1]``; the lifted tyre's dynamic load output is
+    ``-F_s`` (total load 0). With both tyres in contact this is `system`'s own
+    ``(A, [B, 0], C_out, [D_out, 0])``.
+
+    Parameters
+    ----------
+    contact : (bool, bool)
+        Left and right tyre in contact.
+
+    Returns
+    -------
+    a (10, 10), b (10, 3), c_out (p, 10), d_out (p, 3) with p = len(LINEAR_OUTPUTS).
+    """
+    stiffness, road_input = system.stiffness.copy(), system.road_input.copy()
+    force = np.zeros(5)
+    kt = system.vehicle.tyre_stiffness
+    for side, touching in enumerate(contact):
+        if not touching:
+            stiffness[2 + side, 2 + side] -= kt
+            road_input[2 + side, side] = 0.0
+            force[2 + side] = -system.static_tyre_load[side]
+    a, b = _state_space(system.mass, system.damping, stiffness, np.hstack([road_input, force[:, None]]),
+                        system.active)
+    c_out, d_out = _output_matrices(a, b, system.vehicle)
+    for side, touching in enumerate(contact):
+        if not touching:
+            row = LINEAR_OUTPUTS.index(("tyre_load_dynamic_left", "tyre_load_dynamic_right")[side])
+            c_out[row], d_out[row] = 0.0, [0.0, 0.0, -system.static_tyre_load[side]]
+    return a, b, c_out, d_out
 
 
 def static_deflection(system: HalfCarSystem) -> dict[str, np.ndarray]:

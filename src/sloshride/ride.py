@@ -21,7 +21,7 @@ SLOSH_ATTRS = {"long_name": "liquid model: 1 = equivalent slosh model, 0 = liqui
 #: Time histories written to results/halfcar/<dataset>.nc.
 HISTORIES = ("body_acceleration", "roll_angle", "roll_rate", "roll_acceleration", "suspension_deflection_left",
              "suspension_deflection_right", "tyre_load_dynamic_left", "tyre_load_dynamic_right",
-             "slosh_displacement", "load_transfer_ratio")
+             "slosh_displacement", "load_transfer_ratio", "tyre_contact_left", "tyre_contact_right")
 ROAD_TYPES = ("bump", "iso8608")
 
 
@@ -75,8 +75,11 @@ def liquid_at(tank: Tank, fill: float, p: xr.Dataset) -> halfcar.LiquidParameter
 
 def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehicleParameters,
                    roads: Mapping[str, Mapping], duration: float, dt: float, hold: str,
-                   gravity_roll_stiffness: bool, attrs: Mapping) -> xr.Dataset:
-    """Time histories over (fill, road, slosh, time) for every scenario, simulated in one batch."""
+                   gravity_roll_stiffness: bool, attrs: Mapping, tyre_contact: str = "unilateral") -> xr.Dataset:
+    """Time histories over (fill, road, slosh, time) for every scenario, simulated in one batch.
+
+    `tyre_contact` is the tyre law of :func:`sloshride.simulate.simulate` (``unilateral``: lift-off).
+    """
     fills, names, sloshes = params.fill.values, list(roads), [0, 1]
     tracks = {n: road_tracks(roads[n], name=n, speed=vehicle.speed, duration=duration, dt=dt) for n in names}
     systems, inputs = [], []
@@ -87,7 +90,8 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
                 systems.append(halfcar.build_system(vehicle, liquid, slosh=bool(s),
                                                     gravity_roll_stiffness=gravity_roll_stiffness))
                 inputs.append(tracks[n])
-    out = simulate.simulate(systems, np.stack(inputs), dt, hold=hold, outputs=[*HISTORIES, "static_tyre_load_left"])
+    out = simulate.simulate(systems, np.stack(inputs), dt, hold=hold, outputs=[*HISTORIES, "static_tyre_load_left"],
+                            tyre_contact=tyre_contact)
     shape = (fills.size, len(names), len(sloshes), -1)
     time = np.arange(next(iter(tracks.values())).shape[-1]) * dt
     ds = xr.Dataset(coords={"fill": fill_coord(fills), "road": ("road", names, {"long_name": "road profile"}),
@@ -96,6 +100,7 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
     for name in HISTORIES:
         unit, long_name, _ = halfcar.OUTPUTS[name]
         ds[name] = (("fill", "road", "slosh", "time"), out[name].reshape(shape), {"units": unit, "long_name": long_name})
+    ds.attrs["tyre_contact"] = tyre_contact
     ds["road_left"] = (("road", "time"), np.stack([tracks[n][0] for n in names]), {"units": "m", "long_name": "left road displacement"})
     ds["road_right"] = (("road", "time"), np.stack([tracks[n][1] for n in names]), {"units": "m", "long_name": "right road displacement"})
     static = out["static_tyre_load_left"].reshape(shape[:3])

@@ -32,7 +32,8 @@ import numpy as np
 from scipy.linalg import expm
 
 from . import lti
-from .halfcar import LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, HalfCarSystem
+from .halfcar import LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, TYRE_CONTACTS, HalfCarSystem
+from .liftoff import continue_switched
 
 #: Road holds between samples.
 HOLDS = ("zoh", "foh", "cubic")
@@ -240,8 +241,8 @@ def equilibrium_state(systems: Sequence[HalfCarSystem], road0: np.ndarray) -> np
 
 def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: float, *, hold: str = "foh",
              outputs: Sequence[str] | None = None, initial: str | np.ndarray = "equilibrium",
-             states: bool = False, chunk_size: int | None = None, reduce: Reduce | None = None
-             ) -> dict[str, np.ndarray]:
+             states: bool = False, chunk_size: int | None = None, reduce: Reduce | None = None,
+             tyre_contact: str = "linear") -> dict[str, np.ndarray]:
     """Simulate every scenario exactly for the held road input; return the outputs.
 
     Parameters
@@ -272,6 +273,12 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         ``reduce(chunk_outputs, slice) -> dict`` applied to each chunk's
         outputs (arrays with the scenario axis first); the returned arrays,
         concatenated over chunks, are the result instead of the histories.
+    tyre_contact : {"linear", "unilateral"}
+        ``linear``: the tyre is a spring that can pull the ground. ``unilateral``:
+        it carries load only in compression (:mod:`sloshride.liftoff`); the
+        scenarios in which no tyre load turns negative are the linear ones,
+        bit for bit, the others are continued exactly through each lift-off
+        and landing (holds ``zoh`` and ``foh``).
 
     Returns
     -------
@@ -285,6 +292,8 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         raise ValueError(f"dt={dt!r} must be a finite time step > 0 s")
     if hold not in HOLDS:
         raise ValueError(f"hold={hold!r} is not known; allowed: {', '.join(HOLDS)}")
+    if tyre_contact not in TYRE_CONTACTS:
+        raise ValueError(f"tyre_contact={tyre_contact!r} is not known; allowed: {', '.join(TYRE_CONTACTS)}")
     n_sys = len(systems)
     if n_sys == 0:
         raise ValueError("systems is empty; give at least one HalfCarSystem")
@@ -306,13 +315,15 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         sl = slice(start, min(start + chunk, n_sys))
         u = np.asarray(get_road(sl), dtype=float)
         _check_road(u, sl.stop - sl.start, min_time, what=f"road for scenarios {sl.start}..{sl.stop - 1}")
-        out = _simulate_chunk(systems[sl], u, dt, hold, names, x0 if isinstance(x0, str) else x0[sl], states)
+        out = _simulate_chunk(systems[sl], u, dt, hold, names, x0 if isinstance(x0, str) else x0[sl], states,
+                              tyre_contact)
         pieces.append(reduce(out, sl) if reduce is not None else out)
     return {key: np.concatenate([np.asarray(p[key]) for p in pieces]) for key in pieces[0]}
 
 
 def _simulate_chunk(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float, hold: str,
-                    names: Sequence[str], initial: str | np.ndarray, keep_states: bool) -> dict[str, np.ndarray]:
+                    names: Sequence[str], initial: str | np.ndarray, keep_states: bool,
+                    tyre_contact: str = "linear") -> dict[str, np.ndarray]:
     ad, b_stack, offsets = hold_matrices(np.stack([s.a for s in systems]), np.stack([s.b for s in systems]), dt,
                                          hold=hold)
     if isinstance(initial, str):
@@ -320,24 +331,62 @@ def _simulate_chunk(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float, 
     else:
         x0 = initial
     need = set(names)
-    if "load_transfer_ratio" in need:
-        need |= {"tyre_load_dynamic_left", "tyre_load_dynamic_right"}
+    tyres = ("tyre_load_dynamic_left", "tyre_load_dynamic_right")
+    if need & {"load_transfer_ratio", "tyre_contact_left", "tyre_contact_right"} or tyre_contact == "unilateral":
+        need |= set(tyres)
     rows = [LINEAR_OUTPUTS.index(name) for name in LINEAR_OUTPUTS if name in need]
     c = np.stack([s.c_out[rows] for s in systems])
     d = np.stack([s.d_out[rows] for s in systems])
     y, x = _run(ad, b_stack, offsets, c, d, u, x0, keep_states=keep_states)
 
-    linear = {LINEAR_OUTPUTS[r]: y[i] for i, r in enumerate(rows)}
     static = np.stack([s.static_tyre_load for s in systems])
+    loads = [static[:, i:i + 1] + y[rows.index(LINEAR_OUTPUTS.index(t))] for i, t in enumerate(tyres)
+             if LINEAR_OUTPUTS.index(t) in rows]
+    contact = np.stack(loads, axis=1) > 0 if loads else None
+    if tyre_contact == "unilateral":
+        contact = _continue_lifted(systems, u, dt, hold, rows, y, x, contact, ad, b_stack, offsets, c, d, x0)
+    linear = {LINEAR_OUTPUTS[r]: y[i] for i, r in enumerate(rows)}
     derived = {"static_tyre_load_left": static[:, 0], "static_tyre_load_right": static[:, 1]}
     if "load_transfer_ratio" in need:
         left = static[:, :1] + linear["tyre_load_dynamic_left"]
         right = static[:, 1:] + linear["tyre_load_dynamic_right"]
-        derived["load_transfer_ratio"] = (right - left) / (right + left)
+        with np.errstate(invalid="ignore"):  # both tyres off the ground: 0 / 0 = NaN, undefined
+            derived["load_transfer_ratio"] = (right - left) / (right + left)
+    if contact is not None:
+        derived["tyre_contact_left"] = contact[:, 0].astype(np.int8)
+        derived["tyre_contact_right"] = contact[:, 1].astype(np.int8)
     out = {name: linear[name] if name in linear else derived[name] for name in names}
     if keep_states:
         out["state"] = np.stack(x, axis=1)
     return out
+
+
+def _continue_lifted(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float, hold: str, rows: list[int],
+                     y: list[np.ndarray], x: list[np.ndarray], contact: np.ndarray, ad: np.ndarray,
+                     b_stack: np.ndarray,
+                     offsets: tuple[int, ...], c: np.ndarray, d: np.ndarray, x0: np.ndarray) -> np.ndarray:
+    """Replace the outputs of the scenarios whose linear tyre pulls by the unilateral-tyre solution.
+
+    The linear path is exact up to the sample before the first negative tyre
+    load; from there :func:`sloshride.liftoff.continue_switched` takes over
+    (the outputs `y` and the states `x`, if kept, are written in place).
+    """
+    lifted = np.flatnonzero(~contact.all(axis=(1, 2)))
+    if lifted.size == 0:
+        return contact
+    first = np.argmax(~contact[lifted].all(axis=1), axis=1)
+    start = max(int(first.min()) - 1, 0)
+    _, states = _run(ad[lifted], b_stack[lifted], offsets, c[lifted, :0], d[lifted, :0], u[lifted], x0[lifted],
+                     keep_states=True)
+    x_start = np.stack([s[:, start] for s in states], axis=1)
+    y_lifted = np.stack([row[lifted] for row in y], axis=1)
+    x_lifted = np.stack(states, axis=1)
+    contact[lifted] = continue_switched([systems[i] for i in lifted], u[lifted], dt, hold, rows, x_start, start,
+                                        y_lifted, x_lifted).astype(bool)
+    for rows_out, new in ((y, y_lifted), (x, x_lifted)):
+        for i, row in enumerate(rows_out):
+            row[lifted] = new[:, i]
+    return contact
 
 
 def _check_outputs(outputs: Sequence[str] | None) -> list[str]:

@@ -247,6 +247,8 @@ properties:
       dt: {type: number, exclusiveMinimum: 0, maximum: 0.005, default: 0.001,
            description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
       hold: {enum: [zoh, foh, cubic], default: foh, description: "road input hold between samples"}
+      tyre_contact: {enum: [linear, unilateral], default: unilateral,
+                     description: "tyre law: unilateral carries load only in compression (wheel lift-off, holds zoh and foh); linear is a spring that can pull the ground"}
       gravity_roll_stiffness: {type: boolean, default: true, description: "include the destabilising weight of raised masses"}
       settle_band: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05,
                     description: "roll settling band after the bump, fraction of the peak"}

@@ -21,7 +21,8 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
         params, method=source["method"], scenario=scenario, road_spec=road, road_name=scenario["road"], tank=tank_,
         vehicle=halfcar.VehicleParameters(**halfcar_settings["vehicle"]), dt=halfcar_settings["dt"],
         window=settings["window"], segment=settings["segment"], output_dt=settings["output_dt"],
-        hold=halfcar_settings["hold"], gravity_roll_stiffness=halfcar_settings["gravity_roll_stiffness"])
+        hold=halfcar_settings["hold"], gravity_roll_stiffness=halfcar_settings["gravity_roll_stiffness"],
+        tyre_contact=halfcar_settings["tyre_contact"])
     out.attrs.update(results.provenance(dataset=source_name, stage="drain", settings={"scenario": scenario, **settings},
                                         dataset_config={"provenance": params.attrs.get("data_provenance", "?"),
                                                         "description": params.attrs.get("data_description", "")}))

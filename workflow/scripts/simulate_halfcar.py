@@ -24,7 +24,8 @@ def main(parameters: str, histories: str, metrics: str, figure: str, *, name: st
                  settings=str({"halfcar": settings, "roads": roads}))
     h = ride.simulate_stage(p, tank=tank_, vehicle=halfcar.VehicleParameters(**settings["vehicle"]), roads=roads,
                             duration=settings["duration"], dt=settings["dt"], hold=settings["hold"],
-                            gravity_roll_stiffness=settings["gravity_roll_stiffness"], attrs=attrs)
+                            gravity_roll_stiffness=settings["gravity_roll_stiffness"], attrs=attrs,
+                            tyre_contact=settings["tyre_contact"])
     m = ride.metrics_dataset(h, roads=roads, speed=settings["vehicle"]["speed"], settle_band=settings["settle_band"])
     results.write_netcdf(h, histories)
     results.write_netcdf(m, metrics)
