@@ -157,7 +157,7 @@ def test_switched_scheme_converges_to_the_event_driven_reference(height):
     for dt in (2e-3, 1e-3):
         t = rd.time_grid(3.0, dt)
         out = sim.simulate(system, bump(t, height)[None], dt, tyre_contact="unilateral")
-        ref_on_grid = ref["roll_angle"][::int(round(dt / 1e-3))]
+        ref_on_grid = ref["roll_angle"][::round(dt / 1e-3)]
         assert np.mean(out["tyre_contact_right"] == 0) > 0.01  # the right wheel lifts in this case
         errors[dt] = np.max(np.abs(out["roll_angle"][0] - ref_on_grid)) / np.max(np.abs(ref_on_grid))
     # only the road's linear hold differs from the reference: second order, and small at the paper's 1 ms

@@ -76,10 +76,10 @@ OUTPUTS = {
                            ("scenario", "time")),
     "load_transfer_ratio": ("1", "load transfer ratio (F_zR - F_zL) / (F_zR + F_zL), static + dynamic loads",
                             ("scenario", "time")),
-    "tyre_contact_left": ("1", "1 while the left tyre's total load (static + dynamic) is > 0, 0 while it is off "
-                               "the ground (or, with the linear tyre, pulling it)", ("scenario", "time")),
-    "tyre_contact_right": ("1", "1 while the right tyre's total load (static + dynamic) is > 0, 0 while it is off "
-                                "the ground (or, with the linear tyre, pulling it)", ("scenario", "time")),
+    "tyre_contact_left": ("1", ("1 while the left tyre's total load (static + dynamic) is > 0, 0 while it is off "
+                                "the ground (or, with the linear tyre, pulling it)"), ("scenario", "time")),
+    "tyre_contact_right": ("1", ("1 while the right tyre's total load (static + dynamic) is > 0, 0 while it is "
+                                 "off the ground (or, with the linear tyre, pulling it)"), ("scenario", "time")),
     "static_tyre_load_left": ("N", "static load of the left tyre", ("scenario",)),
     "static_tyre_load_right": ("N", "static load of the right tyre", ("scenario",)),
 }

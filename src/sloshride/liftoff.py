@@ -31,7 +31,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import lti
-from .halfcar import LINEAR_OUTPUTS, HalfCarSystem, contact_system
+from .halfcar import HalfCarSystem, contact_system
 
 #: Holds the switched continuation supports (the input inside a step is constant or linear).
 SWITCHED_HOLDS = ("zoh", "foh")
@@ -137,7 +137,7 @@ def _step_with_switches(modes: _Modes, s: int, x: np.ndarray, on: np.ndarray, ua
         ad, b0, b1 = lti.discretise(modes.a[s, mode], modes.b[s, mode], t1 - t0, hold="foh")
         return ad @ x0 + b0 @ road(t0) + b1 @ road(t1)
 
-    def phi(t0: float, x0: np.ndarray, t1: float, side: int) -> float:
+    def phi(t1: float, t0: float, x0: np.ndarray, side: int) -> float:
         xt = propagate(t0, x0, t1)
         return float(would_be_load(modes.static[s, side], modes.kt[s, 0], road(t1)[side], xt[2 + side]))
 
@@ -150,11 +150,11 @@ def _step_with_switches(modes: _Modes, s: int, x: np.ndarray, on: np.ndarray, ua
             if (end > 0) == bool(on[side]):
                 continue
             lo = t + 1e3 * EVENT_TOLERANCE * dt  # safely past a switch just made
-            if (phi(t, x, lo, side) > 0) != bool(on[side]):
+            if (phi(lo, t, x, side) > 0) != bool(on[side]):
                 switching.append((t, side))  # across already at the start of the sub-step
             else:
-                switching.append((brentq(lambda tt, side=side: phi(t, x, tt, side), lo, dt,
-                                         xtol=EVENT_TOLERANCE * dt, rtol=4 * np.finfo(float).eps), side))
+                switching.append((brentq(phi, lo, dt, args=(t, x, side), xtol=EVENT_TOLERANCE * dt,
+                                         rtol=4 * np.finfo(float).eps), side))
         if not switching:
             return x_end
         t_switch, side = min(switching)
