@@ -6,39 +6,70 @@ workflow scripts only read files and call these.
 
 from __future__ import annotations
 
+import json
 import logging
+import re
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import equivalent, fitting, io
+from . import equivalent, fitting, io, moment_centre
 from .results import TIME_ATTRS, fill_coord
 from .tank import Tank
 
 log = logging.getLogger(__name__)
 
 
+def reading_options(dataset: Mapping, *, excitation: str, fills: Sequence[float], radius: float) -> dict:
+    """Keyword arguments of :func:`collect_moments` from a ``datasets.<name>`` entry (schema defaults filled in).
+
+    The `forces` pattern, if given, is formatted like `moments` (excitation, fill with three decimals).
+    """
+    forces = dataset.get("forces")
+    return {"fmt": dataset["format"], "time_column": dataset["time_column"],
+            "moment_column": dataset["moment_column"], "moment_sign": dataset["moment_sign"],
+            "series": dataset.get("series"), "run": dataset.get("run"),
+            "moment_about": dataset.get("moment_about", "bottom_centre"), "radius": radius,
+            "force_columns": dataset.get("force_columns"),
+            "force_paths": [forces.format(excitation=excitation, fill=f"{float(f):.3f}") for f in fills]
+            if forces else None}
+
+
 def collect_moments(paths: Sequence[str], fills: Sequence[float], *, fmt: str, time_column: str | None,
                     moment_column: str | None, moment_sign: float, attrs: Mapping,
-                    resample_dt: float | None = None) -> xr.Dataset:
-    """Read one moment file per fill onto a common uniform time grid.
+                    resample_dt: float | None = None, series: str | None = None, run: str | int | None = None,
+                    moment_about: str | Sequence[float] = "bottom_centre", radius: float | None = None,
+                    force_paths: Sequence[str] | None = None,
+                    force_columns: Sequence[str] | None = None) -> xr.Dataset:
+    """Read one moment file per fill onto a common uniform time grid, about the tank bottom centre.
 
     The grid has step `resample_dt` (default: the median step of the first
     file) and spans the times all files share; a file sampled differently is
     interpolated linearly onto it (an OpenFOAM run with adaptive time steps,
     say). Choose a step that divides the excitation's duration, so that the
-    step's end lies on the grid.
+    step's end lies on the grid. Moments taken about another point
+    (`moment_about`) are moved to the bottom centre with the force history
+    (:mod:`sloshride.moment_centre`). What the readers decided (restarts,
+    runs, joins, the transfer) is in the attribute ``read_decisions`` (JSON).
     """
-    series = [io.read_series(p, fmt=fmt, time_column=time_column, value_column=moment_column) for p in paths]
-    dt = float(resample_dt) if resample_dt else float(np.median(np.diff(series[0].time)))
-    start, stop = max(s.time[0] for s in series), min(s.time[-1] for s in series)
+    centre = moment_centre.centre_in_tank_frame(moment_about, radius if radius is not None else np.nan)
+    if not np.isfinite(centre).all():
+        raise ValueError(f"moment_about = {moment_about!r} needs the tank radius")
+    read = [read_moment(p, fmt=fmt, time_column=time_column, moment_column=moment_column, series=series,
+                        run=run, centre=centre, moment_about=moment_about,
+                        force_path=force_paths[i] if force_paths else None, force_columns=force_columns)
+            for i, p in enumerate(paths)]
+    series_list = [r[0] for r in read]
+    dt = float(resample_dt) if resample_dt else float(np.median(np.diff(series_list[0].time)))
+    start, stop = max(s.time[0] for s in series_list), min(s.time[-1] for s in series_list)
     if stop - start < 10 * dt:
         raise ValueError(f"the moment files share only {stop - start:.3g} s of time ({paths[0]} ...)")
     time = start + dt * np.arange(int(np.floor((stop - start) / dt + 1e-9)) + 1)
     ds_attrs = {"resample_dt_s": dt}
-    values = np.stack([moment_sign * np.interp(time, s.time, s.value) for s in series])
+    values = np.stack([moment_sign * np.interp(time, s.time, v) for s, (_, v, _) in zip(series_list, read)])
     ds = xr.Dataset(
         {"moment": (("fill", "time"), values, {
             "units": "N m", "long_name": "moment of the liquid on the tank about the tank bottom centre",
@@ -46,10 +77,74 @@ def collect_moments(paths: Sequence[str], fills: Sequence[float], *, fmt: str, t
         coords={"fill": fill_coord(fills), "time": ("time", time, TIME_ATTRS)},
         attrs=dict(attrs),
     )
-    ds["source_file"] = ("fill", np.array([s.path for s in series], dtype=object), {"long_name": "raw file"})
-    ds.attrs["source_headers"] = " | ".join(s.header.strip().replace("\n", " ") for s in series[:1])
+    ds["source_file"] = ("fill", np.array([s.path for s in series_list], dtype=object), {"long_name": "raw file"})
+    ds.attrs["source_headers"] = " | ".join(s.header.strip().replace("\n", " ") for s in series_list[:1])
+    ds.attrs["read_decisions"] = json.dumps([r[2] for r in read], default=str)
+    ds.attrs["moment_about"] = json.dumps({"setting": moment_about, "centre_tank_frame_m": list(centre),
+                                           "transferred_to": "tank bottom centre (0, 0)"})
     ds.attrs.update(ds_attrs)
     return ds
+
+
+def read_moment(path: str, *, fmt: str, time_column: str | None, moment_column: str | None,
+                series: str | None, run, centre: tuple[float, float], moment_about,
+                force_path: str | None = None, force_columns: Sequence[str] | None = None):
+    """(series, moment about the bottom centre, record of the decisions) of one raw file."""
+    s = io.read_series(path, fmt=fmt, time_column=time_column, value_column=moment_column, series=series, run=run)
+    record = {"file": str(path), "column": s.column, "format": s.fmt, "header_centre": s.centre,
+              "notes": list(s.notes)}
+    for note in s.notes:
+        log.info("%s: %s", path, note)
+    if centre == (0.0, 0.0):
+        if s.centre is not None:
+            record["notes"].append(f"the header names CofR {s.centre} (mesh coordinates); moment_about = "
+                                   f"{moment_about!r} takes the moments as about the tank bottom centre")
+        return s, s.value, record
+    fy, fz, source = _force_history(path, s, fmt=fmt, time_column=time_column, run=run, force_path=force_path,
+                                    force_columns=force_columns, moment_about=moment_about)
+    note = (f"moment moved from {moment_about!r} (y, z) = {centre} m to the bottom centre with the forces of "
+            f"{source}: M_x,O = M_x,C + C_y F_z - C_z F_y")
+    record["notes"].append(note)
+    log.info("%s: %s", path, note)
+    return s, moment_centre.moment_about_bottom_centre(s.value, fy, fz, centre), record
+
+
+def _force_history(path: str, s: io.Series, *, fmt, time_column, run, force_path, force_columns, moment_about):
+    """(F_y, F_z, where from) at the moment's times: from `force_path`, the moment file itself or force*.dat."""
+    if force_columns is not None:
+        names = list(force_columns)
+    else:
+        m = re.fullmatch(r"moment_(total|pressure|viscous|porous)_x", s.column)
+        if not m:
+            raise io.InputError(path, f"moment_about = {moment_about!r}: moving column {s.column!r} to the bottom "
+                                "centre needs the lateral and vertical forces; name them in the dataset's "
+                                "`force_columns: [F_y, F_z]` (and `forces` if they are in other files), or set "
+                                "`moment_about: bottom_centre` if the moments are about it already")
+        names = [f"force_{m.group(1)}_y", f"force_{m.group(1)}_z"]
+    p = Path(path)
+    candidates = [force_path] if force_path else [p]
+    if not force_path and not p.is_dir() and p.name.startswith("moment"):
+        candidates.append(p.with_name(p.name.replace("moment", "force", 1)))
+    tried = []
+    for src in candidates:
+        if not Path(src).exists():
+            tried.append(f"{src} (not found)")
+            continue
+        h = io.read_history(src, fmt=fmt, time_column=time_column, run=run, quantity="force")
+        if all(h.aliases.get(n, n) in h.columns for n in names):
+            t = h.data[:, h.time_index]
+            if t.shape != s.time.shape or not np.array_equal(t, s.time):
+                raise io.InputError(src, f"the force history's times ({t.size} rows, t = {t[0]:g}-{t[-1]:g} s) "
+                                    f"differ from the moment's in {path} ({s.time.size} rows, t = {s.time[0]:g}-"
+                                    f"{s.time[-1]:g} s); the transfer needs forces at the moment's times "
+                                    "(dataset setting `forces`)")
+            fy, fz = (h.column(h.index(n, (), "force", "force_columns")) for n in names)
+            return fy, fz, str(src)
+        tried.append(f"{src} (no columns {names})")
+    raise io.InputError(path, f"moment_about = {moment_about!r}: the moment cannot be moved to the tank bottom "
+                        f"centre (M_O = M_C + (C - O) x F) without the forces {names}; tried {'; '.join(tried)}. "
+                        "Set the dataset's `forces` to the force files (e.g. .../force.dat), or "
+                        "`moment_about: bottom_centre` if the moments are about it already")
 
 
 def fit_dataset(moments: xr.Dataset, *, t0: float, options: Mapping, min_r2: float) -> xr.Dataset:

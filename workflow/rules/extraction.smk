@@ -29,6 +29,7 @@ rule collect_moments:
         fills=config["fills"],
         dataset=lambda w: dataset_config(w.dataset),
         excitation=config["fit"]["excitation"],
+        radius=config["tank"]["radius"],
     log:
         "logs/collect_moments/{dataset}.log",
     resources:

@@ -40,9 +40,47 @@ properties:
             path pattern of the raw moment files, with {excitation} (a key of `excitations`) and {fill}
             (formatted with three decimals, e.g. 0.500)
         format:
-          enum: [auto, fluent-out, fluent-xy, table, openfoam]
+          enum: [auto, fluent-out, fluent-monitor, fluent-xy, table, openfoam]
           default: auto
-          description: file format of the raw moment files
+          description: >-
+            file format of the raw moment files (auto: from the name and first line; openfoam covers every
+            forces generation and postProcessing/<name> directories)
+        series:
+          type: [string, "null"]
+          default: null
+          description: label of the series to read from a Fluent XY file with several (xy/key/label ...) series
+        run:
+          type: [string, integer, "null"]
+          pattern: "^(last|first)$"
+          minimum: 0
+          default: null
+          description: >-
+            which run to keep where a file holds several runs appended (time jumps back to the first step):
+            last, first or a 0-based index; null makes such a file an error
+        moment_about:
+          type: [string, array]
+          pattern: "^(bottom_centre|axis)$"
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+          default: bottom_centre
+          description: >-
+            point the file's moments are taken about: bottom_centre, axis (the tank axis) or [y, z] in m in the
+            tank frame (origin the bottom centre, z up); other than bottom_centre the moment is moved to the
+            bottom centre with the force history (M_O = M_C + (C - O) x F)
+        forces:
+          type: string
+          description: >-
+            path pattern of the force files (like `moments`, e.g. .../{excitation}/fill_{fill}/force.dat) for
+            moment_about; default the moment file itself (OpenFOAM forces.dat) or the force.dat beside moment.dat
+        force_columns:
+          type: array
+          items: {type: string}
+          minItems: 2
+          maxItems: 2
+          description: >-
+            names of the lateral (y) and vertical (z) force columns for moment_about; default the OpenFOAM
+            force_<part>_y, force_<part>_z of the moment column's part
         time_column:
           type: [string, "null"]
           default: null

@@ -3,12 +3,12 @@
 from sloshride import extraction, results, runlog
 
 
-def main(paths: list[str], output: str, *, name: str, fills: list[float], dataset: dict, excitation: str) -> None:
+def main(paths: list[str], output: str, *, name: str, fills: list[float], dataset: dict, excitation: str,
+         radius: float) -> None:
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="moments",
                                settings={"excitation": excitation, "fills": fills})
-    ds = extraction.collect_moments(paths, fills, fmt=dataset["format"], time_column=dataset["time_column"],
-                                    moment_column=dataset["moment_column"], moment_sign=dataset["moment_sign"],
-                                    attrs=attrs, resample_dt=dataset["resample_dt"])
+    options = extraction.reading_options(dataset, excitation=excitation, fills=fills, radius=radius)
+    ds = extraction.collect_moments(paths, fills, attrs=attrs, resample_dt=dataset["resample_dt"], **options)
     ds.attrs["excitation"] = excitation
     results.write_netcdf(ds, output)
 
@@ -17,4 +17,4 @@ if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
     main(list(snakemake.input), snakemake.output[0], name=snakemake.wildcards.dataset,  # noqa: F821
          fills=snakemake.params.fills, dataset=snakemake.params.dataset,  # noqa: F821
-         excitation=snakemake.params.excitation)  # noqa: F821
+         excitation=snakemake.params.excitation, radius=snakemake.params.radius)  # noqa: F821

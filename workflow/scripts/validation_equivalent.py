@@ -13,9 +13,9 @@ def main(parameters: str, sources: list[str], output: str, *, name: str, source_
     sets = validation.parameter_sets(files, fills, Tank(**tank))
     data = {}
     for exc in specs:
+        options = extraction.reading_options(dataset, excitation=exc, fills=fills, radius=tank["radius"])
         data[exc] = None if exc not in moment_files else extraction.collect_moments(
-            moment_files[exc], fills, fmt=dataset["format"], time_column=dataset["time_column"],
-            moment_column=dataset["moment_column"], moment_sign=dataset["moment_sign"], attrs={})
+            moment_files[exc], fills, attrs={}, **options)
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (equivalent model)",
                                settings={"equivalent": settings, "sources": [name, *source_names]})
     ds = validation.equivalent_dataset(sets, data, specs, fills, dt=settings["dt"], end_time=settings["end_time"],
