@@ -5,6 +5,7 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 
 from sloshride import config as sloshride_config
+from sloshride import io as sloshride_io
 
 _SCHEMA = sloshride_config.load_schema(Path(workflow.basedir) / "workflow/schemas/config.schema.yaml")
 try:
@@ -34,18 +35,35 @@ def dataset_config(name):
     return config["datasets"][name]
 
 
+def dataset_fills(name):
+    """Fills of a dataset: its own `fills`, else the top-level `fills`; `auto`: those its moment files exist for."""
+    ds = dataset_config(name)
+    fills = ds.get("fills", config["fills"])
+    if fills == "auto":
+        try:
+            return sloshride_io.discover_fills(ds["moments"], config["fit"]["excitation"])
+        except ValueError as err:
+            raise WorkflowError(f"config.yaml: datasets.{name}.fills = 'auto': {err}") from None
+    return fills
+
+
+def dataset_fill_labels(name):
+    return [fill_label(f) for f in dataset_fills(name)]
+
+
 def get_moment_files(wildcards):
-    """Raw moment files of one dataset and the fit excitation, one per configured fill."""
+    """Raw moment files (or postProcessing directories) of one dataset and the fit excitation, one per fill."""
     ds = dataset_config(wildcards.dataset)
     exc = config["fit"]["excitation"]
-    paths = [ds["moments"].format(excitation=exc, fill=label) for label in FILL_LABELS]
+    paths = [ds["moments"].format(excitation=exc, fill=label) for label in dataset_fill_labels(wildcards.dataset)]
     if "synthetic" not in ds:
-        missing = [p for p in paths if not Path(p).is_file()]
+        missing = [p for p in paths if not Path(p).exists()]
         if missing:
             raise WorkflowError(
                 f"dataset {wildcards.dataset!r}: no raw moment file for fill(s) "
-                f"{', '.join(missing)}. Each fill in config.yaml `fills` needs a file named by the "
-                f"dataset's `moments` pattern {ds['moments']!r}; add the file or remove the fill.")
+                f"{', '.join(missing)}. Each fill of the dataset (datasets.{wildcards.dataset}.fills, default "
+                f"config.yaml `fills`) needs a file named by the dataset's `moments` pattern {ds['moments']!r}; "
+                "add the file, remove the fill, or set the dataset's `fills: auto`.")
     return paths
 
 
@@ -211,7 +229,7 @@ def has_surface_check(name):
 
 
 def _existing(name, key, paths):
-    missing = [p for p in paths if not Path(p).is_file()]
+    missing = [p for p in paths if not Path(p).exists()]
     if missing:
         raise WorkflowError(f"dataset {name!r}: {', '.join(missing)} not found; the dataset's `{key}` pattern "
                             f"{dataset_config(name)[key]!r} names one file per fill (or one file without "
@@ -229,14 +247,15 @@ def get_surface_inputs(wildcards):
     out = {"table6": "data/paper/table6_correlation.csv"}
     for key in ("surfaces", "bench"):
         if key in ds:
-            out[key] = _existing(name, key, sorted({ds[key].format(excitation=exc, fill=f) for f in FILL_LABELS}))
+            out[key] = _existing(name, key, sorted({ds[key].format(excitation=exc, fill=f)
+                                                    for f in dataset_fill_labels(name)}))
     return out
 
 
 def equivalent_moment_files(name):
     """Excitation -> raw moment files (one per fill), for the validated excitations the dataset has."""
     ds = dataset_config(name)
-    files = {exc: [ds["moments"].format(excitation=exc, fill=f) for f in FILL_LABELS]
+    files = {exc: [ds["moments"].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)]
              for exc in VALIDATION["equivalent"]["excitations"] if exc in ds["excitations"]}
     if "synthetic" not in ds:
         for paths in files.values():

@@ -26,7 +26,7 @@ rule collect_moments:
     output:
         "results/moments/{dataset}.nc",
     params:
-        fills=config["fills"],
+        fills=lambda w: dataset_fills(w.dataset),
         dataset=lambda w: dataset_config(w.dataset),
         excitation=config["fit"]["excitation"],
         radius=config["tank"]["radius"],

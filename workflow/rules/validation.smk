@@ -28,7 +28,7 @@ rule validation_bench:
         ),
     params:
         dataset=lambda w: dataset_config(w.dataset),
-        fills=config["fills"],
+        fills=lambda w: dataset_fills(w.dataset),
         excitation=VALIDATION["bench"]["excitation"],
         spec=config["excitations"][VALIDATION["bench"]["excitation"]],
         settings=VALIDATION["bench"],
@@ -59,7 +59,7 @@ rule validation_equivalent:
         source_names=VALIDATION["equivalent"]["sources"],
         moment_files=lambda w: equivalent_moment_files(w.dataset),
         dataset=lambda w: dataset_config(w.dataset),
-        fills=config["fills"],
+        fills=lambda w: dataset_fills(w.dataset),
         specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
         settings=VALIDATION["equivalent"],
         tank=config["tank"],

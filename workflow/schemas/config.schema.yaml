@@ -45,6 +45,15 @@ properties:
           description: >-
             file format of the raw moment files (auto: from the name and first line; openfoam covers every
             forces generation and postProcessing/<name> directories)
+        fills:
+          type: [array, string]
+          pattern: "^auto$"
+          items: {$ref: "#/$defs/fill"}
+          minItems: 1
+          uniqueItems: true
+          description: >-
+            fills the dataset has files for (default: the top-level `fills`); auto = every fill whose file the
+            `moments` pattern names exists (for the fit excitation)
         series:
           type: [string, "null"]
           default: null

@@ -36,7 +36,7 @@ from .common import InputError, Table
 from .fluent import write_fluent_out, xy_series_labels
 from .tables import read_table
 
-__all__ = ["FORMATS", "History", "InputError", "Series", "Table", "detect_format", "read_history",
+__all__ = ["FORMATS", "History", "InputError", "Series", "Table", "detect_format", "discover_fills", "read_history",
            "read_series", "read_table", "write_fluent_out", "xy_series_labels"]
 
 log = logging.getLogger(__name__)
@@ -316,3 +316,27 @@ def read_series(path: str | Path, *, fmt: str = "auto", time_column: str | None 
                          f"({', '.join(c for c in hist.columns if c.startswith('moment_'))})", 1)
     return Series(hist.data[:, hist.time_index], hist.column(iv), name, str(path), hist.header, hist.centre,
                   tuple(hist.notes), hist.fmt)
+
+
+def discover_fills(pattern: str, excitation: str) -> list[float]:
+    """Fills for which files (or postProcessing directories) named by a dataset's `moments` pattern exist.
+
+    The pattern's ``{fill}`` matches a fill written with three decimals (``0.500``); ``fills: auto``.
+    """
+    if "{fill}" not in pattern:
+        raise ValueError(f"the moments pattern {pattern!r} has no {{fill}}, so `fills: auto` finds no fills")
+    concrete = pattern.replace("{excitation}", excitation)
+    head, _, tail = concrete.partition("{fill}")
+    regex = re.compile(re.escape(head) + r"(\d\.\d{3})" + re.escape(tail).replace(re.escape("{fill}"), r"\1") + "$")
+    root = Path(head).parent if not head.endswith("/") else Path(head)
+    found = set()
+    if root.is_dir():
+        for p in root.rglob("*"):
+            m = regex.match(p.as_posix())
+            if m:
+                found.add(round(float(m.group(1)), 3))
+    fills = sorted(f for f in found if 0 < f < 1)
+    if not fills:
+        raise ValueError(f"`fills: auto` found no file named like {concrete!r} (fill with three decimals, "
+                         "e.g. 0.500); add the files or list the dataset's `fills`")
+    return fills
