@@ -16,9 +16,11 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-
 #: Parameter sources made by the pipeline itself, not from a dataset (results/parameters/<name>.nc).
 RESERVED_SOURCES = ("theory", "paper_table4")
+
+#: `datasets.<name>.excitations` entry of files that hold only a free decay (no recorded excitation).
+FREE_DECAY = "free_decay"
 
 
 class ConfigError(ValueError):
@@ -104,9 +106,9 @@ def _cross_checks(config: Mapping, source: str) -> list[str]:
             problems.append(f"{source}: datasets.{name}: the name is reserved for a built-in parameter source; "
                             f"rename the dataset (reserved: {', '.join(RESERVED_SOURCES)})")
         for exc in ds.get("excitations", ["step"]):
-            if exc not in excitations:
+            if exc not in excitations and exc != FREE_DECAY:
                 problems.append(f"{source}: datasets.{name}.excitations: {exc!r} is not a key of "
-                                f"excitations; allowed: {', '.join(excitations)}")
+                                f"excitations; allowed: {', '.join(excitations)} or {FREE_DECAY}")
     for name in config.get("halfcar", {}).get("sources", {}):
         if name not in datasets and name not in RESERVED_SOURCES:
             problems.append(f"{source}: halfcar.sources.{name}: not a dataset nor a built-in source; "

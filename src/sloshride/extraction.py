@@ -16,7 +16,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import equivalent, fitting, io, moment_centre
+from . import equivalent, excitation, fitting, io, moment_centre, theory
+from .config import FREE_DECAY
 from .results import TIME_ATTRS, fill_coord
 from .tank import Tank
 
@@ -147,6 +148,16 @@ def _force_history(path: str, s: io.Series, *, fmt, time_column, run, force_path
                         "`moment_about: bottom_centre` if the moments are about it already")
 
 
+def is_free_decay(moments: xr.Dataset) -> bool:
+    """True if the moments are of a free-decay dataset (``excitations: [free_decay]``: no recorded excitation)."""
+    return moments.attrs.get("excitation") == FREE_DECAY
+
+
+def fit_origin(moments: xr.Dataset, spec: Mapping) -> float:
+    """Time origin t0 of the Eq. 9 fit: the end of the excitation, or the first time of a free decay."""
+    return float(moments.time[0]) if is_free_decay(moments) else excitation.end_time(spec)
+
+
 def fit_dataset(moments: xr.Dataset, *, t0: float, options: Mapping, min_r2: float) -> xr.Dataset:
     """Eq. 9 fits of the free decay (t >= t0) for every fill; see :func:`sloshride.fitting.fit_moment`."""
     rows = []
@@ -176,19 +187,47 @@ def fit_dataset(moments: xr.Dataset, *, t0: float, options: Mapping, min_r2: flo
     return ds
 
 
-def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spec: Mapping,
+#: Method of a free-decay dataset: omega, xi from the Eq. 9 fit, m1, h1 from linear theory (first mode).
+DECAY_THEORY_MASS = "decay_theory_mass"
+THEORY_MASS_NOTE = "m1, h1 from linear theory (first mode), omega, xi from the free-decay fit"
+
+
+def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spec: Mapping | None,
                        methods: Sequence[str], options: Mapping, min_r2: float, max_dt: float,
                        heights: str = "circular") -> xr.Dataset:
-    """Equivalent-model parameters over (method, fill), with stderr and flags (`heights`: constrained method)."""
+    """Equivalent-model parameters over (method, fill), with stderr and flags (`heights`: constrained method).
+
+    `spec` None means a free decay without a recorded excitation: the methods that need the excitation
+    (``paper``: the step's end state; ``constrained``: the forcing) are skipped with a flag, and the method
+    :data:`DECAY_THEORY_MASS` takes omega and xi from the fit (omega = |B + iC|, xi = -B/omega) and m1, h1 from
+    linear theory (:func:`sloshride.theory.first_mode_parameters`), flagged as such.
+    """
     fills = moments.fill.values
+    methods = list(methods) + ([DECAY_THEORY_MASS] if spec is None else [])
     results: dict[str, list] = {m: [] for m in methods}
+    linear = theory.first_mode_parameters(fills, tank) if spec is None else None
     for fill in fills:
         mass, hg = float(tank.liquid_mass(fill)), float(tank.centroid_height(fill))
         fit = fits.sel(fill=fill)
         coeffs = {k: float(fit[k]) for k in fitting.COEFFICIENTS}
         fit_flags = [f"Eq. 9 fit: {fit.fit_flags.item()}"] if not int(fit.fit_ok) else []
         for method in methods:
-            if method == "paper":
+            if spec is None and method in ("paper", "constrained"):
+                p = dict.fromkeys(equivalent.PARAMETERS, np.nan)
+                skipped = (f"skipped: the {method} method needs the excitation, and this dataset is a free "
+                           f"decay without one (excitations: [{FREE_DECAY}])")
+                se, fl = {}, [skipped]
+                log.info("fill %.3f: method %s skipped (free decay without excitation)", fill, method)
+                results[method].append((p, se, fl))
+                continue
+            if method == DECAY_THEORY_MASS:
+                w = float(np.hypot(coeffs["B"], coeffs["C"]))
+                lin = linear.sel(fill=fill)
+                p = equivalent._params(w, -coeffs["B"] / w, float(lin.sloshing_mass), float(lin.sloshing_height),
+                                       mass, hg)
+                se = {}
+                fl = fit_flags + equivalent._physical_flags(p, mass) + [THEORY_MASS_NOTE]
+            elif method == "paper":
                 p, fl = equivalent.paper_method(coeffs, phi0_fit=float(fit.phi0), spec=spec, liquid_mass=mass,
                                                 centroid_height=hg)
                 se, fl = {}, fit_flags + fl
@@ -205,7 +244,7 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
                 log.warning("fill %.3f, method %s: %s", fill, method, "; ".join(fl))
             results[method].append((p, se, fl))
     ds = assemble_parameters(results, fills, tank=tank, attrs=moments.attrs)
-    ds.attrs.update(excitation=str(dict(spec)), constrained_heights=heights)
+    ds.attrs.update(excitation=str(dict(spec)) if spec is not None else FREE_DECAY, constrained_heights=heights)
     return ds
 
 
@@ -225,7 +264,7 @@ def assemble_parameters(results: Mapping[str, Sequence[tuple[Mapping, Mapping, S
     usable = [[not any(_blocking(f) for f in r[2]) for r in results[m]] for m in methods]
     ds["usable"] = (("method", "fill"), np.array(usable, dtype=np.int8),
                     {"units": "1", "long_name": "1 if physically admissible and well fitted",
-                     "comment": "unidentifiable-h0 notes alone do not block use"})
+                     "comment": "unidentifiable-h0 and linear-theory-mass notes alone do not block use"})
     ds["liquid_mass"] = ("fill", tank.liquid_mass(fills), {"units": "kg", "long_name": "liquid mass"})
     ds["centroid_height"] = ("fill", tank.centroid_height(fills),
                              {"units": "m", "long_name": "liquid centre-of-mass height above the tank bottom"})
@@ -253,7 +292,7 @@ def table4_parameters(table4: pd.DataFrame, *, tank: Tank, attrs: Mapping) -> xr
 
 
 def _blocking(flag: str) -> bool:
-    return not flag.startswith("h0 not identifiable")
+    return not (flag.startswith("h0 not identifiable") or flag == THEORY_MASS_NOTE)
 
 
 def audit_table(params: xr.Dataset, table4: pd.DataFrame) -> pd.DataFrame:

@@ -35,13 +35,19 @@ def dataset_config(name):
     return config["datasets"][name]
 
 
+def dataset_excitation(name):
+    """Excitation whose moment files the fit reads: fit.excitation, or free_decay for a free-decay dataset."""
+    exc, own = config["fit"]["excitation"], dataset_config(name)["excitations"]
+    return sloshride_config.FREE_DECAY if exc not in own and sloshride_config.FREE_DECAY in own else exc
+
+
 def dataset_fills(name):
     """Fills of a dataset: its own `fills`, else the top-level `fills`; `auto`: those its moment files exist for."""
     ds = dataset_config(name)
     fills = ds.get("fills", config["fills"])
     if fills == "auto":
         try:
-            return sloshride_io.discover_fills(ds["moments"], config["fit"]["excitation"])
+            return sloshride_io.discover_fills(ds["moments"], dataset_excitation(name))
         except ValueError as err:
             raise WorkflowError(f"config.yaml: datasets.{name}.fills = 'auto': {err}") from None
     return fills
@@ -54,7 +60,7 @@ def dataset_fill_labels(name):
 def get_moment_files(wildcards):
     """Raw moment files (or postProcessing directories) of one dataset and the fit excitation, one per fill."""
     ds = dataset_config(wildcards.dataset)
-    exc = config["fit"]["excitation"]
+    exc = dataset_excitation(wildcards.dataset)
     paths = [ds["moments"].format(excitation=exc, fill=label) for label in dataset_fill_labels(wildcards.dataset)]
     if "synthetic" not in ds:
         missing = [p for p in paths if not Path(p).exists()]

@@ -28,7 +28,7 @@ rule collect_moments:
     params:
         fills=lambda w: dataset_fills(w.dataset),
         dataset=lambda w: dataset_config(w.dataset),
-        excitation=config["fit"]["excitation"],
+        excitation=lambda w: dataset_excitation(w.dataset),
         radius=config["tank"]["radius"],
     log:
         "logs/collect_moments/{dataset}.log",

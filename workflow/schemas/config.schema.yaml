@@ -114,7 +114,9 @@ properties:
           items: {type: string}
           minItems: 1
           default: [step]
-          description: excitations for which the dataset has moment files
+          description: >-
+            excitations for which the dataset has moment files (keys of `excitations`), or free_decay for files
+            that hold only a free decay (no recorded excitation): fitted from their first time on
         surfaces:
           type: string
           description: >-

@@ -11,7 +11,7 @@ def main(moments: str, fit: str, table4: str, table3: str, out: str, audit: str,
          tank: dict, spec: dict, equivalent: dict, min_r2: float) -> None:
     ds, fits = xr.open_dataset(moments), xr.open_dataset(fit)
     params = extraction.parameters_dataset(
-        ds, fits, tank=Tank(**tank), spec=spec, methods=equivalent["methods"],
+        ds, fits, tank=Tank(**tank), spec=None if extraction.is_free_decay(ds) else spec, methods=equivalent["methods"],
         options={"loss": equivalent["loss"], "max_nfev": equivalent["max_nfev"]}, min_r2=min_r2,
         max_dt=equivalent["max_dt"], heights=equivalent["heights"])
     params.attrs.update(stage="parameters", settings=str({"tank": tank, "equivalent": equivalent}))

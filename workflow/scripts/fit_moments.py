@@ -2,14 +2,14 @@
 
 import xarray as xr
 
-from sloshride import excitation, extraction, results, runlog
+from sloshride import extraction, results, runlog
 from sloshride.plotting import fit as fit_plots
 
 
 def main(moments: str, fit_out: str, figure: str, *, spec: dict, fit: dict) -> None:
     ds = xr.open_dataset(moments)
     options = {k: fit[k] for k in ("method", "loss", "ftol", "xtol", "max_nfev")}
-    fits = extraction.fit_dataset(ds, t0=excitation.end_time(spec), options=options, min_r2=fit["min_r2"])
+    fits = extraction.fit_dataset(ds, t0=extraction.fit_origin(ds, spec), options=options, min_r2=fit["min_r2"])
     fits.attrs.update(stage="fit", settings=str(fit))
     results.write_netcdf(fits, fit_out)
     fit_plots.overlays(ds, fits).savefig(figure, dpi=120)
