@@ -1,0 +1,139 @@
+"""``sloshride inspect FILE...``: what sloshride reads in a moment file, and the ``datasets:`` entry to paste.
+
+For each file (or OpenFOAM ``postProcessing/<name>`` directory): the detected format, the columns, the time
+range and step statistics, the restarts, runs and joins found, the centre of moments (CofR) the header names,
+and a ``datasets:`` snippet for config.yaml. Run as ``sloshride inspect FILE...`` or
+``python -m sloshride.cli inspect FILE...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from . import io
+
+EXCITATION_WORDS = ("step", "harmonic", "free_decay")
+
+#: Suggested resampling steps (s): each divides 0.1 s, the step excitation of config.yaml.
+GRID_STEPS = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2)
+
+
+def _suggest_pattern(path: Path, name: str) -> tuple[str, str | None]:
+    """A `moments` pattern from the path: a 0.xyz fill -> {fill}, an excitation word -> {excitation}."""
+    text = path.as_posix()
+    fill = re.search(r"(?<![\d.])0\.\d{3}(?!\d)", text)
+    parts = text.split("/")
+    exc = next((p for p in parts if p in EXCITATION_WORDS), None)
+    if fill and exc:
+        pattern = "/".join("{excitation}" if p == exc else p for p in parts)
+        return pattern.replace(fill.group(0), "{fill}"), None
+    suffix = path.suffix if path.is_file() else ""
+    return (f"data/raw/{name}/{{excitation}}/fill_{{fill}}{suffix or ('' if path.is_dir() else '.txt')}",
+            f"copy {path} (one file per excitation and fill) to the place this pattern names")
+
+
+def _steps(time: np.ndarray) -> tuple[str, float, bool]:
+    dt = np.diff(time)
+    med = float(np.median(dt))
+    uniform = float(dt.max() - dt.min()) <= 1e-6 * med
+    return (f"{dt.size} steps: min {dt.min():.6g} s, median {med:.6g} s, max {dt.max():.6g} s"
+            f" ({'uniform' if uniform else 'not uniform'})"), med, uniform
+
+
+def inspect_one(path: Path, *, name: str, series: str | None = None, run: str | int | None = None) -> str:
+    """The report on one file (see the module docstring); raises io.InputError where the file cannot be read."""
+    out = [f"== {path}"]
+    labels = []
+    if path.is_file() and io.detect_format(path, path.open(errors="replace").readline()) == "fluent-xy":
+        labels = io.xy_series_labels(path.read_text(errors="replace").splitlines())
+        if series is None and len(labels) > 1:
+            out.append(f"Fluent XY file with {len(labels)} series: {', '.join(labels)}; each below "
+                       "(pick one with `series:`)")
+            return "\n".join(out + [inspect_one(path, name=name, series=s, run=run) for s in labels])
+    settings: dict[str, object] = {}
+    try:
+        hist = io.read_history(path, series=series, run=run)
+    except io.InputError as err:
+        if "second run" not in str(err):
+            raise
+        out.append(f"several runs appended: {err}")
+        run = "last"
+        hist = io.read_history(path, series=series, run=run)
+    settings["format"] = hist.fmt
+    if series is not None:
+        settings["series"] = series
+    if hist.runs > 1:
+        settings["run"] = run
+    generation = f" ({hist.generation})" if hist.fmt == "openfoam" else ""
+    kind = {"moment": "moments", "force": "forces", "forces": "forces and moments"}.get(hist.kind or "", "")
+    out.append(f"format: {hist.fmt}{generation}" + (f", holds {kind}" if kind else ""))
+    if len(hist.files) > 1:
+        out.append(f"files joined: {len(hist.files)}")
+    out.append(f"columns: {', '.join(hist.columns)}")
+    time = hist.data[:, hist.time_index]
+    out.append(f"time: {time[0]:.6g} s to {time[-1]:.6g} s, {time.size} rows")
+    steps, med, uniform = _steps(time)
+    out.append(f"steps: {steps}")
+    out.append(f"runs: {hist.runs}" + ("" if hist.runs == 1 else f" (the snippet keeps run = {run!r})"))
+    for note in hist.notes:
+        out.append(f"note: {note}")
+    out.append(f"CofR (centre of moments in the header): {hist.centre if hist.centre is not None else 'none'}")
+    settings["time_column"] = hist.columns[hist.time_index]
+    try:
+        s = io.read_series(path, series=series, run=run)
+        settings["moment_column"] = s.column
+        out.append(f"moment column (automatic): {s.column}, from {s.value.min():.6g} to {s.value.max():.6g}")
+    except io.InputError as err:
+        out.append(f"moment column: not found: {err}")
+        settings["moment_column"] = "<name of the moment column>"
+    pattern, todo = _suggest_pattern(path, name)
+    out.append("")
+    out.append("datasets:   # paste under config.yaml `datasets:`; keys: workflow/schemas/config.schema.yaml")
+    out.append(f"  {name}:")
+    out.append("    description: >-")
+    out.append("      <what the data are: solver, mesh, who made them, where they come from>")
+    out.append("    provenance: cfd           # or measured; synthetic if not real")
+    out.append(f"    moments: {pattern}" + (f"   # {todo}" if todo else ""))
+    for key, value in settings.items():
+        out.append(f"    {key}: {value}")
+    out.append("    moment_sign: 1.0          # -1.0 if a positive moment tips the tank towards -y")
+    if hist.centre is not None:
+        out.append(f"    moment_about: bottom_centre   # the header's CofR is {hist.centre} (mesh coordinates): "
+                   "set axis, or [y, z] in the tank frame, if that is not the tank bottom centre")
+    if not uniform:
+        grid = max((g for g in GRID_STEPS if g <= med), default=GRID_STEPS[0])
+        out.append(f"    resample_dt: {grid:g}         # steps not uniform: a grid step that divides the step "
+                   "excitation's duration")
+    out.append("    excitations: [step]       # the excitations you have files for; [free_decay] for a free decay only")
+    return "\n".join(out)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="sloshride", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    ins = sub.add_parser("inspect", help="describe moment files and print the datasets: entry to paste")
+    ins.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    ins.add_argument("--name", default="mydata", help="dataset name in the snippet (default mydata)")
+    ins.add_argument("--series", help="series of a Fluent XY file with several")
+    ins.add_argument("--run", help="run to keep where runs are appended: last, first or a 0-based index")
+    args = parser.parse_args(argv)
+    run = int(args.run) if args.run is not None and args.run.lstrip("-").isdigit() else args.run
+    status = 0
+    for path in args.files:
+        try:
+            print(inspect_one(path, name=args.name, series=args.series, run=run))
+        except io.InputError as err:
+            print(f"== {path}\ncannot read: {err}")
+            status = 1
+        print()
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,68 @@
+"""`sloshride inspect`: the report on each file, and a snippet that config validation accepts."""
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from sloshride import cli, config
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = config.load_schema(ROOT / "workflow/schemas/config.schema.yaml")
+
+
+def _snippet(report: str) -> dict:
+    return yaml.safe_load(report[report.index("datasets:"):])["datasets"]
+
+
+def _valid(snippet: dict) -> None:
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["datasets"].update(copy.deepcopy(snippet))
+    config.validate(cfg, SCHEMA)
+
+
+def test_inspect_shipped_openfoam_file(capsys):
+    assert cli.main(["inspect", "--name", "mine", str(ROOT / "data/raw/openfoam/step/fill_0.500.dat")]) == 0
+    out = capsys.readouterr().out
+    assert "format: openfoam (esi-grouped), holds moments" in out and "1517 rows" in out
+    assert "CofR (centre of moments in the header): none" in out
+    snippet = _snippet(out)
+    assert snippet["mine"]["moments"].endswith("data/raw/openfoam/{excitation}/fill_{fill}.dat")
+    assert snippet["mine"]["moment_column"] == "moment_total_x" and snippet["mine"]["resample_dt"] == 0.002
+    _valid(snippet)
+
+
+def test_inspect_runs_cofr_and_xy_series(tmp_path, capsys):
+    dat = tmp_path / "moment.dat"
+    dat.write_text("# Moment\n# CofR : (0 0 0.3)\n#\n# Time\ttotal_x\ttotal_y\ttotal_z\n"
+                   + "".join(f"{t}\t{t}\t0\t0\n" for t in (0.01, 0.02, 0.03, 0.01, 0.02)))
+    xy = tmp_path / "m.xy"
+    xy.write_text('(title "m")\n(labels "Flow Time" "moment")\n((xy/key/label "a")\n0.1 1\n0.2 2\n)\n'
+                  '((xy/key/label "b")\n0.1 3\n0.2 4\n)\n')
+    assert cli.main(["inspect", str(dat), str(xy)]) == 0
+    out = capsys.readouterr().out
+    assert "several runs appended" in out and "runs: 2 (the snippet keeps run = 'last')" in out
+    assert "CofR (centre of moments in the header): (0.0, 0.0, 0.3)" in out
+    assert "Fluent XY file with 2 series: a, b" in out
+    first = _snippet(out.split("== ")[1])
+    assert first["mydata"]["run"] == "last" and first["mydata"]["moment_about"] == "bottom_centre"
+    assert "# copy " in out  # no {fill}/{excitation} in the path: the snippet says where to put the files
+    _valid(first)
+    series_b = _snippet(out.split("== ")[-1])
+    assert series_b["mydata"]["series"] == "b" and series_b["mydata"]["format"] == "fluent-xy"
+    _valid(series_b)
+
+
+def test_inspect_unreadable_file(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,moment\n0,1\n1,x\n")
+    assert cli.main(["inspect", str(bad)]) == 1
+    out = capsys.readouterr().out
+    assert "cannot read: " in out and "bad.csv, line 3: cannot read numbers" in out
+
+
+@pytest.mark.parametrize("argv", [["inspect"], ["nope"]])
+def test_usage_errors(argv):
+    with pytest.raises(SystemExit):
+        cli.main(argv)
