@@ -86,10 +86,10 @@ def test_org_porous(tmp_path):
 
 def test_force_file_for_a_moment_is_an_error(tmp_path):
     p = write(tmp_path / "post" / "force.dat", ESI_FORCE)
-    with pytest.raises(io.InputError, match=r"force.dat, line 1: this is a force file.*`moments`"):
+    with pytest.raises(io.InputError, match=r"force.dat, line 4: this is a force file.*`moments`"):
         io.read_series(p, value_column="total_x")
     np.testing.assert_array_equal(io.read_series(p, quantity="force").value, [3.5, 4.5, 5.5])
-    with pytest.raises(io.InputError, match=r"forces.dat, line 1: column 'force_total_y' is a force.*moment_column"):
+    with pytest.raises(io.InputError, match=r"forces.dat, line 3: column 'force_total_y' is a force.*moment_column"):
         io.read_series(write(tmp_path / "forces.dat", ORG_V10), value_column="force_total_y")
 
 
@@ -131,11 +131,11 @@ def test_restart_is_logged(tmp_path):
 
 def test_multi_series_xy(tmp_path):
     p = write(tmp_path / "m.xy", XY_TWO)
-    with pytest.raises(io.InputError, match=r"m.xy: 2 series .*'wall-left', 'wall-right'.*`series: <label>`"):
+    with pytest.raises(io.InputError, match=r"m.xy, line 9: 2 series .*'wall-left', 'wall-right'.*`series: <label>`"):
         io.read_series(p)
     np.testing.assert_array_equal(io.read_series(p, series="wall-right").value, [10, 20, 30])
     np.testing.assert_array_equal(io.read_series(p, series="wall-left").value, [1, 2])
-    with pytest.raises(io.InputError, match="no series 'wall' in the XY file"):
+    with pytest.raises(io.InputError, match=r"m.xy, line 4: no series 'wall' in the XY file.*`series`"):
         io.read_series(p, series="wall")
 
 
@@ -173,7 +173,7 @@ def test_mixed_generations_in_one_directory(tmp_path):
               "(viscous_x viscous_y viscous_z)\n0.01 (1 0 0) (1 0 0) (0 0 0)\n0.02 (1 0 0) (1 0 0) (0 0 0)\n"
     write(d / "0" / "moment.dat", grouped)
     write(d / "0.02" / "moment.dat", HEAD + _esi([(0.02, 2), (0.03, 3)]))
-    with pytest.raises(io.InputError, match=r"0.02/moment.dat, line 1: mixed OpenFOAM generations.*esi-grouped.*"
+    with pytest.raises(io.InputError, match=r"0.02/moment.dat, line 4: mixed OpenFOAM generations.*esi-grouped.*"
                                             r"esi-tabbed.*`moments`"):
         io.read_series(d)
     write(d / "0.02" / "forces.dat", ORG_V10)

@@ -81,13 +81,13 @@ def test_collect_moments_moves_esi_moments_about_the_axis(tmp_path):
 def test_transfer_without_forces_is_an_error(tmp_path):
     t = 0.01 * np.arange(1, 31)
     m = _write(tmp_path / "moment.dat", "Moment", [(a, (1, 0, 0)) for a in t])
-    with pytest.raises(io.InputError, match=r"moment.dat: moment_about = 'axis': the moment cannot be moved.*"
+    with pytest.raises(io.InputError, match=r"moment.dat, line 4: moment_about = 'axis': the moment cannot be moved.*"
                                             r"force.dat \(not found\).*`forces`"):
         extraction.collect_moments([str(m)], [0.5], fmt="auto", time_column=None, moment_column="total_x",
                                    moment_sign=1.0, attrs={}, moment_about="axis", radius=R)
     fluent = tmp_path / "m.out"
     fluent.write_text('"m"\n("Time Step" "moment-1" "flow-time")\n' + "".join(f"{k} 1 {a}\n" for k, a in enumerate(t)))
-    with pytest.raises(io.InputError, match=r"m.out: moment_about = \[0.1, 0.2\]: .*`force_columns: \[F_y, F_z\]`"):
+    with pytest.raises(io.InputError, match=r"m.out, line 2: moment_about = \[0.1, 0.2\]: .*`force_columns: \[F_y, F_z\]`"):
         extraction.collect_moments([str(fluent)], [0.5], fmt="auto", time_column=None, moment_column=None,
                                    moment_sign=1.0, attrs={}, moment_about=[0.1, 0.2], radius=R)
 

@@ -120,7 +120,7 @@ def _force_history(path: str, s: io.Series, *, fmt, time_column, run, force_path
             raise io.InputError(path, f"moment_about = {moment_about!r}: moving column {s.column!r} to the bottom "
                                 "centre needs the lateral and vertical forces; name them in the dataset's "
                                 "`force_columns: [F_y, F_z]` (and `forces` if they are in other files), or set "
-                                "`moment_about: bottom_centre` if the moments are about it already")
+                                "`moment_about: bottom_centre` if the moments are about it already", s.header_line)
         names = [f"force_{m.group(1)}_y", f"force_{m.group(1)}_z"]
     p = Path(path)
     candidates = [force_path] if force_path else [p]
@@ -145,7 +145,7 @@ def _force_history(path: str, s: io.Series, *, fmt, time_column, run, force_path
     raise io.InputError(path, f"moment_about = {moment_about!r}: the moment cannot be moved to the tank bottom "
                         f"centre (M_O = M_C + (C - O) x F) without the forces {names}; tried {'; '.join(tried)}. "
                         "Set the dataset's `forces` to the force files (e.g. .../force.dat), or "
-                        "`moment_about: bottom_centre` if the moments are about it already")
+                        "`moment_about: bottom_centre` if the moments are about it already", s.header_line)
 
 
 def is_free_decay(moments: xr.Dataset) -> bool:

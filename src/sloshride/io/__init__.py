@@ -61,6 +61,7 @@ class Series:
     centre: tuple[float, ...] | None = None
     notes: tuple[str, ...] = ()
     fmt: str = ""
+    header_line: int | None = None
 
 
 @dataclass
@@ -85,6 +86,7 @@ class History:
     notes: list[str] = field(default_factory=list)
     runs: int = 1
     time_index: int = 0
+    header_line: int | None = None
 
     def where(self, k: int) -> tuple[str, int]:
         """(file, line) of row k."""
@@ -95,15 +97,15 @@ class History:
         if wanted is not None:
             name = self.aliases.get(wanted, wanted)
             if name not in self.columns:
-                raise InputError(self.path, f"no {what} column {wanted!r}; the file has {self.columns} "
-                                 f"(dataset setting `{setting}`)")
+                raise InputError(self.files[0], f"no {what} column {wanted!r}; the file has {self.columns} "
+                                 f"(dataset setting `{setting}`)", self.header_line)
             return self.columns.index(name)
         for pattern in patterns:
             for i, name in enumerate(self.columns):
                 if re.search(pattern, name, re.IGNORECASE):
                     return i
-        raise InputError(self.path, f"no {what} column found automatically among {self.columns}; "
-                         f"name it in the dataset's config ({setting})")
+        raise InputError(self.files[0], f"no {what} column found automatically among {self.columns}; "
+                         f"name it in the dataset's config ({setting})", self.header_line)
 
     def column(self, i: int) -> np.ndarray:
         """Column i, checked finite (the error names the file and line of the first bad row)."""
@@ -197,7 +199,8 @@ def _resolve_file(path: Path, table: Table, time_column: str | None, run, index:
         raise InputError(path, "no numeric data rows")
     data = np.asarray(table.rows, dtype=float)
     hist = History(path, "", table.columns, data, [str(path)], np.full(len(data), index), np.asarray(table.lines),
-                   table.header, dict(table.aliases), table.kind, table.centre, table.generation, list(table.notes))
+                   table.header, dict(table.aliases), table.kind, table.centre, table.generation, list(table.notes),
+                   header_line=table.header_line)
     it = hist.index(time_column, _TIME_PATTERNS, "time", "time_column")
     time = hist.column(it)
     keep, notes, runs = resolve_rows(path, time, table.lines, run)
@@ -259,7 +262,7 @@ def _join(path: Path, hists: list[History]) -> History:
             raise InputError(h.files[0], f"mixed OpenFOAM generations in {path}: {first.files[0]} is "
                              f"{first.generation} with columns {first.columns}, this file is {h.generation} with "
                              f"{h.columns}; keep one generation's files in the directory or point the dataset's "
-                             "`moments` at one file", 1)
+                             "`moments` at one file", h.header_line)
     it = first.time_index
     data, source, lines = first.data, first.source, first.lines
     notes = list(first.notes)
@@ -277,7 +280,8 @@ def _join(path: Path, hists: list[History]) -> History:
     spans = ", ".join(f"{f} (t = {h.data[0, it]:g}-{h.data[-1, it]:g} s)" for f, h in zip(files, hists))
     notes.insert(0, f"joined {len(files)} files in write order, later writes winning: {spans}")
     joined = History(path, "openfoam", first.columns, data, files, source, lines, first.header, first.aliases,
-                     first.kind, first.centre, first.generation, notes, max(h.runs for h in hists), it)
+                     first.kind, first.centre, first.generation, notes, max(h.runs for h in hists), it,
+                     first.header_line)
     centres = {h.centre for h in hists}
     if len(centres) > 1:
         raise InputError(hists[-1].files[0], f"the files of {path} name different centres of moments (CofR) "
@@ -305,7 +309,8 @@ def read_series(path: str | Path, *, fmt: str = "auto", time_column: str | None 
     hist = read_history(path, fmt=fmt, time_column=time_column, series=series, run=run, quantity=quantity)
     if quantity == "moment" and hist.kind == "force":
         raise InputError(hist.files[0], "this is a force file (header '# Force' or name force*.dat), but a moment "
-                         "is asked for: point the dataset's `moments` at the moment file (moment.dat)", 1)
+                         "is asked for: point the dataset's `moments` at the moment file (moment.dat)",
+                         hist.header_line)
     if quantity not in _VALUE_PATTERNS:
         raise ValueError(f"quantity {quantity!r} is not known; allowed: {', '.join(_VALUE_PATTERNS)}")
     iv = hist.index(value_column, _VALUE_PATTERNS[quantity], "value", f"{quantity}_column")
@@ -313,9 +318,9 @@ def read_series(path: str | Path, *, fmt: str = "auto", time_column: str | None 
     if quantity == "moment" and name.startswith("force_"):
         raise InputError(hist.files[0], f"column {value_column!r} is a force ({name}), but a moment is asked for; "
                          "set the dataset's `moment_column` to a moment column "
-                         f"({', '.join(c for c in hist.columns if c.startswith('moment_'))})", 1)
+                         f"({', '.join(c for c in hist.columns if c.startswith('moment_'))})", hist.header_line)
     return Series(hist.data[:, hist.time_index], hist.column(iv), name, str(path), hist.header, hist.centre,
-                  tuple(hist.notes), hist.fmt)
+                  tuple(hist.notes), hist.fmt, hist.header_line)
 
 
 def discover_fills(pattern: str, excitation: str) -> list[float]:

@@ -33,6 +33,7 @@ class Table:
     centre: tuple[float, ...] | None = None
     generation: str = ""
     notes: list[str] = field(default_factory=list)
+    header_line: int | None = None
 
 
 def numbers(path: Path, text: str, lineno: int, expected: int | None) -> list[float]:

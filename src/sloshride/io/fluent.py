@@ -48,7 +48,7 @@ def read_fluent_out(path: Path, lines: list[str]) -> Table:
         raise InputError(path, "no quoted column names in the header lines; a Fluent report or monitor file "
                          'names its columns like ("Time Step" "moment-1" "flow-time") or "Flow Time" "cd"')
     head_line, names = named[-1]
-    table = Table(names, [], [], "".join(lines[:n_head]))
+    table = Table(names, [], [], "".join(lines[:n_head]), header_line=head_line + 1)
     for i, line in enumerate(lines[head_line + 1 :], start=head_line + 2):
         if line.strip() and not (i <= n_head and _is_header(line)):
             table.rows.append(numbers(path, line, i, len(names)))
@@ -69,15 +69,17 @@ def read_fluent_xy(path: Path, lines: list[str], series: str | None = None) -> T
     labels = next((_QUOTED.findall(ln) for ln in lines if ln.lstrip().startswith("(labels")), None)
     columns = labels if labels and len(labels) == 2 else ["x", "y"]
     keys = xy_series_labels(lines)
+    at = [i for i, ln in enumerate(lines, start=1) if _XY_LABEL.search(ln)]
     if series is None and len(keys) > 1:
         raise InputError(path, f"{len(keys)} series in the XY file ({', '.join(map(repr, keys))}); pick one with "
-                         "the dataset setting `series: <label>` (read_series(..., series=...))")
+                         "the dataset setting `series: <label>` (read_series(..., series=...))", at[1])
     if series is not None and series not in keys:
         raise InputError(path, f"no series {series!r} in the XY file; it has {', '.join(map(repr, keys)) or 'none'}"
-                         " (dataset setting `series`)")
+                         " (dataset setting `series`)", at[0] if at else None)
     wanted = series if series is not None else (keys[0] if keys else None)
     table = Table(columns, [], [], "".join(ln for ln in lines if ln.lstrip().startswith("(") and
-                                           not ln.lstrip().startswith("((")))
+                                           not ln.lstrip().startswith("((")),
+                  header_line=next((i for i, ln in enumerate(lines, 1) if ln.lstrip().startswith("(labels")), None))
     current = None
     for i, line in enumerate(lines, start=1):
         s = line.strip()
