@@ -94,8 +94,6 @@ def read_moment(path: str, *, fmt: str, time_column: str | None, moment_column: 
     s = io.read_series(path, fmt=fmt, time_column=time_column, value_column=moment_column, series=series, run=run)
     record = {"file": str(path), "column": s.column, "format": s.fmt, "header_centre": s.centre,
               "notes": list(s.notes)}
-    for note in s.notes:
-        log.info("%s: %s", path, note)
     if centre == (0.0, 0.0):
         if s.centre is not None:
             record["notes"].append(f"the header names CofR {s.centre} (mesh coordinates); moment_about = "
