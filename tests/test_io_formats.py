@@ -1,12 +1,14 @@
 """Every supported format on small excerpts written here from the formats' header lines, restarts, runs,
 postProcessing directories, and round trips of random tables through every writer (hypothesis)."""
 
+import json
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sloshride import io
+from sloshride import extraction, io
 
 ESI_TABBED = """# Moment
 # CofR                : (0.000000e+00 1.000000e-01 3.000000e-01)
@@ -241,3 +243,14 @@ def test_round_trip_every_format(tmp_path_factory, name, steps, values, start):
     s = io.read_series(p)
     np.testing.assert_array_equal(s.time, t)
     np.testing.assert_array_equal(s.value, v)
+
+
+def test_run_choice_recorded_in_the_moments_attributes(tmp_path):
+    text = '"m"\n"Flow Time" "moment-1"\n' + "".join(f"{0.01 * k:.2f} {k}\n" for k in range(1, 31)) + \
+        "".join(f"{0.01 * k:.2f} {-k}\n" for k in range(1, 21))
+    p = write(tmp_path / "m.out", text)
+    ds = extraction.collect_moments([str(p)], [0.5], fmt="auto", time_column=None, moment_column=None,
+                                    moment_sign=1.0, attrs={}, run="first")
+    np.testing.assert_allclose(ds.moment.values[0], np.arange(1, 31), rtol=1e-9)  # linear in t: interpolation exact
+    notes = json.loads(ds.attrs["read_decisions"])[0]["notes"]
+    assert notes == ["2 runs in the file (lines 3-32, lines 33-52); run = 'first' kept run 0 (t = 0.01-0.3 s)"]
