@@ -66,3 +66,20 @@ def test_inspect_unreadable_file(tmp_path, capsys):
 def test_usage_errors(argv):
     with pytest.raises(SystemExit):
         cli.main(argv)
+
+
+def test_inspect_postprocessing_directory(tmp_path, capsys, monkeypatch):
+    head = "# Moment\n# CofR : (0 0 0.3)\n#\n# Time\ttotal_x\ttotal_y\ttotal_z\n"
+    root = tmp_path / "harmonic" / "fill_0.400" / "postProcessing" / "forces"
+    for start, rows in (("0", "0.01\t1\t0\t0\n0.02\t2\t0\t0\n0.03\t3\t0\t0\n"),
+                        ("0.02", "0.02\t20\t0\t0\n0.03\t30\t0\t0\n")):
+        (root / start).mkdir(parents=True)
+        (root / start / "moment.dat").write_text(head + rows)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["inspect", "harmonic/fill_0.400/postProcessing/forces"]) == 0
+    out = capsys.readouterr().out
+    assert "files joined: 2" in out and "replaces 2 row(s) (t = 0.02-0.03 s)" in out
+    snippet = _snippet(out)
+    assert snippet["mydata"]["moments"] == "{excitation}/fill_{fill}/postProcessing/forces"
+    assert snippet["mydata"]["excitations"] == ["harmonic"]
+    _valid(snippet)

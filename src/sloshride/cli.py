@@ -99,7 +99,7 @@ def inspect_one(path: Path, *, name: str, series: str | None = None, run: str | 
     out.append("    description: >-")
     out.append("      <what the data are: solver, mesh, who made them, where they come from>")
     out.append("    provenance: cfd           # or measured; synthetic if not real")
-    out.append(f"    moments: {pattern}" + (f"   # {todo}" if todo else ""))
+    out.append(f'    moments: "{pattern}"' + (f"   # {todo}" if todo else "   # relative to the project directory"))
     for key, value in settings.items():
         out.append(f"    {key}: {value}")
     out.append("    moment_sign: 1.0          # -1.0 if a positive moment tips the tank towards -y")
@@ -110,7 +110,8 @@ def inspect_one(path: Path, *, name: str, series: str | None = None, run: str | 
         grid = max((g for g in GRID_STEPS if g <= med), default=GRID_STEPS[0])
         out.append(f"    resample_dt: {grid:g}         # steps not uniform: a grid step that divides the step "
                    "excitation's duration")
-    out.append("    excitations: [step]       # the excitations you have files for; [free_decay] for a free decay only")
+    word = next((p for p in path.as_posix().split("/") if p in EXCITATION_WORDS), "step")
+    out.append(f"    excitations: [{word}]       # the excitations you have files for; [free_decay] for a free decay only")
     return "\n".join(out)
 
 
