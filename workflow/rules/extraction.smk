@@ -26,9 +26,10 @@ rule collect_moments:
     output:
         "results/moments/{dataset}.nc",
     params:
-        fills=config["fills"],
+        fills=lambda w: dataset_fills(w.dataset),
         dataset=lambda w: dataset_config(w.dataset),
-        excitation=config["fit"]["excitation"],
+        excitation=lambda w: dataset_excitation(w.dataset),
+        radius=config["tank"]["radius"],
     log:
         "logs/collect_moments/{dataset}.log",
     resources:
