@@ -26,9 +26,6 @@ def fill_label(fill):
     return f"{float(fill):.3f}"
 
 
-FILL_LABELS = [fill_label(f) for f in config["fills"]]
-
-
 def dataset_config(name):
     if name not in config["datasets"]:
         raise WorkflowError(f"dataset {name!r} is not in config.yaml datasets; allowed: {', '.join(config['datasets'])}")
