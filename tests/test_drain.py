@@ -68,3 +68,26 @@ def test_leaving_the_identified_range_names_time_and_fill():
                              initial_fill=0.12, flow_rate=10.0, segment=1.0)
     with pytest.raises(ValueError, match="runs dry"):
         drain.fill_history(np.array([0.0, 1e4]), tank=TANK, initial_fill=0.2, flow_rate=60.0)
+
+
+def test_fast_drain_positions_are_continuous_in_absolute_terms():
+    # On a flat road the total tyre load k_t x (absolute tyre compression) is a function of the absolute
+    # positions. At 250 L/min the liquid mass falls 4.2 kg per 1 s segment, so each boundary moves the static
+    # tyre load by ~20 N; the histories are deviations from the current segment's equilibrium, so only the
+    # equilibrium shift added at the boundary keeps static + dynamic load continuous there. Continuity test:
+    # the load at the boundary sample against its linear extrapolation from the two samples before
+    # (error ~ (omega dt)^2 x amplitude, well below 0.1 N here, measured).
+    dt, duration, segment = 1e-3, 8.0, 1.0
+    flat = np.zeros((2, round(duration / dt) + 1))
+    h = drain.simulate_drain(PARAMS, method="paper_table4", tank=TANK, vehicle=VEHICLE, tracks=flat, dt=dt,
+                             initial_fill=0.6, flow_rate=250.0, segment=segment)
+    total = h.static_tyre_load.values + h.tyre_load_dynamic_left.values
+    steps = round(segment / dt)
+    boundaries = np.arange(steps, flat.shape[1] - 1, steps)
+    assert boundaries.size == 7
+    shift = h.static_tyre_load.values[boundaries] - h.static_tyre_load.values[boundaries - 1]
+    assert np.all(np.abs(shift) > 15.0)  # the equilibrium does move at every boundary
+    jump = total[boundaries] - (2 * total[boundaries - 1] - total[boundaries - 2])
+    assert np.all(np.abs(jump) < 0.01 * np.abs(shift)), (jump, shift)
+    # and the body starts from rest at the first segment's equilibrium: no motion before the first boundary
+    assert np.abs(h.tyre_load_dynamic_left.values[:steps]).max() < 1e-9

@@ -21,12 +21,14 @@ matplotlib.use("Agg")
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 
 
-def ritz_frequency_parameters(fill: float, *, degree: int, symmetric: bool = False) -> np.ndarray:
+def ritz_system(fill: float, *, degree: int, symmetric: bool = False):
     """Independent solver: Rayleigh-Ritz with harmonic polynomials in the physical segment (R = 1).
 
     Basis Re/Im of ((y + i (z - H)) / b)^k of the right parity (plus the constant for
     symmetric modes). Being harmonic, K_ij = closed-boundary integral of phi_i d(phi_j)/dn,
-    evaluated by Gauss quadrature on the chord and the arc. Ritz values are upper bounds.
+    evaluated by Gauss quadrature on the chord and the arc. Returns the stiffness K
+    (= int grad phi_i . grad phi_j dA), the free-surface mass M, the basis function and the
+    arc's quadrature (y, z, weight, n_y, n_z, angle t from the bottom).
     """
     beta = np.arccos(1 - 2 * fill)
     b, depth = np.sin(beta), 2 * fill
@@ -53,6 +55,12 @@ def ritz_frequency_parameters(fill: float, *, degree: int, symmetric: bool = Fal
         if M is None:
             M = (f * weight) @ f.T  # free-surface mass (chord only)
     K = 0.5 * (K + K.T)
+    return K, M, basis, (*arc, t)
+
+
+def ritz_frequency_parameters(fill: float, *, degree: int, symmetric: bool = False) -> np.ndarray:
+    """Frequency parameters lambda of :func:`ritz_system` (upper bounds), increasing."""
+    K, M, _, _ = ritz_system(fill, degree=degree, symmetric=symmetric)
     nu = scipy.linalg.eigh(M, K + M, eigvals_only=True)  # nu = 1 / (lambda + 1), robust to singular M
     lam = np.sort(1 / nu[nu > 1e-12] - 1)
     return lam[1:] if symmetric else lam
@@ -266,6 +274,29 @@ def test_stokes_damping_scaling():
     assert stokes_damping_ratio(large)[0] == pytest.approx(z * 4 ** -0.75, rel=1e-6)
     with pytest.raises(ValueError, match="viscosity"):
         stokes_damping_ratio(small, viscosity=0.0)
+
+
+@pytest.mark.parametrize("fill, rtol", [(0.25, 1e-5), (0.5, 5e-4)])
+def test_stokes_damping_against_boundary_layer_dissipation(fill, rtol):
+    # Independent of the FEM and of the code's formula: the first mode from the Ritz solver, its energy
+    # E = (rho / 2) int |grad phi|^2 dA and the time-averaged Stokes-layer dissipation
+    # D = (rho / 2) sqrt(nu omega / 2) int (d phi / ds)^2 ds over the wetted wall (Landau & Lifshitz,
+    # Fluid Mechanics, section 24: a wall slip velocity U cos(omega t) dissipates (rho / 2) sqrt(nu omega / 2)
+    # U^2 per unit area on average), both by Gauss quadrature; the energy decays as exp(-2 zeta omega t),
+    # so zeta = D / (2 omega E). Physical radius R: grad ~ 1/R and ds ~ R give zeta = sqrt(nu omega / 2)
+    # (W / R) / (2 omega K) with W, K the unit-radius integrals. Measured agreement at degree 20: 6e-7 at
+    # F = 0.25, 7e-5 at F = 0.5 (the Ritz wall velocity converges slowly there); a 5 % error is far outside.
+    radius, nu = 0.3, 1.0e-6
+    K, M, basis, (y, z, weight, _, _, t) = ritz_system(fill, degree=20)
+    inv, vectors = scipy.linalg.eigh(M, K + M)
+    v = vectors[:, np.argmax(inv)]  # largest 1 / (lambda + 1): the first mode
+    _, fy, fz = basis(y, z)
+    dphi_ds = (fy * np.cos(t) + fz * np.sin(t)).T @ v  # tangent of the arc (sin t, 1 - cos t - H): (cos t, sin t)
+    wall, energy = np.sum(weight * dphi_ds**2), v @ K @ v
+    modes = sloshing_modes(fill, radius, n_modes=1)
+    omega = modes.natural_frequency[0]
+    expected = np.sqrt(nu * omega / 2) * (wall / radius) / (2 * omega * energy)
+    assert stokes_damping_ratio(modes, viscosity=nu)[0] == pytest.approx(expected, rel=rtol)
 
 
 def test_datasets_are_consistent_and_annotated():
