@@ -264,7 +264,10 @@ def test_settings_from_config_rejects_unknown_key():
 
 # --------------------------------------------------------------------------- committed data
 def _committed(excitation: str) -> list[float]:
-    return [f for f in FILLS if (RAW / excitation / f"fill_{f:.3f}.dat").exists()]
+    """The committed fills of `excitation`: every one of FILLS, or the test fails (never an empty loop)."""
+    present = [f for f in FILLS if (RAW / excitation / f"fill_{f:.3f}.dat").exists()]
+    assert present == FILLS, f"data/raw/openfoam/{excitation}: missing fills {sorted(set(FILLS) - set(present))}"
+    return present
 
 
 def test_committed_step_files_exist_for_every_fill():
@@ -277,19 +280,16 @@ def test_committed_step_files_exist_for_every_fill():
 
 @pytest.mark.parametrize("excitation", ["step", "harmonic"])
 def test_committed_moment_is_radius_times_force(excitation):
-    fills = _committed(excitation)
-    if not fills:
-        pytest.skip(f"no committed {excitation} data")
-    for f in fills:
+    for f in _committed(excitation):
         m = read_forces_dat(RAW / excitation / f"fill_{f:.3f}.dat")
         frc = read_forces_dat(RAW / excitation / f"force_{f:.3f}.dat")
         assert np.all(np.diff(m["time"]) > 0) and np.array_equal(m["time"], frc["time"])
         peak = np.abs(tipping_moment(m)).max()
         # Pressure on a chord face acts along its normal, which passes through the circle
         # centre: M_p = R F_p,y holds face by face; only round-off and the 11 written digits
-        # remain (1e-8 of the peak).
+        # remain: measured at most 2.3e-10 of the peak over all 18 cases; the README states 3e-10.
         np.testing.assert_allclose(MOMENT_SIGN * m["pressure_x"], TANK.radius * frc["pressure_y"],
-                                   atol=1e-8 * peak)
+                                   atol=3e-10 * peak)
         # Wall shear adds its own moment about the centre: laminar boundary-layer shear over
         # pressure scales as Re^-1/2 ~ 0.3 % at Re ~ 1e5, so 0.5 % of the peak bounds it.
         np.testing.assert_allclose(tipping_moment(m), TANK.radius * frc["total_y"],
@@ -313,6 +313,17 @@ def test_committed_step_first_mode_frequency():
         # Half full: omega^2 R / g = 1.3557 (Budiansky 1960; McIver 1989). 2 % allows for the
         # mesh (convergence study in docs/model/cfd.md: < 1 %) and finite amplitude.
         assert omegas[fills.index(0.5)] == pytest.approx(math.sqrt(1.3557) * root, rel=0.02)
+
+
+def test_committed_step_frequency_is_just_below_linear_theory_at_every_fill():
+    # README "The CFD stage": the CFD first-mode frequencies are 0.2-1.2 % below linear theory at every
+    # fill (measured -0.25 % at 30 % to -1.15 % at 80 %). Theory is the independent FEM solution.
+    from sloshride.theory import first_mode_parameters
+    theory = first_mode_parameters(FILLS, TANK).natural_frequency.values
+    for f, w_theory in zip(_committed("step"), theory, strict=True):
+        m = read_forces_dat(RAW / "step" / f"fill_{f:.3f}.dat")
+        w = zero_crossing_frequency(m["time"].to_numpy(), tipping_moment(m), t_start=1.0)
+        assert -0.012 <= w / w_theory - 1 <= -0.002, (f, w, w_theory)
 
 
 def test_committed_harmonic_response_at_forcing_frequency():
