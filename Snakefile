@@ -12,6 +12,7 @@ include: "workflow/rules/halfcar.smk"
 include: "workflow/rules/drain.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/findings.smk"
 
 # The OpenFOAM stage (`snakemake -j2 cfd`) exists only with a `cfd:` block in the config.
 if "cfd" in config:
@@ -21,5 +22,5 @@ if "cfd" in config:
 
 rule all:
     input:
-        get_final_outputs() + get_validation_outputs(),
+        get_final_outputs() + get_validation_outputs() + ["results/summary/findings.md"],
     default_target: True

@@ -462,18 +462,34 @@ class Check:
     detail: str
 
 
+def bench_passes(ds: xr.Dataset, settings: Mapping) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """``(assessed, {"correlation": ok, "peak_height": ok})`` over (fill, monitor_time), as :func:`bench_checks`."""
+    assessed = ds.reference_wave_height.values >= settings["min_wave_height"]
+    rel_peak = ds.peak_height_error.values / ds.reference_wave_height.values
+    return assessed, {"correlation": within(ds.correlation.values, minimum=settings["min_correlation"]),
+                      "peak_height": within(rel_peak, maximum=settings["max_peak_error"])}
+
+
+def equivalent_passes(q: xr.Dataset, settings: Mapping) -> np.ndarray:
+    """Per fill of one (excitation, method): all four thresholds of :func:`equivalent_checks` met."""
+    return (within(q.nrmse.values, maximum=settings["max_nrmse"])
+            & within(q.correlation.values, minimum=settings["min_correlation"])
+            & within(q.peak_error.values, maximum=settings["max_peak_error"])
+            & within(q.lag_fraction.values, maximum=settings["max_lag_fraction"]))
+
+
 def bench_checks(ds: xr.Dataset, settings: Mapping) -> list[Check]:
     """Free-surface checks: Eq. 13 >= ``min_correlation`` and |peak-height error| <= ``max_peak_error``
     times the reference wave height, at every (fill, time) whose reference wave height is at least
     ``min_wave_height`` (flatter curves are not assessed: Eq. 13 of a flat curve measures noise).
     ``passed`` is None when no curve can be assessed."""
     data = f"{ds.attrs['simulated_label']} vs {ds.attrs['reference_label']} ({ds.attrs['excitation']} excitation)"
-    assessed = ds.reference_wave_height.values >= settings["min_wave_height"]
+    assessed, passes = bench_passes(ds, settings)
     rel_peak = ds.peak_height_error.values / ds.reference_wave_height.values
     rows = [("free-surface correlation (Eq. 13, Table 6)", f">= {settings['min_correlation']}",
-             within(ds.correlation.values, minimum=settings["min_correlation"]), ds.correlation.values, "r = {:.3f}"),
+             passes["correlation"], ds.correlation.values, "r = {:.3f}"),
             ("free-surface peak height", f"|peak error| <= {settings['max_peak_error']} x reference wave height",
-             within(rel_peak, maximum=settings["max_peak_error"]), rel_peak, "{:+.2f} wave heights")]
+             passes["peak_height"], rel_peak, "{:+.2f} wave heights")]
     checks = []
     for name, criterion, ok, values, fmt in rows:
         failures = [f"fill {ds.fill.values[i]:g} at {ds.monitor_time.values[j]:g} s: " + fmt.format(values[i, j])
@@ -503,10 +519,7 @@ def equivalent_checks(ds: xr.Dataset, settings: Mapping) -> list[Check]:
             continue
         for method in ds.method.values:
             q = ds.sel({"excitation": exc, "method": method})
-            ok = (within(q.nrmse.values, maximum=settings["max_nrmse"])
-                  & within(q.correlation.values, minimum=settings["min_correlation"])
-                  & within(q.peak_error.values, maximum=settings["max_peak_error"])
-                  & within(q.lag_fraction.values, maximum=settings["max_lag_fraction"]))
+            ok = equivalent_passes(q, settings)
             usable = q.usable.values.astype(bool)
             flagged = ("" if usable.all()
                        else f", parameters flagged (not usable) at {int((~usable).sum())}/{usable.size} fills")

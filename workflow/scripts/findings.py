@@ -1,0 +1,25 @@
+"""results/summary/findings.md: the findings blocks the README quotes, from the result NetCDFs."""
+
+from pathlib import Path
+
+import xarray as xr
+
+from sloshride import findings, runlog
+
+
+def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
+         method: str, validation: dict) -> None:
+    text = findings.findings_markdown(
+        dataset=dataset, provenance=provenance,
+        halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
+        params=xr.open_dataset(inputs.parameters), theory=xr.open_dataset(inputs.theory), method=method,
+        equivalent=xr.open_dataset(inputs.equivalent),
+        bench=xr.open_dataset(inputs.bench[0]) if inputs.bench else None, settings=validation,
+        drains={s: xr.open_dataset(p) for s, p in zip(scenarios, inputs.drains, strict=True)},
+        moments=xr.open_dataset(inputs.moments))
+    Path(output).write_text(text)
+
+
+if __name__ == "__main__":
+    runlog.configure(snakemake.log[0])  # noqa: F821
+    main(snakemake.input, snakemake.output[0], **snakemake.params)  # noqa: F821
