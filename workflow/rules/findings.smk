@@ -4,17 +4,29 @@
 
 def findings_method():
     """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
-    return config["halfcar"]["sources"].get(config["dataset"], {}).get("method", "constrained")
+    return (
+        config["halfcar"]["sources"]
+        .get(config["dataset"], {})
+        .get("method", "constrained")
+    )
 
 
 rule findings:
     input:
-        halfcar=expand("results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]),
+        halfcar=expand(
+            "results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]
+        ),
         parameters=f"results/parameters/{config['dataset']}.nc",
         theory="results/parameters/theory.nc",
         equivalent=f"results/validation/equivalent_{config['dataset']}.nc",
-        bench=[f"results/validation/bench_{config['dataset']}.nc"] if has_surface_check(config["dataset"]) else [],
-        drains=expand("results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]),
+        bench=(
+            [f"results/validation/bench_{config['dataset']}.nc"]
+            if has_surface_check(config["dataset"])
+            else []
+        ),
+        drains=expand(
+            "results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]
+        ),
         moments=f"results/moments/{config['dataset']}.nc",
     output:
         report(
@@ -22,6 +34,11 @@ rule findings:
             caption="../report/findings.rst",
             category="Findings",
         ),
+    log:
+        "logs/findings.log",
+    resources:
+        runtime=5,
+        mem_mb=500,
     params:
         dataset=config["dataset"],
         provenance=dataset_config(config["dataset"])["provenance"],
@@ -29,10 +46,5 @@ rule findings:
         scenarios=list(config["drain"]["scenarios"]),
         method=findings_method(),
         validation=VALIDATION,
-    log:
-        "logs/findings.log",
-    resources:
-        runtime=5,
-        mem_mb=500,
     script:
         "../scripts/findings.py"
