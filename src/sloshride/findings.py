@@ -109,6 +109,14 @@ def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str)
                    "damping ratio", "theory (laminar)", "usable"], rows)
 
 
+def paper_method_sentence(params: xr.Dataset) -> str:
+    """Range of the sloshing mass the paper's Eq. 10 recipe (method ``paper``) gives, against the liquid mass."""
+    m1 = params.sloshing_mass.sel({"method": "paper"}).values
+    liquid = params.liquid_mass.values if "liquid_mass" in params else np.full(m1.shape, np.nan)
+    return (f"The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from {np.nanmin(m1):.3g} to "
+            f"{np.nanmax(m1):.3g} kg (liquid mass {np.nanmin(liquid):.1f}-{np.nanmax(liquid):.1f} kg).")
+
+
 def validation_table(eq: xr.Dataset, bench: xr.Dataset | None, settings: Mapping) -> str:
     """Pass counts of every validation check (``validation:`` thresholds)."""
     rows = []
@@ -154,9 +162,35 @@ def frequency_table(moments: xr.Dataset, theory: xr.Dataset) -> str:
                    "difference"], rows)
 
 
+def paper_table(table3, table4: xr.Dataset, params: xr.Dataset, theory: xr.Dataset, *, method: str) -> str:
+    """The paper's Table 3 frequency ``sqrt(B^2 + C^2)`` and Table 4 first mode beside ours and theory's.
+
+    ``table3``: the transcribed Table 3 (``data/paper/table3_coefficients.csv`` as a DataFrame).
+    """
+    t4 = table4.sel({"method": "paper_table4"})
+    ours = params.sel({"method": method})
+    th = theory.sel({"method": "theory"})
+    rows = []
+    for _, r in table3.iterrows():
+        fill = float(r["fill"])
+
+        def at(ds, name, fill=fill):
+            return float(ds[name].sel(fill=fill, method="nearest", tolerance=1e-9))
+        w3, wt = float(np.hypot(r["B"], r["C"])), at(th, "natural_frequency")
+        rows.append([f"{fill:g}", f"{w3:.2f}", _pct(w3 / wt - 1, 1), f"{at(t4, 'natural_frequency'):.2f}",
+                     f"{at(ours, 'natural_frequency'):.2f}", f"{wt:.2f}", f"{at(t4, 'sloshing_mass'):.1f}",
+                     f"{at(ours, 'sloshing_mass'):.1f}", f"{at(th, 'sloshing_mass'):.1f}",
+                     f"{at(t4, 'damping_ratio'):.3g}", f"{at(t4, 'sloshing_height'):.2f}",
+                     f"{at(th, 'sloshing_height'):.2f}"])
+    return _table(["fill", "Table 3 omega (rad/s)", "vs theory", "Table 4 omega1", f"`{method}` omega1",
+                   "theory omega1", "Table 4 m1 (kg)", f"`{method}` m1", "theory m1", "Table 4 xi",
+                   "Table 4 h1 (m)", "theory h1 (m)"], rows)
+
+
 def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr.Dataset], params: xr.Dataset,
                       theory: xr.Dataset, method: str, equivalent: xr.Dataset, bench: xr.Dataset | None,
-                      settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset) -> str:
+                      settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
+                      table3=None, table4: xr.Dataset | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({provenance})", ""]
     for source, m in halfcar.items():
@@ -168,11 +202,15 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                                                                names=(dataset, "theory"))), ""]
     parts += [f"## Identification (`{method}`) vs linear theory", "",
               block("identification", identification_table(params, theory, method=method)), "",
-              "## Validation pass counts", "", block("validation", validation_table(equivalent, bench, settings)), "",
+              *(["", block("paper-method", paper_method_sentence(params))] if "paper" in params.method.values else []),
+              "", "## Validation pass counts", "", block("validation", validation_table(equivalent, bench, settings)), "",
               "## Draining tank: window vs frozen-fill indicators (largest difference over the windows)", "",
               block("drain", drain_table(drains)), "",
               "## First-mode frequency of the data vs linear theory", "",
               block("frequencies", frequency_table(moments, theory)), ""]
+    if table3 is not None and table4 is not None:
+        parts += ["## The paper's Tables 3 and 4 beside the identification and theory", "",
+                  block("paper-tables", paper_table(table3, table4, params, theory, method=method)), ""]
     return "\n".join(parts)
 
 

@@ -28,6 +28,8 @@ rule findings:
             "results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]
         ),
         moments=f"results/moments/{config['dataset']}.nc",
+        table3="data/paper/table3_coefficients.csv",
+        table4="results/parameters/paper_table4.nc",
     output:
         report(
             "results/summary/findings.md",

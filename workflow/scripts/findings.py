@@ -4,7 +4,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from sloshride import findings, runlog
+from sloshride import extraction, findings, runlog
 
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
@@ -16,7 +16,8 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         equivalent=xr.open_dataset(inputs.equivalent),
         bench=xr.open_dataset(inputs.bench[0]) if inputs.bench else None, settings=validation,
         drains={s: xr.open_dataset(p) for s, p in zip(scenarios, inputs.drains, strict=True)},
-        moments=xr.open_dataset(inputs.moments))
+        moments=xr.open_dataset(inputs.moments), table3=extraction.paper_table(inputs.table3),
+        table4=xr.open_dataset(inputs.table4))
     Path(output).write_text(text)
 
 
