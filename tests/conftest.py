@@ -14,7 +14,7 @@ def run_snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
     """Run the repository's Snakefile in `workdir` with two cores."""
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(workdir),
            "-j2", *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=1200)
+    return subprocess.run(cmd, check=False, capture_output=True, text=True, timeout=1200)
 
 
 @pytest.fixture(scope="session")
@@ -23,6 +23,17 @@ def workdir(tmp_path_factory):
     wd = tmp_path_factory.mktemp("pipeline")
     shutil.copytree(ROOT / "data", wd / "data")
     shutil.copy(ROOT / "tests/config/test.yaml", wd / "config.yaml")
+    proc = run_snakemake(wd)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    return wd
+
+
+@pytest.fixture(scope="session")
+def default_workdir(tmp_path_factory):
+    """A temporary directory holding data/, the shipped config.yaml, and the results of the default run."""
+    wd = tmp_path_factory.mktemp("default")
+    shutil.copytree(ROOT / "data", wd / "data")
+    shutil.copy(ROOT / "config.yaml", wd / "config.yaml")
     proc = run_snakemake(wd)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return wd

@@ -165,14 +165,21 @@ def frequency_table(moments: xr.Dataset, theory: xr.Dataset) -> str:
 def paper_table(table3, table4: xr.Dataset, params: xr.Dataset, theory: xr.Dataset, *, method: str) -> str:
     """The paper's Table 3 frequency ``sqrt(B^2 + C^2)`` and Table 4 first mode beside ours and theory's.
 
+    Rows: the Table 3 fills that Table 4, the identification and theory all have.
+
     ``table3``: the transcribed Table 3 (``data/paper/table3_coefficients.csv`` as a DataFrame).
     """
     t4 = table4.sel({"method": "paper_table4"})
     ours = params.sel({"method": method})
     th = theory.sel({"method": "theory"})
+    def has(ds, fill):
+        return bool(np.isclose(ds.fill.values, fill, atol=1e-9).any())
+
     rows = []
     for _, r in table3.iterrows():
         fill = float(r["fill"])
+        if not all(has(ds, fill) for ds in (t4, ours, th)):
+            continue  # only the fills that every source has
 
         def at(ds, name, fill=fill):
             return float(ds[name].sel(fill=fill, method="nearest", tolerance=1e-9))

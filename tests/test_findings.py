@@ -1,0 +1,78 @@
+"""The README's numbers are the generated findings: blocks quoted verbatim, the sync command, the tables."""
+
+import numpy as np
+import pytest
+import xarray as xr
+from conftest import ROOT
+
+from sloshride import findings
+
+#: Blocks the README quotes (a block dropped from the README or from the generator fails here).
+README_BLOCKS = {"halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
+                 "paper-method", "validation", "frequencies", "paper-tables"}
+
+
+@pytest.fixture(scope="module")
+def generated(default_workdir):
+    return (default_workdir / "results/summary/findings.md").read_text()
+
+
+@pytest.mark.slow
+def test_readme_quotes_the_generated_blocks(generated):
+    quoted, made = findings.blocks((ROOT / "README.md").read_text()), findings.blocks(generated)
+    assert set(quoted) == README_BLOCKS
+    assert README_BLOCKS <= set(made)
+    for name in sorted(quoted):
+        assert quoted[name] == made[name], (
+            f"README block {name!r} differs from results/summary/findings.md of the default run; rerun "
+            "`python -m sloshride.findings --sync README.md docs/findings.md results/summary/findings.md`")
+
+
+@pytest.mark.slow
+def test_docs_findings_is_the_generated_file(generated):
+    assert (ROOT / "docs/findings.md").read_text() == generated
+    assert generated.startswith(findings.HEADER)
+
+
+def test_findings_of_the_test_run_are_complete(workdir):
+    text = (workdir / "results/summary/findings.md").read_text()
+    made = findings.blocks(text)
+    assert {"halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain", "frequencies",
+            "paper-tables", "paper-method"} <= set(made)
+    assert "n/a" not in made["identification"]
+    assert "(synthetic)" in text.splitlines()[2]  # the synthetic test dataset says so
+
+
+def test_sync_rewrites_quoted_blocks_and_copies_generated_files(tmp_path):
+    source = tmp_path / "findings.md"
+    source.write_text(findings.HEADER + "\n\n" + findings.block("a", "new A") + "\n" + findings.block("b", "B") + "\n")
+    readme = tmp_path / "README.md"
+    readme.write_text("intro\n" + findings.block("a", "old A") + "\ntext 1.5 %\n")
+    copy = tmp_path / "docs.md"
+    copy.write_text(findings.HEADER + "\nstale\n")
+    assert findings.sync([readme, copy], source) == [str(readme), str(copy)]
+    assert readme.read_text() == "intro\n" + findings.block("a", "new A") + "\ntext 1.5 %\n"
+    assert copy.read_text() == source.read_text()
+    assert findings.sync([readme, copy], source) == []  # idempotent
+    readme.write_text(findings.block("gone", "x"))
+    with pytest.raises(ValueError, match=r"blocks \['gone'\] are not in"):
+        findings.sync([readme], source)
+
+
+def test_halfcar_table_reads_the_indicators_it_names():
+    # one road, one fill: hand-made indicators -> the row the table must print
+    coords = {"fill": [0.5], "road": ["bump"], "slosh": [0, 1]}
+    m = xr.Dataset(coords=coords)
+
+    def put(name, off, on=None):
+        m[name] = (("fill", "road", "slosh"), np.array([[[off, off if on is None else on]]]))
+
+    put("load_transfer_ratio_peak", 0.5, 0.625)
+    put("body_acceleration_wk_rms", 0.333)
+    put("slosh_linearity_ratio", 0.0, 0.25)
+    for name, change in (("roll_angle_rms", -0.023), ("suspension_deflection_rms", 0.1),
+                         ("tyre_load_dynamic_rms", -0.05)):
+        m[f"{name}_slosh_change"] = (("fill", "road"), [[change]])
+    m["roll_angle_lag"] = (("fill", "road"), [[0.0734]])
+    row = findings.halfcar_table(m).splitlines()[2]
+    assert row == "| bump | 0.5 | -2.3 % | 0.50 -> 0.62 | +10.0 % | -5.0 % | 73 ms | 0.33 | 0.25 |"
