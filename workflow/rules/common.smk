@@ -253,3 +253,12 @@ def get_validation_outputs():
         out += [f"results/validation/bench_{name}.nc", f"results/validation/{name}/bench_correlation.png",
                 f"results/validation/{name}/bench_curves.png"]
     return out
+
+
+def findings_method():
+    """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
+    return (
+        config["halfcar"]["sources"]
+        .get(config["dataset"], {})
+        .get("method", "constrained")
+    )

@@ -2,15 +2,6 @@
 # README.md and docs/findings.md quote these blocks; tests/test_findings.py checks they agree.
 
 
-def findings_method():
-    """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
-    return (
-        config["halfcar"]["sources"]
-        .get(config["dataset"], {})
-        .get("method", "constrained")
-    )
-
-
 rule findings:
     input:
         halfcar=expand(
