@@ -40,7 +40,7 @@ def test_findings_of_the_test_run_are_complete(workdir):
     assert {"halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain", "frequencies",
             "paper-tables", "paper-method"} <= set(made)
     assert "n/a" not in made["identification"]
-    assert "(synthetic)" in text.splitlines()[2]  # the synthetic test dataset says so
+    assert "(SYNTHETIC data, not CFD output or measurements)" in text.splitlines()[2]  # the test dataset says so
 
 
 def test_sync_rewrites_quoted_blocks_and_copies_generated_files(tmp_path):

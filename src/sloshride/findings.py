@@ -199,7 +199,8 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
                       table3=None, table4: xr.Dataset | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
-    parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({provenance})", ""]
+    label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
+    parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
     for source, m in halfcar.items():
         parts += [f"## Half-car, slosh on vs off: parameter source `{source}`", "", block(f"halfcar-{source}",
                                                                                         halfcar_table(m)), ""]
