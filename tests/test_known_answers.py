@@ -82,6 +82,9 @@ def histories():
         h[name] = (("fill", "road", "slosh", "time"), np.broadcast_to(v, (1, 2, 2, N)).copy())
     h["static_tyre_load"] = (("fill", "road", "slosh"), np.full((1, 2, 2), STATIC))
     h["free_surface_width"] = ("fill", [FREE_SURFACE_WIDTH])
+    # the rest of what ride.simulate_stage writes (not read by the indicators)
+    h["road_left"] = h["road_right"] = (("road", "time"), np.zeros((2, N)))
+    h["liquid_mass"] = ("fill", [141.4])
     return h
 
 
