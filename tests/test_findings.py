@@ -76,3 +76,26 @@ def test_halfcar_table_reads_the_indicators_it_names():
     m["roll_angle_lag"] = (("fill", "road"), [[0.0734]])
     row = findings.halfcar_table(m).splitlines()[2]
     assert row == "| bump | 0.5 | -2.3 % | 0.50 -> 0.62 | +10.0 % | -5.0 % | 73 ms | 0.33 | 0.25 |"
+
+
+def test_drain_table_is_the_largest_window_difference():
+    from sloshride.drain import WINDOW_METRICS
+    ds = xr.Dataset({"fill": ("time", [0.9, 0.5, 0.1])}, attrs={"flow_rate_l_per_min": 25.0, "duration_s": 607.9,
+                                                                  "dataset": "theory"})
+    for i, k in enumerate(WINDOW_METRICS):  # window / frozen - 1 = +1 %, -(2 + i) %: the largest |.| is 2 + i
+        ds[f"window_{k}"] = ("window", [1.01, 1.0 - 0.01 * (2 + i)])
+        ds[f"frozen_{k}"] = ("window", [1.0, 1.0])
+    row = findings.drain_table({"pass": ds}).splitlines()[2]
+    assert row == "| pass | `theory` | 25 | 608 | 0.90 -> 0.10 | 2.0 % | 3.0 % | 4.0 % | 5.0 % | 6.0 % |"
+
+
+def test_frequency_table_of_a_pure_oscillation():
+    # a cosine at exactly the theory frequency after 1 s, preceded by a slower transient (the step's forced
+    # part) that the zero crossings must ignore: the data column equals theory, difference 0
+    t = np.arange(0, 5, 0.001)
+    theory = xr.Dataset({"natural_frequency": (("method", "fill"), [[6.5]])},
+                        coords={"method": ["theory"], "fill": [0.5]})
+    y = np.where(t < 1.0, np.sin(2.0 * t), np.cos(6.5 * t + 0.3))
+    moments = xr.Dataset({"moment": (("fill", "time"), [y])}, coords={"fill": [0.5], "time": t})
+    row = findings.frequency_table(moments, theory).splitlines()[2]
+    assert row in ("| 0.5 | 6.50 | 6.50 | +0.00 % |", "| 0.5 | 6.50 | 6.50 | -0.00 % |")
