@@ -20,12 +20,14 @@ missed inside one step (a tyre that leaves and regains the ground within one
 step, here 1 ms). :func:`sloshride.simulate.simulate` runs the fast linear
 path first and hands over only the scenarios whose linear tyre load turns
 negative, from the sample before the first crossing; a scenario in which no
-tyre lifts is never touched, so it stays identical to the linear path.
+tyre lifts is never touched, so it stays identical to the linear path. While
+both tyres of a handed-over scenario are down, the fast block solver carries
+it ahead again; only its flights are stepped sample by sample.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from scipy.optimize import brentq
@@ -63,10 +65,25 @@ class _Modes:
         self.hold = hold
 
 
+#: Samples the linear path is first predicted ahead while both tyres are on the ground; doubled while no
+#: tyre lifts, reset after a flight.
+MIN_HORIZON = 256
+
+Predict = Callable[[int, np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]
+
+
 def continue_switched(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float, hold: str,
-                      rows: Sequence[int], x_start: np.ndarray, start: int, y: np.ndarray,
-                      states: np.ndarray | None = None) -> np.ndarray:
-    """Overwrite outputs ``y`` (S, p, N) from sample `start` on with the unilateral-tyre solution.
+                      rows: Sequence[int], starts: np.ndarray, y: np.ndarray, states: np.ndarray,
+                      predict: Predict) -> np.ndarray:
+    """Overwrite outputs `y` and `states` of each scenario from its sample `starts[s]` on with the
+    unilateral-tyre solution.
+
+    While both tyres are on the ground the scenario is linear: `predict` (the
+    fast block solver) carries it ahead over a horizon, which is accepted up
+    to the sample before the next negative tyre load. Through a flight the
+    scenario is stepped sample by sample in its contact mode
+    (:func:`_step_with_switches` where a tyre switches inside a step), until
+    both tyres are down again.
 
     Parameters
     ----------
@@ -74,12 +91,12 @@ def continue_switched(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float
     u : ndarray (S, 2, N)
         Road samples.
     rows : indices into :data:`~sloshride.halfcar.LINEAR_OUTPUTS` of the rows of `y`.
-    x_start : ndarray (S, 10)
-        States at sample `start`, before which no tyre of any of these scenarios lifted.
-    y : ndarray (S, p, N)
-        Outputs of the linear path; rows from `start` on are replaced.
-    states : ndarray (S, 10, N), optional
-        States, replaced from `start` on likewise.
+    starts : ndarray (S,) of int
+        Per scenario, a sample before which no tyre lifted (the linear path is exact up to it).
+    y, states : ndarray (S, p, N), (S, 10, N)
+        Outputs and states of the linear path; replaced from `starts` on.
+    predict : callable ``(s, x_k, k, k1) -> (y (p, k1 - k + 1), x (10, k1 - k + 1))``
+        Both-tyres-on linear solution of scenario `s` from state `x_k` at sample `k` to `k1`.
 
     Returns
     -------
@@ -91,34 +108,47 @@ def continue_switched(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float
                          f"supports the holds {', '.join(SWITCHED_HOLDS)} (use halfcar.hold: foh, or "
                          "halfcar.tyre_contact: linear)")
     modes = _Modes(systems, dt, hold, rows)
-    n_sys, n, n_time = u.shape[0], x_start.shape[1], u.shape[2]
+    n_sys, n_time = u.shape[0], u.shape[2]
     u_aug = np.concatenate([u, np.ones((n_sys, 1, n_time))], axis=1)  # the lifted tyre's constant force rides on 1
-    # one product per step: x[k+1] = [Ad B0 B1] [x; u_k; u_k+1], y[k] = [C D] [x; u_k]
-    step = np.concatenate([modes.ad, modes.b0, modes.b1], axis=3)  # (S, 4, n, n + 6)
-    read = np.concatenate([modes.c, modes.d], axis=3)                # (S, 4, p, n + 3)
-    ar = np.arange(n_sys)
     contact = np.ones((n_sys, 2, n_time), dtype=np.int8)
-    z = np.empty((n_sys, n + 6, 1))
-    z[:, :n, 0] = x_start
-    road_end = 0 if hold == "zoh" else 1  # road just before t_k+1 is u_k (zoh) or u_k+1 (foh)
-    for k in range(start, n_time):
-        x = z[:, :n, 0]
-        z[:, n:n + 3, 0] = u_aug[:, :, k]
-        on = would_be_load(modes.static, modes.kt, u[:, :, k], x[:, 2:4]) > 0
-        contact[:, :, k] = on
-        if states is not None:
-            states[:, :, k] = x
-        mode = 2 * on[:, 0] + on[:, 1]
-        y[:, :, k] = (read[ar, mode] @ z[:, :n + 3])[:, :, 0]
-        if k == n_time - 1:
-            break
-        z[:, n + 3:, 0] = u_aug[:, :, k + 1]
-        x_next = (step[ar, mode] @ z)[:, :, 0]
-        crossed = (would_be_load(modes.static, modes.kt, u[:, :, k + road_end], x_next[:, 2:4]) > 0) != on
-        for s in np.flatnonzero(crossed.any(axis=1)):
-            x_next[s] = _step_with_switches(modes, s, x[s], on[s], u_aug[s, :, k], u_aug[s, :, k + 1], dt)
-        z[:, :n, 0] = x_next
+    for s in range(n_sys):
+        _continue_one(modes, s, u[s], u_aug[s], dt, int(starts[s]), y[s], states[s], contact[s], predict)
     return contact
+
+
+def _continue_one(modes: _Modes, s: int, u: np.ndarray, u_aug: np.ndarray, dt: float, k: int, y: np.ndarray,
+                  states: np.ndarray, contact: np.ndarray, predict: Predict) -> None:
+    """:func:`continue_switched` for scenario `s` (arrays of that scenario only, written in place)."""
+    n_time = u.shape[1]
+    static, kt = modes.static[s], modes.kt[s, 0]
+    road_end = 0 if modes.hold == "zoh" else 1  # road just before t_k+1 is u_k (zoh) or u_k+1 (foh)
+    x = states[:, k].copy()
+    horizon = MIN_HORIZON
+    while True:
+        on = would_be_load(static, kt, u[:, k], x[2:4]) > 0
+        if on.all() and k < n_time - 1:
+            k1 = min(k + horizon, n_time - 1)
+            ys, xs = predict(s, x, k, k1)
+            pulls = np.flatnonzero((would_be_load(static[:, None], kt, u[:, k:k1 + 1], xs[2:4]) <= 0).any(axis=0))
+            last = k1 - k if pulls.size == 0 else pulls[0] - 1  # accepted up to here (pulls[0] >= 1)
+            y[:, k:k + last + 1], states[:, k:k + last + 1] = ys[:, :last + 1], xs[:, :last + 1]
+            contact[:, k:k + last + 1] = 1
+            horizon = 2 * horizon if pulls.size == 0 else MIN_HORIZON
+            k, x = k + last, xs[:, last].copy()
+            if pulls.size == 0:
+                if k == n_time - 1:
+                    return
+                continue
+        mode = 2 * on[0] + on[1]
+        contact[:, k] = on
+        states[:, k] = x
+        y[:, k] = modes.c[s, mode] @ x + modes.d[s, mode] @ u_aug[:, k]
+        if k == n_time - 1:
+            return
+        x_next = modes.ad[s, mode] @ x + modes.b0[s, mode] @ u_aug[:, k] + modes.b1[s, mode] @ u_aug[:, k + 1]
+        if np.any((would_be_load(static, kt, u[:, k + road_end], x_next[2:4]) > 0) != on):
+            x_next = _step_with_switches(modes, s, x, on, u_aug[:, k], u_aug[:, k + 1], dt)
+        k, x = k + 1, x_next
 
 
 def _step_with_switches(modes: _Modes, s: int, x: np.ndarray, on: np.ndarray, ua: np.ndarray,

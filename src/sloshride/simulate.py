@@ -363,26 +363,32 @@ def _simulate_chunk(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float, 
 
 def _continue_lifted(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float, hold: str, rows: list[int],
                      y: list[np.ndarray], x: list[np.ndarray], contact: np.ndarray, ad: np.ndarray,
-                     b_stack: np.ndarray,
-                     offsets: tuple[int, ...], c: np.ndarray, d: np.ndarray, x0: np.ndarray) -> np.ndarray:
+                     b_stack: np.ndarray, offsets: tuple[int, ...], c: np.ndarray, d: np.ndarray,
+                     x0: np.ndarray) -> np.ndarray:
     """Replace the outputs of the scenarios whose linear tyre pulls by the unilateral-tyre solution.
 
-    The linear path is exact up to the sample before the first negative tyre
-    load; from there :func:`sloshride.liftoff.continue_switched` takes over
-    (the outputs `y` and the states `x`, if kept, are written in place).
+    The linear path is exact up to the sample before each scenario's first
+    negative tyre load; from there :func:`sloshride.liftoff.continue_switched`
+    takes over, with this module's block solver for the stretches on the
+    ground (the outputs `y` and the states `x`, if kept, are written in place).
     """
     lifted = np.flatnonzero(~contact.all(axis=(1, 2)))
     if lifted.size == 0:
         return contact
-    first = np.argmax(~contact[lifted].all(axis=1), axis=1)
-    start = max(int(first.min()) - 1, 0)
+    starts = np.maximum(np.argmax(~contact[lifted].all(axis=1), axis=1) - 1, 0)
     _, states = _run(ad[lifted], b_stack[lifted], offsets, c[lifted, :0], d[lifted, :0], u[lifted], x0[lifted],
                      keep_states=True)
-    x_start = np.stack([s[:, start] for s in states], axis=1)
+
+    def predict(j: int, x_k: np.ndarray, k: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
+        i = lifted[j]
+        ys, xs = _run(ad[i:i + 1], b_stack[i:i + 1], offsets, c[i:i + 1], d[i:i + 1], u[i:i + 1, :, k:k1 + 1],
+                      x_k[None], keep_states=True)
+        return np.stack([r[0] for r in ys]), np.stack([r[0] for r in xs])
+
     y_lifted = np.stack([row[lifted] for row in y], axis=1)
     x_lifted = np.stack(states, axis=1)
-    contact[lifted] = continue_switched([systems[i] for i in lifted], u[lifted], dt, hold, rows, x_start, start,
-                                        y_lifted, x_lifted).astype(bool)
+    contact[lifted] = continue_switched([systems[i] for i in lifted], u[lifted], dt, hold, rows, starts,
+                                        y_lifted, x_lifted, predict).astype(bool)
     for rows_out, new in ((y, y_lifted), (x, x_lifted)):
         for i, row in enumerate(rows_out):
             row[lifted] = new[:, i]
