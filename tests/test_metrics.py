@@ -214,3 +214,114 @@ def test_response_lag_of_shifted_tone_bursts():
 def test_bad_inputs_raise(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_reductions_along_any_axis_equal_their_plain_definitions():
+    x = np.random.default_rng(4).standard_normal((3, 50, 7))
+    for axis in (0, 1, -1):
+        np.testing.assert_allclose(metrics.rms(x, axis=axis), np.sqrt(np.mean(x * x, axis=axis)), rtol=1e-14)
+        np.testing.assert_array_equal(metrics.peak(x, axis=axis), np.max(np.abs(x), axis=axis))
+        np.testing.assert_allclose(metrics.vdv(x, 0.01, None, axis=axis), (0.01 * np.sum(x**4, axis=axis)) ** 0.25,
+                                   rtol=1e-14)
+    sos = metrics.weighting_sos("Wk", 1e-3)
+    sos[:] = 0.0  # callers get a copy: the cached design is not changed
+    assert np.any(metrics.weighting_sos("Wk", 1e-3) != 0.0)
+
+
+def direct_lag(t, ref, sig, max_lag):
+    """Lag by the plain sum c_k = sum_m r_m s_(m+k), |k| <= K, and a parabola through the maximum."""
+    dt, n = t[1] - t[0], t.size
+    k_max = int(np.floor(max_lag / dt + 1e-9))
+    c = np.array([np.dot(ref[max(0, -k):n - max(0, k)], sig[max(0, k):n - max(0, -k)]) for k in range(-k_max, k_max + 1)])
+    i = int(np.argmax(c))
+    if i in (0, 2 * k_max):
+        return np.nan
+    cm, c0, cp = c[i - 1], c[i], c[i + 1]
+    return (i - k_max + 0.5 * (cm - cp) / (cm - 2 * c0 + cp)) * dt
+
+
+def test_response_lag_equals_the_direct_cross_correlation_sum():
+    rng = np.random.default_rng(7)
+    t = np.arange(1500) * 0.002
+    ref = np.cumsum(rng.standard_normal((4, t.size)), axis=1)
+    sig = np.roll(ref, 37, axis=1) + 0.1 * rng.standard_normal(ref.shape)
+    for max_lag in (0.3, 1.0):
+        got = metrics.response_lag(t, ref, sig, max_lag=max_lag)
+        want = [direct_lag(t, r, s, max_lag) for r, s in zip(ref, sig)]
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-12)
+
+
+def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time():
+    # ride.metrics_dataset works on whole arrays; here every indicator is recomputed per scenario in plain numpy
+    import xarray as xr
+    from scipy.signal import sosfilt
+
+    from sloshride import ride
+
+    rng = np.random.default_rng(11)
+    dt, n = 1e-3, 2501
+    t = np.arange(n) * dt
+    shape = (2, 2, 2)  # fill, road, slosh
+    dims = ("fill", "road", "slosh", "time")
+    decay = np.exp(-t)
+    h = xr.Dataset(coords={"fill": [0.3, 0.7], "road": ["bump", "rough"], "slosh": [0, 1], "time": t})
+    for name in ride.HISTORIES:
+        h[name] = (dims, decay * np.cumsum(rng.standard_normal((*shape, n)), axis=-1) * 1e-2)
+    # roll: damped oscillations that settle inside the record; slosh on lags slosh off
+    freq, phase = rng.uniform(1.0, 1.5, (*shape, 1)), rng.uniform(0, 1, (*shape, 1))
+    h["roll_angle"] = (dims, 0.02 * np.exp(-2 * t) * np.sin(2 * np.pi * freq * (t - 0.05 * phase)))
+    h["static_tyre_load"] = (dims[:3], rng.uniform(500, 900, shape))
+    h["free_surface_width"] = ("fill", [0.5, 0.55])
+    roads = {"bump": {"type": "bump", "right_start": 0.5, "length": 0.5}, "rough": {"type": "iso8608"}}
+    speed, band = 1.25, 0.05
+    m = ride.metrics_dataset(h, roads=roads, speed=speed, settle_band=band)
+
+    def rms(x):
+        return np.sqrt(np.mean(x * x))
+
+    def peak(x):
+        return np.max(np.abs(x))
+
+    wk, we = metrics.weighting_sos("Wk", dt), metrics.weighting_sos("We", dt)
+    per = {}
+    for index in np.ndindex(*shape):
+        i, j, _ = index
+        x = {name: h[name].values[index] for name in ride.HISTORIES}
+        aw = sosfilt(wk, x["body_acceleration"])
+        tyre_rms = max(rms(x["tyre_load_dynamic_left"]), rms(x["tyre_load_dynamic_right"]))
+        values = {
+            "body_acceleration_rms": rms(x["body_acceleration"]),
+            "body_acceleration_peak": peak(x["body_acceleration"]),
+            "body_acceleration_wk_rms": rms(aw),
+            "body_acceleration_vdv": (dt * np.sum(aw**4)) ** 0.25,
+            "roll_acceleration_we_rms": rms(sosfilt(we, x["roll_acceleration"])),
+            "roll_angle_rms": rms(x["roll_angle"]), "roll_angle_peak": peak(x["roll_angle"]),
+            "roll_rate_rms": rms(x["roll_rate"]),
+            "suspension_deflection_rms": max(rms(x["suspension_deflection_left"]),
+                                             rms(x["suspension_deflection_right"])),
+            "suspension_deflection_peak": max(peak(x["suspension_deflection_left"]),
+                                              peak(x["suspension_deflection_right"])),
+            "tyre_load_dynamic_rms": tyre_rms,
+            "tyre_load_dynamic_peak": max(peak(x["tyre_load_dynamic_left"]), peak(x["tyre_load_dynamic_right"])),
+            "relative_dynamic_tyre_load": tyre_rms / h.static_tyre_load.values[index],
+            "load_transfer_ratio_peak": peak(x["load_transfer_ratio"]),
+            "slosh_displacement_peak": peak(x["slosh_displacement"]),
+            "slosh_linearity_ratio": peak(x["slosh_displacement"]) / (0.5 * h.free_surface_width.values[i]),
+            "roll_settling_time": (float(metrics.settling_time(t, x["roll_angle"], after=0.5 + 0.5 / speed, band=band))
+                                   if j == 0 else np.nan),
+        }
+        for name, v in values.items():
+            per.setdefault(name, np.empty(shape))[index] = v
+    assert list(m.data_vars) == [*per, *(f"{k}_slosh_change" for k in per if not k.startswith("slosh_")),
+                                 "roll_angle_lag"]
+    for name, want in per.items():
+        assert m[name].dims == dims[:3]
+        np.testing.assert_allclose(m[name].values, want, rtol=1e-12, atol=0, err_msg=name)
+        if not name.startswith("slosh_"):
+            np.testing.assert_allclose(m[f"{name}_slosh_change"].values, want[..., 1] / want[..., 0] - 1,
+                                       rtol=1e-10, atol=1e-14, err_msg=name)
+    assert np.isfinite(per["roll_settling_time"][:, 0]).all()
+    lag = [[direct_lag(t, h.roll_angle.values[i, j, 0], h.roll_angle.values[i, j, 1], 1.0) for j in range(2)]
+           for i in range(2)]
+    np.testing.assert_allclose(m.roll_angle_lag.values, lag, rtol=1e-9, atol=1e-12)
+    assert m.body_acceleration_vdv.attrs["units"] == "m s^-1.75" and m.roll_angle_lag.dims == ("fill", "road")

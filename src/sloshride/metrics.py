@@ -12,6 +12,7 @@ scenario. Derivations and accuracy figures: ``docs/model/road-metrics.md``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from types import MappingProxyType
 
 import numpy as np
@@ -110,6 +111,12 @@ def weighting_sos(weighting: str, dt: float) -> np.ndarray:
         Sampling interval, s; the Nyquist frequency must exceed f2 = 100 Hz,
         i.e. ``dt < 5 ms``.
     """
+    return _weighting_sos(weighting, float(dt)).copy()
+
+
+@lru_cache(maxsize=32)
+def _weighting_sos(weighting: str, dt: float) -> np.ndarray:
+    """:func:`weighting_sos`, designed once per (weighting, dt); callers get a copy."""
     params = weighting_parameters(weighting)
     fs = 1.0 / _positive(dt, "dt")
     if fs / 2.0 <= params.f2:
@@ -137,13 +144,14 @@ def weighted_signal(signal: ArrayLike, dt: float, weighting: str, *, axis: int =
 
 def rms(signal: ArrayLike, *, axis: int = -1) -> np.ndarray:
     """Root mean square ``sqrt(mean(x^2))`` along ``axis``."""
-    x = np.asarray(signal, dtype=float)
-    return np.sqrt(np.mean(x**2, axis=axis))
+    x = np.moveaxis(np.asarray(signal, dtype=float), axis, -1)
+    return np.sqrt(_sum_of_squares(x) / x.shape[-1])
 
 
 def peak(signal: ArrayLike, *, axis: int = -1) -> np.ndarray:
     """Peak magnitude ``max |x|`` along ``axis``."""
-    return np.max(np.abs(np.asarray(signal, dtype=float)), axis=axis)
+    x = np.asarray(signal, dtype=float)
+    return np.maximum(np.max(x, axis=axis), -np.min(x, axis=axis))  # = max |x|, without an |x| copy
 
 
 def weighted_rms(signal: ArrayLike, dt: float, weighting: str, *, axis: int = -1) -> np.ndarray:
@@ -159,7 +167,8 @@ def vdv(signal: ArrayLike, dt: float, weighting: str | None, *, axis: int = -1) 
     """
     aw = np.asarray(signal, dtype=float) if weighting is None else \
         weighted_signal(signal, dt, weighting, axis=axis)
-    return (_positive(dt, "dt") * np.sum(aw**4, axis=axis)) ** 0.25
+    aw2 = np.moveaxis(aw, axis, -1) ** 2  # a_w^4 = (a_w^2)^2: squares, never the slow float power
+    return (_positive(dt, "dt") * _sum_of_squares(aw2)) ** 0.25
 
 
 def comfort_label(aw: ArrayLike) -> str | np.ndarray:
@@ -284,7 +293,7 @@ def response_lag(time: ArrayLike, reference: ArrayLike, signal: ArrayLike, *,
     if not 1 <= k_max <= n - 2:
         raise ValueError(f"max_lag={max_lag!r} s must lie in [{dt}, {(n - 2) * dt}] s "
                          "(one step to the record length)")
-    nfft = next_fast_len(2 * n, real=True)
+    nfft = next_fast_len(n + k_max + 1, real=True)  # circular lags up to +-k_max do not wrap onto each other
     full = irfft(np.conj(rfft(ref, nfft, axis=-1)) * rfft(sig, nfft, axis=-1), nfft, axis=-1)
     c = np.concatenate([full[..., nfft - k_max:], full[..., :k_max + 1]], axis=-1)  # k = -K..K
     i = np.argmax(c, axis=-1)
@@ -327,6 +336,11 @@ def _comfort_names(value: float) -> list[str]:
         if inside:
             names.append(name)
     return names
+
+
+def _sum_of_squares(x: np.ndarray) -> np.ndarray:
+    """``sum x^2`` along the last axis in one pass (no squared copy)."""
+    return np.einsum("...i,...i->...", x, x)
 
 
 def _uniform_step(t: np.ndarray) -> float:

@@ -108,57 +108,127 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
 
 
 def metrics_dataset(h: xr.Dataset, *, roads: Mapping[str, Mapping], speed: float, settle_band: float) -> xr.Dataset:
-    """Ride and roll indicators over (fill, road, slosh), and their change with slosh on."""
-    dt = float(h.time[1] - h.time[0])
-    t = h.time.values
-    m = xr.Dataset(coords={k: h[k] for k in ("fill", "road", "slosh")}, attrs=dict(h.attrs))
+    """Ride and roll indicators over (fill, road, slosh), and their change with slosh on.
 
-    def put(name: str, values, unit: str, long_name: str) -> None:
-        m[name] = (("fill", "road", "slosh"), np.asarray(values), {"units": unit, "long_name": long_name})
+    The indicators are those of :func:`indicators` (one implementation for
+    the half-car stage and the sweeps), computed on plain arrays; the
+    Dataset is built once at the end. The roll settling time is measured
+    after the bump (``right_start + length / speed``) on bump roads and is
+    NaN on the others.
+    """
+    h = h.sel(slosh=list(SLOSH)) if list(h.slosh.values) != list(SLOSH) else h
+    dims = ("fill", "road", "slosh", "time")
+    hist = {name: h[name].transpose(*dims).values for name in HISTORIES}
+    after = np.array([roads[n]["right_start"] + roads[n]["length"] / speed if roads[n]["type"] == "bump" else np.nan
+                      for n in h.road.values])
+    values = indicators(hist, h.time.values, static_tyre_load=h.static_tyre_load.transpose(*dims[:3]).values,
+                        free_surface_width=h.free_surface_width.values[:, None, None],
+                        settle_after=np.broadcast_to(after, (h.fill.size, h.road.size)), settle_band=settle_band)
+    return xr.Dataset({name: (dims[:v.ndim], v, {"units": unit, "long_name": long_name})
+                       for name, (v, unit, long_name) in values.items()},
+                      coords={k: h[k] for k in dims[:3]}, attrs=dict(h.attrs))
 
-    acc, roll_acc = h.body_acceleration.values, h.roll_acceleration.values
+
+#: Slosh states along the slosh axis of :func:`indicators`: 0 = liquid frozen, 1 = equivalent slosh model.
+SLOSH = (0, 1)
+#: Largest lag searched between the roll angles with slosh on and off, s.
+MAX_ROLL_LAG = 1.0
+
+
+def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_load: np.ndarray,
+               free_surface_width: np.ndarray, settle_after: np.ndarray | None = None,
+               settle_band: float = 0.05) -> dict[str, tuple[np.ndarray, str, str]]:
+    """Ride and roll indicators of histories shaped ``(..., slosh, time)``, slosh = (off, on) = :data:`SLOSH`.
+
+    One pass over each history; the Wk-weighted body acceleration is
+    filtered once and gives both ``a_w`` (ISO 2631-1 Eq. 1) and the VDV
+    (Eq. 9), the We-weighted roll acceleration once. Worse side = the larger
+    of left and right. Slosh changes are ``on / off - 1`` of every indicator
+    that is not a slosh quantity; the roll lag is
+    :func:`sloshride.metrics.response_lag` of the roll angle with slosh on
+    behind slosh off within +-:data:`MAX_ROLL_LAG` s.
+
+    Parameters
+    ----------
+    hist : mapping of str to ndarray
+        :data:`HISTORIES`, each ``(..., 2, n)``.
+    time : ndarray
+        Uniform sample times, s, shape ``(n,)``.
+    static_tyre_load : ndarray
+        Static load of each tyre, N, broadcastable to ``(..., 2)``.
+    free_surface_width : ndarray
+        Free-surface width, m, broadcastable to ``(..., 2)``.
+    settle_after : ndarray, optional
+        Shape ``(...)``: end of the bump, s, NaN on roads without one; the
+        roll settling time (band `settle_band` of the peak) is NaN there.
+        ``None`` leaves the settling time out.
+
+    Returns
+    -------
+    dict of str to (values, units, long_name)
+        Per-scenario indicators ``(..., 2)``; the slosh changes and the
+        roll lag ``(...)``.
+    """
+    t = np.asarray(time, dtype=float)
+    dt = float(t[1] - t[0])
+    hist = {name: _time_contiguous(hist[name]) for name in HISTORIES}
+    out: dict[str, tuple[np.ndarray, str, str]] = {}
+
+    def put(name: str, values: np.ndarray, unit: str, long_name: str) -> None:
+        out[name] = (np.asarray(values, dtype=float), unit, long_name)
+
+    def worse(stat, side: str) -> np.ndarray:
+        return np.maximum(stat(hist[f"{side}_left"]), stat(hist[f"{side}_right"]))
+
+    acc = hist["body_acceleration"]
     put("body_acceleration_rms", metrics.rms(acc), "m/s^2", "r.m.s. body vertical acceleration")
     put("body_acceleration_peak", metrics.peak(acc), "m/s^2", "peak |body vertical acceleration|")
-    put("body_acceleration_wk_rms", metrics.weighted_rms(acc, dt, "Wk"), "m/s^2",
+    acc_wk = metrics.weighted_signal(acc, dt, "Wk")
+    put("body_acceleration_wk_rms", metrics.rms(acc_wk), "m/s^2",
         "ISO 2631-1 Wk-weighted r.m.s. body vertical acceleration")
-    put("body_acceleration_vdv", metrics.vdv(acc, dt, "Wk"), "m s^-1.75", "ISO 2631-1 vibration dose value (Wk)")
-    put("roll_acceleration_we_rms", metrics.weighted_rms(roll_acc, dt, "We"), "rad/s^2",
+    put("body_acceleration_vdv", metrics.vdv(acc_wk, dt, None), "m s^-1.75", "ISO 2631-1 vibration dose value (Wk)")
+    del acc_wk
+    put("roll_acceleration_we_rms", metrics.weighted_rms(hist["roll_acceleration"], dt, "We"), "rad/s^2",
         "ISO 2631-1 We-weighted r.m.s. roll acceleration")
-    put("roll_angle_rms", metrics.rms(h.roll_angle.values), "rad", "r.m.s. roll angle")
-    put("roll_angle_peak", metrics.peak(h.roll_angle.values), "rad", "peak |roll angle|")
-    put("roll_rate_rms", metrics.rms(h.roll_rate.values), "rad/s", "r.m.s. roll rate")
-    defl = np.stack([h.suspension_deflection_left.values, h.suspension_deflection_right.values])
-    put("suspension_deflection_rms", metrics.rms(defl).max(axis=0), "m", "r.m.s. suspension deflection (worse side)")
-    put("suspension_deflection_peak", metrics.peak(defl).max(axis=0), "m", "peak |suspension deflection| (worse side)")
-    tyre = np.stack([h.tyre_load_dynamic_left.values, h.tyre_load_dynamic_right.values])
-    put("tyre_load_dynamic_rms", metrics.rms(tyre).max(axis=0), "N", "r.m.s. dynamic tyre load (worse side)")
-    put("tyre_load_dynamic_peak", metrics.peak(tyre).max(axis=0), "N", "peak |dynamic tyre load| (worse side)")
-    put("relative_dynamic_tyre_load", metrics.rms(tyre).max(axis=0) / h.static_tyre_load.values, "1",
+    put("roll_angle_rms", metrics.rms(hist["roll_angle"]), "rad", "r.m.s. roll angle")
+    put("roll_angle_peak", metrics.peak(hist["roll_angle"]), "rad", "peak |roll angle|")
+    put("roll_rate_rms", metrics.rms(hist["roll_rate"]), "rad/s", "r.m.s. roll rate")
+    put("suspension_deflection_rms", worse(metrics.rms, "suspension_deflection"), "m",
+        "r.m.s. suspension deflection (worse side)")
+    put("suspension_deflection_peak", worse(metrics.peak, "suspension_deflection"), "m",
+        "peak |suspension deflection| (worse side)")
+    tyre_rms = worse(metrics.rms, "tyre_load_dynamic")
+    put("tyre_load_dynamic_rms", tyre_rms, "N", "r.m.s. dynamic tyre load (worse side)")
+    put("tyre_load_dynamic_peak", worse(metrics.peak, "tyre_load_dynamic"), "N", "peak |dynamic tyre load| (worse side)")
+    put("relative_dynamic_tyre_load", tyre_rms / static_tyre_load, "1",
         "r.m.s. dynamic tyre load / static tyre load (about 1/3 is the usual limit)")
-    put("load_transfer_ratio_peak", metrics.peak(h.load_transfer_ratio.values), "1",
+    put("load_transfer_ratio_peak", metrics.peak(hist["load_transfer_ratio"]), "1",
         "peak |load transfer ratio| (1 = wheel lift-off)")
-    put("slosh_displacement_peak", metrics.peak(h.slosh_displacement.values), "m", "peak |slosh displacement|")
-    put("slosh_linearity_ratio", m.slosh_displacement_peak.values / (0.5 * h.free_surface_width.values[:, None, None]),
-        "1", "peak |slosh displacement| / free-surface half-width: above about 0.2 the linear slosh model is "
+    slosh_peak = metrics.peak(hist["slosh_displacement"])
+    put("slosh_displacement_peak", slosh_peak, "m", "peak |slosh displacement|")
+    put("slosh_linearity_ratio", slosh_peak / (0.5 * free_surface_width), "1",
+        "peak |slosh displacement| / free-surface half-width: above about 0.2 the linear slosh model is "
         "stretched beyond small motions (the paper's assumption 3)")
-    settle = np.full(m.body_acceleration_rms.shape, np.nan)
-    for j, name in enumerate(h.road.values):
-        spec = roads[name]
-        if spec["type"] == "bump":
-            after = spec["right_start"] + spec["length"] / speed
-            for i in range(h.fill.size):
-                for s in range(h.slosh.size):
-                    settle[i, j, s] = metrics.settling_time(t, h.roll_angle.values[i, j, s], after=after,
-                                                            band=settle_band)
-    put("roll_settling_time", settle, "s",
-        f"time after the bump until |roll angle| stays within {settle_band:g} of its peak (bump roads only)")
-    for name in [v for v in m.data_vars if not v.startswith("slosh_")]:  # zero with slosh off
-        on, off = m[name].sel(slosh=1), m[name].sel(slosh=0)
+    roll = hist["roll_angle"]
+    if settle_after is not None:
+        after = np.asarray(settle_after, dtype=float)
+        settle = np.full(roll.shape[:-1], np.nan)
+        for a in np.unique(after[np.isfinite(after)]):
+            where = after == a
+            settle[where] = metrics.settling_time(t, roll[where], after=float(a), band=settle_band)
+        put("roll_settling_time", settle, "s",
+            f"time after the bump until |roll angle| stays within {settle_band:g} of its peak (bump roads only)")
+    for name in [n for n in out if not n.startswith("slosh_")]:  # zero with slosh off
+        v, _, long_name = out[name]
         with np.errstate(divide="ignore", invalid="ignore"):
-            m[f"{name}_slosh_change"] = (on / off - 1).assign_attrs(
-                units="1", long_name=f"relative change of {m[name].attrs['long_name']} with slosh on (on / off - 1)")
-    lag = np.array([[metrics.response_lag(t, h.roll_angle.values[i, j, 0], h.roll_angle.values[i, j, 1], max_lag=1.0)
-                     for j in range(h.road.size)] for i in range(h.fill.size)])
-    m["roll_angle_lag"] = (("fill", "road"), lag, {"units": "s", "long_name":
-                           "lag of the roll angle with slosh on behind slosh off (cross-correlation; the paper's hysteresis)"})
-    return m
+            put(f"{name}_slosh_change", v[..., 1] / v[..., 0] - 1, "1",
+                f"relative change of {long_name} with slosh on (on / off - 1)")
+    put("roll_angle_lag", metrics.response_lag(t, roll[..., 0, :], roll[..., 1, :], max_lag=MAX_ROLL_LAG), "s",
+        "lag of the roll angle with slosh on behind slosh off (cross-correlation; the paper's hysteresis)")
+    return out
+
+
+def _time_contiguous(x: np.ndarray) -> np.ndarray:
+    """`x` as float with unit stride along time (the last axis), copied only if it is not already."""
+    x = np.asarray(x, dtype=float)
+    return x if x.strides[-1] == x.itemsize else np.ascontiguousarray(x)

@@ -145,8 +145,8 @@ def _run(ad: np.ndarray, b_stack: np.ndarray, offsets: tuple[int, ...], c: np.nd
     so all outputs are one batched product. The block starts obey
     ``X_(b+1) = Ad^L X_b + sum_w W_w u[bL + w]`` with
     ``W_w = sum_(o, 0 <= w - o < L) Ad^(L-1-w+o) B_o``, a recursion of N / L
-    steps (:func:`_recurrence`). Returns lists of (S, N) arrays (strided
-    views of one buffer): the p outputs, then the n states if asked.
+    steps (:func:`_recurrence`). Returns lists of (S, N) arrays (views of
+    one buffer, each row contiguous): the p outputs, then the n states if asked.
     """
     n_sys, n, _ = ad.shape
     m, n_time = u.shape[1], u.shape[2]
@@ -187,9 +187,12 @@ def _run(ad: np.ndarray, b_stack: np.ndarray, offsets: tuple[int, ...], c: np.nd
         markov[:, j, :, :, j + lo] += d
     operator = np.concatenate([(c @ powers[:block]).transpose(1, 0, 2, 3),
                                markov.reshape(n_sys, block, p, m * width)], axis=3)
-    y = operand @ operator.reshape(n_sys, block * p, n + m * width).transpose(0, 2, 1)
-    y = y.reshape(n_sys, n_alloc, block, p)  # sample b L + j of output i at [:, b, j, i]
-    rows = [y[:, :, :, i].reshape(n_sys, n_alloc * block)[:, :n_time] for i in range(p)]
+    # one product per output, written to its own rows: every output's history is contiguous in time
+    # (reductions along time then read memory in order); sample bL + j of output i at y[i, :, b, j]
+    y = np.empty((p, n_sys, n_alloc, block))
+    for i in range(p):
+        np.matmul(operand, operator[:, :, i].transpose(0, 2, 1), out=y[i])
+    rows = list(y.reshape(p, n_sys, n_alloc * block)[:, :, :n_time])
     return rows[:p - n * keep_states], rows[p - n * keep_states:]
 
 

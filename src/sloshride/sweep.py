@@ -14,9 +14,11 @@ Dataset over ``(fill, road_class, speed, seed, slosh)``.
 
 Within a batch the scenarios are simulated by :func:`sloshride.simulate.simulate`
 in chunks of whole road cases; a ``reduce`` callback turns each chunk's time
-histories into the indicators of :func:`sloshride.ride.metrics_dataset` (the
-same definitions as the half-car stage, with the chunk's road cases as its
-``road`` dimension), so no more than one chunk of histories is ever held.
+histories, as plain arrays ``(road case, fill, slosh, time)``, into the
+indicators of :func:`sloshride.ride.indicators` (the one implementation
+behind :func:`sloshride.ride.metrics_dataset` of the half-car stage), so no
+more than one chunk of histories is ever held and no Dataset is built per
+chunk.
 
 The seed is the road's seed: the same seed gives the same standard normal
 draws at every class and speed (common random numbers), so two classes at
@@ -32,17 +34,17 @@ import numpy as np
 import xarray as xr
 
 from . import halfcar, ride, simulate
-from .results import TIME_ATTRS, fill_coord
+from .results import fill_coord
 from .road import time_grid
 from .tank import Tank
 
 #: Slosh states of every scenario: 0 = liquid frozen, 1 = equivalent slosh model.
-SLOSH = (0, 1)
+SLOSH = ride.SLOSH
 #: Dimensions of a road case, in scenario-list order (outermost first).
 CASE_DIMS = ("road_class", "speed", "seed")
 #: Dimensions of the gathered sweep, per-scenario indicators.
 DIMS = ("fill", *CASE_DIMS, "slosh")
-#: Indicators of :func:`sloshride.ride.metrics_dataset` left out: bump-only, NaN on ISO 8608 roads.
+#: Indicators of :func:`sloshride.ride.metrics_dataset` a sweep leaves out: bump-only, NaN on ISO 8608 roads.
 BUMP_ONLY = ("roll_settling_time", "roll_settling_time_slosh_change")
 #: Attributes of the road-case coordinates.
 COORD_ATTRS = {
@@ -73,7 +75,7 @@ def batch_slices(n_cases: int, batches: int) -> list[slice]:
         raise ValueError(f"batches={batches!r} is not allowed; allowed: an integer from 1 to the number of road "
                          f"cases ({n_cases} = road classes x speeds x seeds)")
     edges = [b * n_cases // batches for b in range(batches + 1)]
-    return [slice(lo, hi) for lo, hi in zip(edges[:-1], edges[1:])]
+    return [slice(lo, hi) for lo, hi in itertools.pairwise(edges)]
 
 
 def cases_per_chunk(n_fills: int) -> int:
@@ -147,22 +149,15 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     attrs: dict[str, dict] = {}
 
     def reduce(out: Mapping[str, np.ndarray], sl: slice) -> dict[str, np.ndarray]:
-        ks = chunk_cases(sl)
-        names = [case_name(k) for k in ks]
-        shape = (len(ks), fills.size, len(SLOSH), time.size)
-        h = xr.Dataset(coords={"fill": fill_coord(fills), "road": ("road", names),
-                               "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS), "time": ("time", time, TIME_ATTRS)})
-        for name in ride.HISTORIES:
-            h[name] = (("fill", "road", "slosh", "time"), out[name].reshape(shape).transpose(1, 0, 2, 3))
-        h["static_tyre_load"] = (("fill", "road", "slosh"),
-                                 out["static_tyre_load_left"].reshape(shape[:3]).transpose(1, 0, 2))
-        h["free_surface_width"] = ("fill", tank.free_surface_width(fills))
-        # speed only places bumps; every road of a sweep is ISO 8608, so it is never read
-        m = ride.metrics_dataset(h, roads={n: road_spec(cases[k][0], cases[k][2], coherence=coherence)
-                                           for n, k in zip(names, ks)},
-                                 speed=float("nan"), settle_band=settle_band).drop_vars(BUMP_ONLY)
-        attrs.update({name: dict(m[name].attrs) for name in m.data_vars})
-        return {name: m[name].transpose("road", ...).values for name in m.data_vars}
+        shape = (len(chunk_cases(sl)), fills.size, len(SLOSH), time.size)  # scenario order (case, fill, slosh)
+        hist = {name: out[name].reshape(shape) for name in ride.HISTORIES}
+        static = out["static_tyre_load_left"].reshape(shape[:3])
+        # every road of a sweep is ISO 8608: no bump, no settling time (settle_after=None)
+        values = ride.indicators(hist, time, static_tyre_load=static,
+                                 free_surface_width=tank.free_surface_width(fills)[None, :, None],
+                                 settle_after=None, settle_band=settle_band)
+        attrs.update({name: {"units": unit, "long_name": long_name} for name, (_, unit, long_name) in values.items()})
+        return {name: v for name, (v, _, _) in values.items()}
 
     values = simulate.simulate(per_case * len(mine), road, dt, hold=hold,
                                outputs=[*ride.HISTORIES, "static_tyre_load_left"],
