@@ -141,3 +141,15 @@ def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
     proc = dry_run(tmp_path / "bad", text.replace("source: paper_table4\n    fills", "source: nowhere\n    fills"))
     message = "sweep.small.source = 'nowhere' is not a key of halfcar.sources"
     assert proc.returncode != 0 and message in proc.stderr + proc.stdout
+
+
+def test_sweep_benchmark_splits_the_batch_time():
+    from sloshride import bench
+
+    spec = {**SPEC, "batches": 2, "duration": 2.0}
+    t = bench.time_sweep_batch(spec, batch=1)
+    assert t["scenarios"] == 6 * 2 * 2  # 6 of the 12 road cases x 2 fills x slosh off/on
+    for kind in ("wall", "cpu"):
+        assert 0 < t[f"sim_{kind}"] and 0 < t[f"metrics_{kind}"]
+        assert t[f"sim_{kind}"] + t[f"metrics_{kind}"] <= t[kind]
+    assert sweep.ride.indicators is ride.indicators and "timed" not in ride.indicators.__qualname__  # unwrapped

@@ -15,6 +15,16 @@ line is ``ratio=<scenario-seconds per wall-second, batched / solve_ivp>``.
 The slosh parameters are illustrative (not the project's fitted values):
 ``omega1`` from the paper's Table 3 (5.75, 6.11, 6.62 rad/s), ``xi1 = 0.05``,
 ``m1 / m = 0.6, 0.4, 0.2``, ``h0 = R`` and ``h1 = R - g / omega1^2``.
+
+``python -m sloshride.bench --sweep`` times one batch of a ride sweep
+(:func:`sloshride.sweep.simulate_batch`) in this process instead: by default
+batch 0 of 4 of the config.yaml ``field`` sweep (fills 0.1-0.9 x classes A-E
+x 4 speeds x 5 seeds x slosh off/on, 20 s at 1 ms: 250 scenarios) on the
+paper's Table 4 parameters. It prints the wall and CPU time in simulation
+(:func:`sloshride.simulate._simulate_chunk`), in metrics
+(:func:`sloshride.ride.indicators`) and in the rest (roads, systems,
+bookkeeping), the scenarios per second, and as its last line
+``sim_fraction=<simulation wall time / total wall time>``.
 """
 
 from __future__ import annotations
@@ -25,13 +35,16 @@ import os
 # shared cores; both methods are timed single-threaded. Must precede numpy.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import argparse  # noqa: E402
 import platform  # noqa: E402
 import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from . import GRAVITY  # noqa: E402
+from . import GRAVITY, extraction, ride, sweep  # noqa: E402
+from . import simulate as simulate_module
 from .halfcar import HalfCarSystem, LiquidParameters, VehicleParameters, build_system  # noqa: E402
 from .simulate import equilibrium_state, simulate  # noqa: E402
 from .tank import Tank  # noqa: E402
@@ -149,10 +162,7 @@ def main() -> float:
                                                          atol=1e-9), repeats=2)
     errors["rk45"] = relative_error(rk45, reference)
 
-    model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               platform.processor())
-    print(f"machine: {model}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}, "
-          f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
+    print(_machine())
     print(f"{len(systems)} scenarios x {DURATION:g} s, dt = {DT:g} s; errors max|y - y_ref| / rms(y_ref) "
           "against solve_ivp DOP853 rtol 1e-12; best of repeated runs")
     print(f"{'method':<30}{'wall s':>10}{'cpu s':>10}{'scen-s/s':>12}" + "".join(f"{n:>20}" for n in COMPARED))
@@ -170,5 +180,87 @@ def main() -> float:
     return ratio
 
 
+def _machine() -> str:
+    """CPU model, core count, load average and BLAS threads, for the first line of a report."""
+    with open("/proc/cpuinfo") as cpuinfo:
+        model = next((line.split(":", 1)[1].strip() for line in cpuinfo if line.startswith("model name")),
+                     platform.processor())
+    return (f"machine: {model}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}, "
+            f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
+
+
+#: The benchmarked sweep: config.yaml's ``field`` (1,000 scenarios in 4 batches of 250).
+SWEEP = {"source": "paper_table4", "fills": [0.1, 0.3, 0.5, 0.7, 0.9], "road_classes": ["A", "B", "C", "D", "E"],
+         "speeds": [1.0, 1.4, 2.0, 3.0], "seeds": [1, 2, 3, 4, 5], "coherence": 0.0, "duration": 20.0, "dt": 0.001,
+         "batches": 4}
+TABLE4 = Path(__file__).resolve().parents[2] / "data" / "paper" / "table4_equivalent.csv"
+
+
+class _Clock:
+    """Wall and CPU seconds spent inside the wrapped functions."""
+
+    def __init__(self) -> None:
+        self.wall = self.cpu = 0.0
+
+    def wrap(self, fn):
+        def timed(*args, **kwargs):
+            start, start_cpu = time.perf_counter(), time.process_time()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                self.wall += time.perf_counter() - start
+                self.cpu += time.process_time() - start_cpu
+        return timed
+
+
+def time_sweep_batch(spec: dict, *, batch: int = 0, table4: Path = TABLE4) -> dict[str, float]:
+    """Wall and CPU seconds of one sweep batch, split into simulation, metrics and the rest; and its size.
+
+    Simulation is the time in :func:`sloshride.simulate._simulate_chunk`, metrics the time in
+    :func:`sloshride.ride.indicators` (both wrapped for the call), the rest is everything else in
+    :func:`sloshride.sweep.simulate_batch`.
+    """
+    tank = Tank(0.3, 1.0, 1000.0)
+    params = ride.select_parameters(extraction.table4_parameters(extraction.paper_table(table4), tank=tank, attrs={}),
+                                    method="paper_table4", fills=spec["fills"], tank=tank, allow_flagged=True,
+                                    source=spec["source"])
+    sim, met = _Clock(), _Clock()
+    chunk, indicators = simulate_module._simulate_chunk, ride.indicators
+    simulate_module._simulate_chunk, ride.indicators = sim.wrap(chunk), met.wrap(indicators)
+    try:
+        start, start_cpu = time.perf_counter(), time.process_time()
+        ds = sweep.simulate_batch(params, spec, batch=batch, tank=tank, vehicle=VehicleParameters(), hold="foh",
+                                  gravity_roll_stiffness=True, settle_band=0.05)
+        wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
+    finally:
+        simulate_module._simulate_chunk, ride.indicators = chunk, indicators
+    return {"scenarios": ds.road_case.size * ds.fill.size * ds.slosh.size, "wall": wall, "cpu": cpu,
+            "sim_wall": sim.wall, "sim_cpu": sim.cpu, "metrics_wall": met.wall, "metrics_cpu": met.cpu}
+
+
+def main_sweep(repeats: int = 3) -> float:
+    """Time one sweep batch `repeats` times, print the report of the fastest; return its sim_fraction."""
+    runs = [time_sweep_batch(SWEEP) for _ in range(repeats)]
+    best = min(runs, key=lambda r: r["wall"])
+    print(_machine())
+    print(f"sweep batch 0 of {SWEEP['batches']}: {best['scenarios']} scenarios x {SWEEP['duration']:g} s, "
+          f"dt = {SWEEP['dt']:g} s, paper Table 4 parameters; fastest of {repeats} runs")
+    print(f"{'part':<12}{'wall s':>10}{'cpu s':>10}{'share':>8}")
+    parts = {"simulation": ("sim_wall", "sim_cpu"), "metrics": ("metrics_wall", "metrics_cpu")}
+    rest = (best["wall"] - best["sim_wall"] - best["metrics_wall"], best["cpu"] - best["sim_cpu"] - best["metrics_cpu"])
+    rows = [(name, best[w], best[c]) for name, (w, c) in parts.items()] + [("rest", *rest),
+                                                                           ("total", best["wall"], best["cpu"])]
+    for name, w, c in rows:
+        print(f"{name:<12}{w:>10.3f}{c:>10.3f}{w / best['wall']:>8.2f}")
+    print(f"scenarios per second: {best['scenarios'] / best['wall']:.0f} wall, {best['scenarios'] / best['cpu']:.0f} cpu")
+    fraction = best["sim_wall"] / best["wall"]
+    print(f"sim_fraction={fraction:.2f}")
+    return fraction
+
+
 if __name__ == "__main__":
-    main()
+    parser = argparse.ArgumentParser(prog="python -m sloshride.bench", description=__doc__.split("\n")[0])
+    parser.add_argument("--sweep", action="store_true", help="time one ride-sweep batch instead (see module docstring)")
+    parser.add_argument("--repeats", type=int, default=3, help="runs of the sweep batch; the fastest is reported")
+    args = parser.parse_args()
+    main_sweep(args.repeats) if args.sweep else main()
