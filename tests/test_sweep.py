@@ -131,7 +131,7 @@ def test_sweep_target_is_batches_plus_one_gather(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     batches = yaml.safe_load(text)["sweep"]["small"]["batches"]
     counts = dict(line.split()[:2] for line in proc.stdout.splitlines() if line.startswith("sweep"))
-    assert counts == {"sweep_batch": str(batches), "sweep_gather": "1", "sweep": "1"}
+    assert counts == {"sweep_batch": str(batches), "sweep_gather": "1", "sweep_maps": "1", "sweep": "1"}
 
 
 def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
@@ -153,3 +153,34 @@ def test_sweep_benchmark_splits_the_batch_time():
         assert 0 < t[f"sim_{kind}"] and 0 < t[f"metrics_{kind}"]
         assert t[f"sim_{kind}"] + t[f"metrics_{kind}"] <= t[kind]
     assert sweep.ride.indicators is ride.indicators and "timed" not in ride.indicators.__qualname__  # unwrapped
+
+
+def test_design_map_shows_seed_medians_iqr_and_ltr_thresholds(result):
+    from matplotlib.patches import Rectangle
+
+    from sloshride.plotting import sweep as plots
+
+    ds = result.copy()
+    # seeds 1, 2, 3 give 0.5, 0.7, 1.3 times a base: median 0.7 base, IQR (1.0 - 0.6) base = 0.4 base
+    base = xr_full_like(ds.load_transfer_ratio_peak, ds.fill * 1.0 + 0.1 * ds.slosh)
+    ds["load_transfer_ratio_peak"] = base * ds.seed.copy(data=[0.5, 0.7, 1.3])
+    fig = plots.design_map(ds, "load_transfer_ratio_peak", sweep="test")
+    axes = fig.axes
+    off = axes[0]  # row slosh off, class C; cells (fill 0.4, 0.5) x (speed 1.4, 2.8)
+    texts = sorted(t.get_text() for t in off.texts)
+    assert texts == sorted(f"{0.7 * f:.2f}\nIQR {0.4 * f:.2f}" for f in (0.4, 0.5) for _ in (1.4, 2.8))
+    hatched = [p for p in off.patches if isinstance(p, Rectangle) and p.get_hatch()]
+    assert hatched == []  # medians 0.28 and 0.35: below 0.6
+    on = axes[len(ds.road_class)]  # row slosh on: medians 0.7 (0.4 + 0.1) = 0.35, 0.7 x 0.6 = 0.42
+    assert not [p for p in on.patches if p.get_hatch()]
+    ds["load_transfer_ratio_peak"] = 2.0 * ds.load_transfer_ratio_peak  # medians 0.56 .. 0.84 (off), 0.7 .. 0.84
+    fig = plots.design_map(ds, "load_transfer_ratio_peak", sweep="test")
+    n_hatched = [len([p for p in ax.patches if p.get_hatch() == "//"]) for ax in fig.axes[:2 * len(ds.road_class)]]
+    assert n_hatched == [2, 2, 4, 4]  # off: fill 0.5 (0.70) passes 0.6, fill 0.4 (0.56) not; on: all (>= 0.7)
+    assert fig.get_suptitle().startswith("Sweep test: peak |load transfer ratio|")
+    assert plots.map_names() == ["ltr_peak", "wk_rms", "roll_rms"]
+
+
+def xr_full_like(template, values):
+    """`values` broadcast to the dimensions of `template`."""
+    return values.broadcast_like(template).transpose(*template.dims)

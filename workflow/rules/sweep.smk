@@ -1,10 +1,20 @@
 # Ride sweeps (optional config.yaml `sweep` block): fill x ISO 8608 class x speed x seed x slosh off/on,
 # metrics only. `snakemake -j2 sweep` runs every configured sweep: `batches` jobs per sweep, each a
 # contiguous slice of its road cases, gathered into results/sweep/<name>.nc. Not part of `all`.
-# Input functions and resource models: common.smk.
+# `snakemake -j2 sweep` also draws design maps per sweep (results/sweep/<name>/map_<indicator>.png, report
+# category "Sweep"). Input functions and resource models: common.smk.
+from sloshride.plotting import sweep as sweep_plots
+
+
+def get_sweep_maps(wildcards):
+    """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
+    return [f"results/sweep/{name}/map_{stem}.png" for name in config.get("sweep", {}) for stem in sweep_plots.map_names()]
+
+
 rule sweep:
     input:
         get_sweep_outputs,
+        get_sweep_maps,
 
 
 rule sweep_batch:
@@ -53,3 +63,28 @@ rule sweep_gather:
         mem_mb=1000,
     script:
         "../scripts/sweep_gather.py"
+
+
+rule sweep_maps:
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
+    input:
+        "results/sweep/{name}.nc",
+    output:
+        **{
+            stem: report(
+                f"results/sweep/{{name}}/map_{stem}.png",
+                caption=f"../report/sweep_{stem}.rst",
+                category="Sweep",
+                subcategory="{name}",
+            )
+            for stem in sweep_plots.map_names()
+        },
+    log:
+        "logs/sweep_maps/{name}.log",
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    script:
+        "../scripts/sweep_maps.py"
