@@ -8,7 +8,11 @@ from sloshride.plotting import sweep as sweep_plots
 
 def get_sweep_maps(wildcards):
     """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
-    return [f"results/sweep/{name}/map_{stem}.png" for name in config.get("sweep", {}) for stem in sweep_plots.map_names()]
+    return [
+        f"results/sweep/{name}/map_{stem}.png"
+        for name in config.get("sweep", {})
+        for stem in sweep_plots.map_names()
+    ]
 
 
 rule sweep:
@@ -18,56 +22,54 @@ rule sweep:
 
 
 rule sweep_batch:
-    wildcard_constraints:
-        name=r"[A-Za-z0-9_\-]+",
-        batch=r"\d+",
     input:
         parameters=sweep_parameters,
     output:
         "results/sweep/{name}/batch_{batch}.nc",
+    log:
+        "logs/sweep_batch/{name}/batch_{batch}.log",
+    benchmark:
+        "benchmarks/sweep_batch/{name}/batch_{batch}.tsv"
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
+        batch=r"\d+",
+    threads: 1
+    resources:
+        runtime=sweep_batch_runtime,
+        mem_mb=sweep_batch_mem_mb,
     params:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
         halfcar=config["halfcar"],
         tank=config["tank"],
-    log:
-        "logs/sweep_batch/{name}/batch_{batch}.log",
-    benchmark:
-        "benchmarks/sweep_batch/{name}/batch_{batch}.tsv"
-    threads: 1
-    resources:
-        runtime=sweep_batch_runtime,
-        mem_mb=sweep_batch_mem_mb,
     script:
         "../scripts/sweep_batch.py"
 
 
 rule sweep_gather:
-    wildcard_constraints:
-        name=r"[A-Za-z0-9_\-]+",
     input:
         batches=get_sweep_batches,
         parameters=sweep_parameters,
     output:
         "results/sweep/{name}.nc",
+    log:
+        "logs/sweep_gather/{name}.log",
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1000,
     params:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
         tank=config["tank"],
         halfcar=config["halfcar"],
-    log:
-        "logs/sweep_gather/{name}.log",
-    threads: 1
-    resources:
-        runtime=10,
-        mem_mb=1000,
     script:
         "../scripts/sweep_gather.py"
 
 
 rule sweep_maps:
-    wildcard_constraints:
-        name=r"[A-Za-z0-9_\-]+",
     input:
         "results/sweep/{name}.nc",
     output:
@@ -82,6 +84,8 @@ rule sweep_maps:
         },
     log:
         "logs/sweep_maps/{name}.log",
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
     threads: 1
     resources:
         runtime=10,
