@@ -1,6 +1,7 @@
 """Ride sweeps: batching, agreement with the half-car stage, exact class scaling, the workflow target."""
 
 import dataclasses
+import re
 import shutil
 import subprocess
 import sys
@@ -184,3 +185,46 @@ def test_design_map_shows_seed_medians_iqr_and_ltr_thresholds(result):
 def xr_full_like(template, values):
     """`values` broadcast to the dimensions of `template`."""
     return values.broadcast_like(template).transpose(*template.dims)
+
+
+def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_direct_runs(params):
+    stiffness = [12000.0, 16000.0, 24000.0]
+    spec = {**SPEC, "road_classes": ["D"], "speeds": [2.0], "seeds": [4, 5], "batches": 2,
+            "vehicle": {"suspension_stiffness": stiffness}}
+    swept = run(params, spec)
+    assert swept.body_acceleration_rms.dims == ("fill", "road_class", "speed", "seed", "suspension_stiffness", "slosh")
+    assert swept.roll_angle_lag.dims == ("fill", "road_class", "speed", "seed", "suspension_stiffness")
+    assert list(swept.suspension_stiffness.values) == stiffness and swept.suspension_stiffness.attrs["units"] == "N/m"
+    assert swept.attrs["n_scenarios"] == 3 * 2 * 2 * 2
+    roads = {"r": sweep.road_spec("D", 5, coherence=0.0)}
+    for k in stiffness:
+        vehicle = dataclasses.replace(VEHICLE, suspension_stiffness=k, speed=2.0)
+        h = ride.simulate_stage(params, tank=TANK, vehicle=vehicle, roads=roads, duration=SPEC["duration"],
+                                dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={})
+        m = ride.metrics_dataset(h, roads=roads, speed=2.0, settle_band=0.05)
+        here = swept.sel(road_class="D", speed=2.0, seed=5, suspension_stiffness=k)
+        for name in ("body_acceleration_wk_rms", "roll_angle_rms", "load_transfer_ratio_peak", "roll_angle_lag",
+                     "suspension_deflection_peak", "roll_angle_rms_slosh_change"):
+            np.testing.assert_allclose(here[name].values, m[name].isel(road=0).values, rtol=1e-12, atol=0,
+                                       err_msg=f"{name} at k = {k}")
+    # stiffer suspension, less deflection: the parameter reached the systems
+    defl = swept.suspension_deflection_rms.sel(road_class="D", speed=2.0, seed=5, slosh=1, fill=0.5).values
+    assert defl[0] > defl[1] > defl[2]
+
+
+@pytest.mark.parametrize("vehicle, message", [
+    ({"suspension_stiffness": []}, "sweep.small.vehicle.suspension_stiffness = []: give a non-empty list"),
+    ({"suspension_stiffness": [-100.0, 16000.0]}, "sweep.small.vehicle.suspension_stiffness: -100.0 is not allowed"),
+    ({"tank_height": [0.1]}, "'tank_height' is not a vehicle parameter a sweep can vary; allowed: "
+                             "suspension_stiffness, suspension_damping, track_width"),
+])
+def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        sweep.check_design({**SPEC, "vehicle": vehicle}, name="small")
+    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
+    config = yaml.safe_load(text)
+    config["sweep"]["small"]["vehicle"] = vehicle
+    proc = dry_run(tmp_path, yaml.safe_dump(config))
+    assert proc.returncode != 0 and "sweep_batch" not in proc.stdout
+    output = proc.stderr + proc.stdout
+    assert "vehicle" in output and ("tank_height" in output or "suspension_stiffness" in output), output[-2000:]

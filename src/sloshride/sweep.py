@@ -20,6 +20,13 @@ behind :func:`sloshride.ride.metrics_dataset` of the half-car stage), so no
 more than one chunk of histories is ever held and no Dataset is built per
 chunk.
 
+A sweep may also vary vehicle parameters (``vehicle``: lists of
+:data:`DESIGN_PARAMETERS` values): every road case then drives every
+*design point* (their product), each fill and slosh state, and every varied
+parameter becomes a dimension of the gathered sweep, between ``seed`` and
+``slosh``; the scenario order is ``(road_class, speed, seed, *design, fill,
+slosh)``.
+
 The seed is the road's seed: the same seed gives the same standard normal
 draws at every class and speed (common random numbers), so two classes at
 one seed and speed differ only by the class's amplitude ``sqrt(Gd(n0))``.
@@ -27,6 +34,7 @@ one seed and speed differ only by the class's amplitude ``sqrt(Gd(n0))``.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from collections.abc import Mapping, Sequence
 
@@ -46,6 +54,13 @@ CASE_DIMS = ("road_class", "speed", "seed")
 DIMS = ("fill", *CASE_DIMS, "slosh")
 #: Indicators of :func:`sloshride.ride.metrics_dataset` a sweep leaves out: bump-only, NaN on ISO 8608 roads.
 BUMP_ONLY = ("roll_settling_time", "roll_settling_time_slosh_change")
+#: Vehicle parameters a sweep may vary (config.yaml ``sweep.<name>.vehicle``), with their coordinate attributes.
+#: Each varied parameter becomes a dimension of the gathered sweep, in this order, between ``seed`` and ``slosh``.
+DESIGN_PARAMETERS = {
+    "suspension_stiffness": {"units": "N/m", "long_name": "suspension stiffness, each side"},
+    "suspension_damping": {"units": "N s/m", "long_name": "suspension damping, each side"},
+    "track_width": {"units": "m", "long_name": "track width (lateral distance between the tyres)"},
+}
 #: Attributes of the road-case coordinates.
 COORD_ATTRS = {
     "road_class": {"long_name": "ISO 8608 road class"},
@@ -61,9 +76,50 @@ def road_cases(spec: Mapping) -> list[tuple[str, float, int]]:
                                   (int(s) for s in spec["seeds"])))
 
 
+def design_dims(spec: Mapping) -> list[str]:
+    """Vehicle parameters the sweep `spec` varies, in :data:`DESIGN_PARAMETERS` order."""
+    return [name for name in DESIGN_PARAMETERS if name in spec.get("vehicle", {})]
+
+
+def design_points(spec: Mapping) -> list[dict[str, float]]:
+    """Vehicle parameter values of every design point (product of the varied lists, last varying fastest).
+
+    ``[{}]`` (one point, the stage's vehicle) when the sweep varies none.
+    """
+    dims = design_dims(spec)
+    return [dict(zip(dims, values)) for values in
+            itertools.product(*(map(float, spec["vehicle"][d]) for d in dims))]
+
+
+def check_design(spec: Mapping, *, name: str) -> None:
+    """``ValueError`` naming ``sweep.<name>.vehicle.<parameter>`` for an unknown, empty or non-positive entry.
+
+    The schema says the same; this check also serves callers that do not validate.
+    """
+    for key, values in spec.get("vehicle", {}).items():
+        where = f"sweep.{name}.vehicle.{key}"
+        if key not in DESIGN_PARAMETERS:
+            raise ValueError(f"{where}: {key!r} is not a vehicle parameter a sweep can vary; allowed: "
+                             f"{', '.join(DESIGN_PARAMETERS)}")
+        values = list(values) if isinstance(values, list | tuple) else None
+        if not values:
+            raise ValueError(f"{where} = {spec['vehicle'][key]!r}: give a non-empty list of values")
+        bad = [v for v in values if not isinstance(v, int | float) or not np.isfinite(v) or v <= 0]
+        if bad:
+            raise ValueError(f"{where}: {bad[0]!r} is not allowed; allowed: finite values > 0 "
+                             f"({DESIGN_PARAMETERS[key]['units']})")
+        if len(set(values)) != len(values):
+            raise ValueError(f"{where}: values repeat ({values}); give each once")
+
+
+def scenarios_per_case(spec: Mapping) -> int:
+    """Scenarios driven by one road case: design points x fills x slosh off/on."""
+    return len(design_points(spec)) * len(spec["fills"]) * len(SLOSH)
+
+
 def scenario_count(spec: Mapping) -> int:
-    """Number of scenarios ``n_fill n_class n_speed n_seed 2`` of a sweep."""
-    return len(spec["fills"]) * len(road_cases(spec)) * len(SLOSH)
+    """Number of scenarios ``n_design n_fill n_class n_speed n_seed 2`` of a sweep."""
+    return scenarios_per_case(spec) * len(road_cases(spec))
 
 
 def batch_slices(n_cases: int, batches: int) -> list[slice]:
@@ -78,9 +134,9 @@ def batch_slices(n_cases: int, batches: int) -> list[slice]:
     return [slice(lo, hi) for lo, hi in itertools.pairwise(edges)]
 
 
-def cases_per_chunk(n_fills: int) -> int:
+def cases_per_chunk(n_fills: int, n_designs: int = 1) -> int:
     """Road cases simulated together: :data:`sloshride.simulate.CALLABLE_CHUNK` scenarios, at least one case."""
-    return max(1, simulate.CALLABLE_CHUNK // (n_fills * len(SLOSH)))
+    return max(1, simulate.CALLABLE_CHUNK // (n_designs * n_fills * len(SLOSH)))
 
 
 def road_spec(road_class: str, seed: int, *, coherence: float) -> dict:
@@ -100,7 +156,8 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
         :func:`sloshride.ride.select_parameters`.
     spec : mapping
         One config.yaml ``sweep`` entry: ``fills``, ``road_classes``,
-        ``speeds``, ``seeds``, ``coherence``, ``duration``, ``dt``, ``batches``.
+        ``speeds``, ``seeds``, ``coherence``, ``duration``, ``dt``, ``batches``
+        and optionally ``vehicle`` (lists of vehicle parameter values).
     batch : int
         Batch index, ``0 <= batch < spec["batches"]``.
     tank, vehicle, hold, gravity_roll_stiffness, settle_band
@@ -111,10 +168,11 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     Returns
     -------
     xarray.Dataset
-        Indicators over ``(road_case, fill, slosh)`` (slosh changes and the
-        roll lag over ``(road_case, fill)``); ``road_case`` is the index into
-        :func:`road_cases`, with ``road_class``, ``speed``, ``seed`` as
-        coordinates along it.
+        Indicators over ``(road_case, design, fill, slosh)`` (slosh changes
+        and the roll lag over ``(road_case, design, fill)``); ``road_case``
+        is the index into :func:`road_cases`, with ``road_class``, ``speed``,
+        ``seed`` as coordinates along it, ``design`` the index into
+        :func:`design_points`, with the varied vehicle parameters along it.
     """
     fills = np.asarray(spec["fills"], dtype=float)
     if not np.array_equal(params.fill.values, fills):
@@ -127,10 +185,12 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     duration, dt, coherence = float(spec["duration"]), float(spec["dt"]), float(spec["coherence"])
     time = time_grid(duration, dt)
 
-    per_case = [halfcar.build_system(vehicle, ride.liquid_at(tank, f, params.sel(fill=f)), slosh=bool(s),
+    designs = design_points(spec)
+    liquids = [ride.liquid_at(tank, f, params.sel(fill=f)) for f in fills]
+    per_case = [halfcar.build_system(dataclasses.replace(vehicle, **design), liquid, slosh=bool(s),
                                      gravity_roll_stiffness=gravity_roll_stiffness)
-                for f in fills for s in SLOSH]
-    chunk = cases_per_chunk(fills.size)
+                for design in designs for liquid in liquids for s in SLOSH]
+    chunk = cases_per_chunk(fills.size, len(designs))
 
     def case_name(k: int) -> str:
         return f"case_{k}"
@@ -149,12 +209,12 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     attrs: dict[str, dict] = {}
 
     def reduce(out: Mapping[str, np.ndarray], sl: slice) -> dict[str, np.ndarray]:
-        shape = (len(chunk_cases(sl)), fills.size, len(SLOSH), time.size)  # scenario order (case, fill, slosh)
+        shape = (len(chunk_cases(sl)), len(designs), fills.size, len(SLOSH), time.size)  # scenario order
         hist = {name: out[name].reshape(shape) for name in ride.HISTORIES}
-        static = out["static_tyre_load_left"].reshape(shape[:3])
+        static = out["static_tyre_load_left"].reshape(shape[:4])
         # every road of a sweep is ISO 8608: no bump, no settling time (settle_after=None)
         values = ride.indicators(hist, time, static_tyre_load=static,
-                                 free_surface_width=tank.free_surface_width(fills)[None, :, None],
+                                 free_surface_width=tank.free_surface_width(fills)[None, None, :, None],
                                  settle_after=None, settle_band=settle_band)
         attrs.update({name: {"units": unit, "long_name": long_name} for name, (_, unit, long_name) in values.items()})
         return {name: v for name, (v, _, _) in values.items()}
@@ -164,17 +224,21 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
                                chunk_size=chunk * len(per_case), reduce=reduce)
     case_coords = {dim: ("road_case", [cases[k][i] for k in mine], COORD_ATTRS[dim])
                    for i, dim in enumerate(CASE_DIMS)}
+    design_coords = {dim: ("design", [d[dim] for d in designs], DESIGN_PARAMETERS[dim]) for dim in design_dims(spec)}
     ds = xr.Dataset(coords={"road_case": ("road_case", mine, {"long_name": "index of the road case in the sweep"}),
-                            **case_coords, "fill": fill_coord(fills),
+                            **case_coords,
+                            "design": ("design", np.arange(len(designs)),
+                                       {"long_name": "index of the vehicle design point (sweep.<name>.vehicle)"}),
+                            **design_coords, "fill": fill_coord(fills),
                             "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS)})
     for name, v in values.items():
-        ds[name] = (("road_case", "fill", "slosh")[:v.ndim], v, attrs[name])
+        ds[name] = (("road_case", "design", "fill", "slosh")[:v.ndim], v, attrs[name])
     return ds
 
 
 def gather(batches: Sequence[xr.Dataset], spec: Mapping, *, params: xr.Dataset, tank: Tank,
            attrs: Mapping) -> xr.Dataset:
-    """The sweep over ``(fill, road_class, speed, seed, slosh)`` from its batches.
+    """The sweep over ``(fill, road_class, speed, seed, *varied vehicle parameters, slosh)`` from its batches.
 
     Every road case must appear exactly once across `batches`. The
     equivalent-model parameters used (``params`` at the sweep's fills) and
@@ -190,16 +254,24 @@ def gather(batches: Sequence[xr.Dataset], spec: Mapping, *, params: xr.Dataset, 
     for dim in CASE_DIMS:
         if list(ds[dim].values) != [c[CASE_DIMS.index(dim)] for c in cases]:
             raise ValueError(f"batches' {dim} coordinate does not match the sweep's road cases")
+    ddims, designs = design_dims(spec), design_points(spec)
+    for dim in ddims:
+        if list(ds[dim].values) != [d[dim] for d in designs]:
+            raise ValueError(f"batches' {dim} coordinate does not match the sweep's vehicle design points")
     fills = np.asarray(spec["fills"], dtype=float)
+    design_grid = {dim: [float(v) for v in spec["vehicle"][dim]] for dim in ddims}
     out = xr.Dataset(coords={"fill": fill_coord(fills),
                              **{dim: (dim, grid[dim], COORD_ATTRS[dim]) for dim in CASE_DIMS},
+                             **{dim: (dim, design_grid[dim], DESIGN_PARAMETERS[dim]) for dim in ddims},
                              "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS)}, attrs=dict(attrs))
-    case_shape = tuple(len(grid[dim]) for dim in CASE_DIMS)
+    dims = ("fill", *CASE_DIMS, *ddims, "slosh")
+    head = tuple(len(grid[dim]) for dim in CASE_DIMS) + tuple(len(design_grid[dim]) for dim in ddims)
     for name, var in ds.data_vars.items():
-        v = var.values.reshape(case_shape + var.shape[1:])  # (class, speed, seed, fill[, slosh])
-        out[name] = (DIMS[:v.ndim], np.moveaxis(v, 3, 0), dict(var.attrs))
+        v = var.values.reshape(head + var.shape[2:])  # (class, speed, seed, *design, fill[, slosh])
+        out[name] = (dims[:v.ndim], np.moveaxis(v, len(head), 0), dict(var.attrs))
     for var in ("sloshing_mass", "natural_frequency", "damping_ratio", "interpolated", "flagged_source"):
         out[f"equivalent_{var}"] = ("fill", params[var].values, dict(params[var].attrs))
     out["liquid_mass"] = ("fill", tank.liquid_mass(fills), {"units": "kg", "long_name": "liquid mass"})
-    out.attrs.update(n_scenarios=scenario_count(spec), scenario_order="(road_class, speed, seed, fill, slosh)")
+    out.attrs.update(n_scenarios=scenario_count(spec),
+                     scenario_order=f"({', '.join([*CASE_DIMS, *ddims, 'fill', 'slosh'])})")
     return out

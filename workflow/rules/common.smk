@@ -124,12 +124,16 @@ def sweep_config(name):
 
 
 def _check_sweeps():
-    """Stop the run at parse time on a sweep whose batch count cannot work."""
+    """Stop the run at parse time on a sweep whose batch count or vehicle design points cannot work."""
     for name, spec in config.get("sweep", {}).items():
         try:
             sloshride_sweep.batch_slices(len(sloshride_sweep.road_cases(spec)), spec["batches"])
         except ValueError as err:
             raise WorkflowError(f"config.yaml: sweep.{name}.batches: {err}") from None
+        try:
+            sloshride_sweep.check_design(spec, name=name)
+        except ValueError as err:
+            raise WorkflowError(f"config.yaml: {err}") from None
 
 
 _check_sweeps()
@@ -155,11 +159,12 @@ def sweep_parameters(wildcards):
 def _sweep_sizes(wildcards):
     """(scenarios in the largest batch, scenarios in one simulation chunk, time samples) of a sweep."""
     spec = sweep_config(wildcards.name)
-    per_case = len(spec["fills"]) * len(sloshride_sweep.SLOSH)
+    per_case = sloshride_sweep.scenarios_per_case(spec)
     n_cases = len(sloshride_sweep.road_cases(spec))
     samples = time_grid(spec["duration"], spec["dt"]).size
+    n_designs = len(sloshride_sweep.design_points(spec))
     return (math.ceil(n_cases / spec["batches"]) * per_case,
-            sloshride_sweep.cases_per_chunk(len(spec["fills"])) * per_case, samples)
+            sloshride_sweep.cases_per_chunk(len(spec["fills"]), n_designs) * per_case, samples)
 
 
 def sweep_batch_runtime(wildcards, attempt):

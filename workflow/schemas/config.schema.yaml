@@ -380,6 +380,19 @@ properties:
              description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
         batches: {type: integer, minimum: 1,
                   description: "jobs per sweep, each a contiguous slice of the road cases; at most classes x speeds x seeds"}
+        vehicle:
+          type: object
+          additionalProperties: false
+          description: >-
+            vehicle parameters to vary (optional): each a list of values replacing halfcar.vehicle's; every
+            combination is simulated and each varied parameter is a dimension of the sweep's NetCDF
+          properties:
+            suspension_stiffness: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                                   description: "suspension stiffness, each side, N/m"}
+            suspension_damping: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                                 description: "suspension damping, each side, N s/m"}
+            track_width: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                          description: "track width, m"}
   cfd:
     type: object
     additionalProperties: false
