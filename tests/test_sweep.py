@@ -215,8 +215,8 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
 @pytest.mark.parametrize("vehicle, message", [
     ({"suspension_stiffness": []}, "sweep.small.vehicle.suspension_stiffness = []: give a non-empty list"),
     ({"suspension_stiffness": [-100.0, 16000.0]}, "sweep.small.vehicle.suspension_stiffness: -100.0 is not allowed"),
-    ({"tank_height": [0.1]}, "'tank_height' is not a vehicle parameter a sweep can vary; allowed: "
-                             "suspension_stiffness, suspension_damping, track_width"),
+    ({"tank_height": [0.1]}, ("'tank_height' is not a vehicle parameter a sweep can vary; allowed: "
+                              "suspension_stiffness, suspension_damping, track_width")),
 ])
 def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
     with pytest.raises(ValueError, match=re.escape(message)):
