@@ -265,11 +265,11 @@ def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time
     dims = ("fill", "road", "slosh", "time")
     decay = np.exp(-t)
     h = xr.Dataset(coords={"fill": [0.3, 0.7], "road": ["bump", "rough"], "slosh": [0, 1], "time": t})
-    for name in ride.HISTORIES:
+    for name in ride.INDICATOR_INPUTS:
         h[name] = (dims, decay * np.cumsum(rng.standard_normal((*shape, n)), axis=-1) * 1e-2)
     # roll: damped oscillations that settle inside the record; slosh on lags slosh off
-    freq, phase = rng.uniform(1.0, 1.5, (*shape, 1)), rng.uniform(0, 1, (*shape, 1))
-    h["roll_angle"] = (dims, 0.02 * np.exp(-2 * t) * np.sin(2 * np.pi * freq * (t - 0.05 * phase)))
+    freq, phase = np.linspace(1.0, 1.5, 8).reshape(*shape, 1), np.linspace(0, 1, 8).reshape(*shape, 1)
+    h["roll_angle"] = (dims, 0.02 * np.exp(-3 * t) * np.sin(2 * np.pi * freq * (t - 0.05 * phase)))
     h["static_tyre_load"] = (dims[:3], rng.uniform(500, 900, shape))
     h["free_surface_width"] = ("fill", [0.5, 0.55])
     roads = {"bump": {"type": "bump", "right_start": 0.5, "length": 0.5}, "rough": {"type": "iso8608"}}
@@ -286,7 +286,7 @@ def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time
     per = {}
     for index in np.ndindex(*shape):
         i, j, _ = index
-        x = {name: h[name].values[index] for name in ride.HISTORIES}
+        x = {name: h[name].values[index] for name in ride.INDICATOR_INPUTS}
         aw = sosfilt(wk, x["body_acceleration"])
         tyre_rms = max(rms(x["tyre_load_dynamic_left"]), rms(x["tyre_load_dynamic_right"]))
         values = {

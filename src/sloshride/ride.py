@@ -23,6 +23,14 @@ HISTORIES = ("body_acceleration", "roll_angle", "roll_rate", "roll_acceleration"
              "suspension_deflection_right", "tyre_load_dynamic_left", "tyre_load_dynamic_right",
              "slosh_displacement", "load_transfer_ratio")
 ROAD_TYPES = ("bump", "iso8608")
+#: Time histories :func:`indicators` reads (a subset of :data:`HISTORIES`).
+INDICATOR_INPUTS = ("body_acceleration", "roll_angle", "roll_rate", "roll_acceleration", "suspension_deflection_left",
+                    "suspension_deflection_right", "tyre_load_dynamic_left", "tyre_load_dynamic_right",
+                    "slosh_displacement", "load_transfer_ratio")
+#: Slosh states along the slosh axis of :func:`indicators`: 0 = liquid frozen, 1 = equivalent slosh model.
+SLOSH = (0, 1)
+#: Largest lag searched between the roll angles with slosh on and off, s.
+MAX_ROLL_LAG = 1.0
 
 
 def road_tracks(spec: Mapping, *, name: str, speed: float, duration: float, dt: float) -> np.ndarray:
@@ -118,7 +126,7 @@ def metrics_dataset(h: xr.Dataset, *, roads: Mapping[str, Mapping], speed: float
     """
     h = h.sel(slosh=list(SLOSH)) if list(h.slosh.values) != list(SLOSH) else h
     dims = ("fill", "road", "slosh", "time")
-    hist = {name: h[name].transpose(*dims).values for name in HISTORIES}
+    hist = {name: h[name].transpose(*dims).values for name in INDICATOR_INPUTS}
     after = np.array([roads[n]["right_start"] + roads[n]["length"] / speed if roads[n]["type"] == "bump" else np.nan
                       for n in h.road.values])
     values = indicators(hist, h.time.values, static_tyre_load=h.static_tyre_load.transpose(*dims[:3]).values,
@@ -127,12 +135,6 @@ def metrics_dataset(h: xr.Dataset, *, roads: Mapping[str, Mapping], speed: float
     return xr.Dataset({name: (dims[:v.ndim], v, {"units": unit, "long_name": long_name})
                        for name, (v, unit, long_name) in values.items()},
                       coords={k: h[k] for k in dims[:3]}, attrs=dict(h.attrs))
-
-
-#: Slosh states along the slosh axis of :func:`indicators`: 0 = liquid frozen, 1 = equivalent slosh model.
-SLOSH = (0, 1)
-#: Largest lag searched between the roll angles with slosh on and off, s.
-MAX_ROLL_LAG = 1.0
 
 
 def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_load: np.ndarray,
@@ -151,7 +153,7 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
     Parameters
     ----------
     hist : mapping of str to ndarray
-        :data:`HISTORIES`, each ``(..., 2, n)``.
+        :data:`INDICATOR_INPUTS` (more keys are ignored), each ``(..., 2, n)``.
     time : ndarray
         Uniform sample times, s, shape ``(n,)``.
     static_tyre_load : ndarray
@@ -171,7 +173,7 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
     """
     t = np.asarray(time, dtype=float)
     dt = float(t[1] - t[0])
-    hist = {name: _time_contiguous(hist[name]) for name in HISTORIES}
+    hist = {name: _time_contiguous(hist[name]) for name in INDICATOR_INPUTS}
     out: dict[str, tuple[np.ndarray, str, str]] = {}
 
     def put(name: str, values: np.ndarray, unit: str, long_name: str) -> None:

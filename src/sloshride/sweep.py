@@ -210,7 +210,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
 
     def reduce(out: Mapping[str, np.ndarray], sl: slice) -> dict[str, np.ndarray]:
         shape = (len(chunk_cases(sl)), len(designs), fills.size, len(SLOSH), time.size)  # scenario order
-        hist = {name: out[name].reshape(shape) for name in ride.HISTORIES}
+        hist = {name: out[name].reshape(shape) for name in ride.INDICATOR_INPUTS}
         static = out["static_tyre_load_left"].reshape(shape[:4])
         # every road of a sweep is ISO 8608: no bump, no settling time (settle_after=None)
         values = ride.indicators(hist, time, static_tyre_load=static,
@@ -220,7 +220,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
         return {name: v for name, (v, _, _) in values.items()}
 
     values = simulate.simulate(per_case * len(mine), road, dt, hold=hold,
-                               outputs=[*ride.HISTORIES, "static_tyre_load_left"],
+                               outputs=[*ride.INDICATOR_INPUTS, "static_tyre_load_left"],
                                chunk_size=chunk * len(per_case), reduce=reduce)
     case_coords = {dim: ("road_case", [cases[k][i] for k in mine], COORD_ATTRS[dim])
                    for i, dim in enumerate(CASE_DIMS)}
