@@ -110,6 +110,11 @@ def check_design(spec: Mapping, *, name: str) -> None:
                              f"({DESIGN_PARAMETERS[key]['units']})")
         if len(set(values)) != len(values):
             raise ValueError(f"{where}: values repeat ({values}); give each once")
+    if "track_width" in spec.get("vehicle", {}) and isinstance(spec.get("coherence"), str):
+        # an isotropic two-track road depends on the track width: each design would need its own road
+        raise ValueError(f"sweep.{name}.vehicle.track_width is varied, but sweep.{name}.coherence = "
+                         f"{spec['coherence']!r} makes the road itself depend on the track width; allowed: "
+                         "a numeric coherence (0 independent .. 1 identical tracks) with a track-width sweep")
 
 
 def scenarios_per_case(spec: Mapping) -> int:
