@@ -219,10 +219,6 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
                               "suspension_stiffness, suspension_damping, track_width")),
 ])
 def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
-    if vehicle == {"suspension_stiffness": []}:  # and a track-width sweep on roads that depend on the track width
-        with pytest.raises(ValueError, match="makes the road itself depend on the track width"):
-            sweep.check_design({**SPEC, "coherence": "isotropic", "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
-        sweep.check_design({**SPEC, "coherence": 0.5, "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
     with pytest.raises(ValueError, match=re.escape(message)):
         sweep.check_design({**SPEC, "vehicle": vehicle}, name="small")
     text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
@@ -232,3 +228,9 @@ def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
     assert proc.returncode != 0 and "sweep_batch" not in proc.stdout
     output = proc.stderr + proc.stdout
     assert "vehicle" in output and ("tank_height" in output or "suspension_stiffness" in output), output[-2000:]
+
+
+def test_track_width_designs_need_roads_that_do_not_depend_on_the_track_width():
+    with pytest.raises(ValueError, match="makes the road itself depend on the track width"):
+        sweep.check_design({**SPEC, "coherence": "isotropic", "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
+    sweep.check_design({**SPEC, "coherence": 0.5, "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
