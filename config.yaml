@@ -182,6 +182,8 @@ sweep:
     duration: 20.0         # s
     dt: 0.001              # s
     batches: 4
+    # vehicle:               # optional design sweep: lists replacing halfcar.vehicle values; one NetCDF dimension each
+    #   suspension_stiffness: [12000.0, 16000.0, 24000.0]   # N/m (also suspension_damping, N s/m; track_width, m)
 
 # Open CFD stage (`snakemake -j2 cfd`, needs OpenFOAM: apt-get install openfoam): regenerates the openfoam dataset
 # in `output_dir`; data/raw/openfoam is the committed copy (point datasets.openfoam.moments/surfaces at output_dir

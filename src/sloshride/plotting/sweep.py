@@ -43,7 +43,9 @@ def map_names() -> list[str]:
 def _at_first_of_other_dims(da: xr.DataArray) -> tuple[xr.DataArray, str]:
     """`da` at the first value of every dimension not in :data:`MAP_DIMS`, and a note naming them."""
     extra = [d for d in da.dims if d not in MAP_DIMS]
-    note = ", ".join(f"{d} = {da[d].values[0]:g}" for d in extra)
+    note = ", ".join(f"{d} = {da[d].values[0]:g} {da[d].attrs.get('units', '')}".rstrip() for d in extra)
+    if extra:
+        note += " (first value of each varied vehicle parameter)"
     return da.isel({d: 0 for d in extra}), note
 
 
