@@ -207,6 +207,10 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
                      "suspension_deflection_peak", "roll_angle_rms_slosh_change"):
             np.testing.assert_allclose(here[name].values, m[name].isel(road=0).values, rtol=1e-12, atol=0,
                                        err_msg=f"{name} at k = {k}")
+    from sloshride.plotting import sweep as plots
+
+    fig = plots.design_map(swept, "roll_angle_rms", sweep="v")  # a map of a design sweep says which design it shows
+    assert "suspension_stiffness = 12000 N/m" in fig.get_suptitle()
     # stiffer suspension, less deflection: the parameter reached the systems
     defl = swept.suspension_deflection_rms.sel(road_class="D", speed=2.0, seed=5, slosh=1, fill=0.5).values
     assert defl[0] > defl[1] > defl[2]
