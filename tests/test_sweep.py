@@ -1,6 +1,7 @@
 """Ride sweeps: batching, agreement with the half-car stage, exact class scaling, the workflow target."""
 
 import dataclasses
+import re
 import shutil
 import subprocess
 import sys
@@ -131,7 +132,7 @@ def test_sweep_target_is_batches_plus_one_gather(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     batches = yaml.safe_load(text)["sweep"]["small"]["batches"]
     counts = dict(line.split()[:2] for line in proc.stdout.splitlines() if line.startswith("sweep"))
-    assert counts == {"sweep_batch": str(batches), "sweep_gather": "1", "sweep": "1"}
+    assert counts == {"sweep_batch": str(batches), "sweep_gather": "1", "sweep_maps": "1", "sweep": "1"}
 
 
 def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
@@ -141,3 +142,99 @@ def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
     proc = dry_run(tmp_path / "bad", text.replace("source: paper_table4\n    fills", "source: nowhere\n    fills"))
     message = "sweep.small.source = 'nowhere' is not a key of halfcar.sources"
     assert proc.returncode != 0 and message in proc.stderr + proc.stdout
+
+
+def test_sweep_benchmark_splits_the_batch_time():
+    from sloshride import bench
+
+    spec = {**SPEC, "batches": 2, "duration": 2.0}
+    t = bench.time_sweep_batch(spec, batch=1)
+    assert t["scenarios"] == 6 * 2 * 2  # 6 of the 12 road cases x 2 fills x slosh off/on
+    for kind in ("wall", "cpu"):
+        assert 0 < t[f"sim_{kind}"] and 0 < t[f"metrics_{kind}"]
+        assert t[f"sim_{kind}"] + t[f"metrics_{kind}"] <= t[kind]
+    assert sweep.ride.indicators is ride.indicators and "timed" not in ride.indicators.__qualname__  # unwrapped
+
+
+def test_design_map_shows_seed_medians_iqr_and_ltr_thresholds(result):
+    from matplotlib.patches import Rectangle
+
+    from sloshride.plotting import sweep as plots
+
+    ds = result.copy()
+    # seeds 1, 2, 3 give 0.5, 0.7, 1.3 times a base: median 0.7 base, IQR (1.0 - 0.6) base = 0.4 base
+    base = xr_full_like(ds.load_transfer_ratio_peak, ds.fill * 1.0 + 0.1 * ds.slosh)
+    ds["load_transfer_ratio_peak"] = base * ds.seed.copy(data=[0.5, 0.7, 1.3])
+    fig = plots.design_map(ds, "load_transfer_ratio_peak", sweep="test")
+    axes = fig.axes
+    off = axes[0]  # row slosh off, class C; cells (fill 0.4, 0.5) x (speed 1.4, 2.8)
+    texts = sorted(t.get_text() for t in off.texts)
+    assert texts == sorted(f"{0.7 * f:.2f}\nIQR {0.4 * f:.2f}" for f in (0.4, 0.5) for _ in (1.4, 2.8))
+    hatched = [p for p in off.patches if isinstance(p, Rectangle) and p.get_hatch()]
+    assert hatched == []  # medians 0.28 and 0.35: below 0.6
+    on = axes[len(ds.road_class)]  # row slosh on: medians 0.7 (0.4 + 0.1) = 0.35, 0.7 x 0.6 = 0.42
+    assert not [p for p in on.patches if p.get_hatch()]
+    ds["load_transfer_ratio_peak"] = 2.0 * ds.load_transfer_ratio_peak  # medians 0.56 .. 0.84 (off), 0.7 .. 0.84
+    fig = plots.design_map(ds, "load_transfer_ratio_peak", sweep="test")
+    n_hatched = [len([p for p in ax.patches if p.get_hatch() == "//"]) for ax in fig.axes[:2 * len(ds.road_class)]]
+    assert n_hatched == [2, 2, 4, 4]  # off: fill 0.5 (0.70) passes 0.6, fill 0.4 (0.56) not; on: all (>= 0.7)
+    assert fig.get_suptitle().startswith("Sweep test: peak |load transfer ratio|")
+    assert plots.map_names() == ["ltr_peak", "wk_rms", "roll_rms"]
+
+
+def xr_full_like(template, values):
+    """`values` broadcast to the dimensions of `template`."""
+    return values.broadcast_like(template).transpose(*template.dims)
+
+
+def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_direct_runs(params):
+    stiffness = [12000.0, 16000.0, 24000.0]
+    spec = {**SPEC, "road_classes": ["D"], "speeds": [2.0], "seeds": [4, 5], "batches": 2,
+            "vehicle": {"suspension_stiffness": stiffness}}
+    swept = run(params, spec)
+    assert swept.body_acceleration_rms.dims == ("fill", "road_class", "speed", "seed", "suspension_stiffness", "slosh")
+    assert swept.roll_angle_lag.dims == ("fill", "road_class", "speed", "seed", "suspension_stiffness")
+    assert list(swept.suspension_stiffness.values) == stiffness and swept.suspension_stiffness.attrs["units"] == "N/m"
+    assert swept.attrs["n_scenarios"] == 3 * 2 * 2 * 2
+    roads = {"r": sweep.road_spec("D", 5, coherence=0.0)}
+    for k in stiffness:
+        vehicle = dataclasses.replace(VEHICLE, suspension_stiffness=k, speed=2.0)
+        h = ride.simulate_stage(params, tank=TANK, vehicle=vehicle, roads=roads, duration=SPEC["duration"],
+                                dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={})
+        m = ride.metrics_dataset(h, roads=roads, speed=2.0, settle_band=0.05)
+        here = swept.sel(road_class="D", speed=2.0, seed=5, suspension_stiffness=k)
+        for name in ("body_acceleration_wk_rms", "roll_angle_rms", "load_transfer_ratio_peak", "roll_angle_lag",
+                     "suspension_deflection_peak", "roll_angle_rms_slosh_change"):
+            np.testing.assert_allclose(here[name].values, m[name].isel(road=0).values, rtol=1e-12, atol=0,
+                                       err_msg=f"{name} at k = {k}")
+    from sloshride.plotting import sweep as plots
+
+    fig = plots.design_map(swept, "roll_angle_rms", sweep="v")  # a map of a design sweep says which design it shows
+    assert "suspension_stiffness = 12000 N/m" in fig.get_suptitle()
+    # stiffer suspension, less deflection: the parameter reached the systems
+    defl = swept.suspension_deflection_rms.sel(road_class="D", speed=2.0, seed=5, slosh=1, fill=0.5).values
+    assert defl[0] > defl[1] > defl[2]
+
+
+@pytest.mark.parametrize("vehicle, message", [
+    ({"suspension_stiffness": []}, "sweep.small.vehicle.suspension_stiffness = []: give a non-empty list"),
+    ({"suspension_stiffness": [-100.0, 16000.0]}, "sweep.small.vehicle.suspension_stiffness: -100.0 is not allowed"),
+    ({"tank_height": [0.1]}, ("'tank_height' is not a vehicle parameter a sweep can vary; allowed: "
+                              "suspension_stiffness, suspension_damping, track_width")),
+])
+def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        sweep.check_design({**SPEC, "vehicle": vehicle}, name="small")
+    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
+    config = yaml.safe_load(text)
+    config["sweep"]["small"]["vehicle"] = vehicle
+    proc = dry_run(tmp_path, yaml.safe_dump(config))
+    assert proc.returncode != 0 and "sweep_batch" not in proc.stdout
+    output = proc.stderr + proc.stdout
+    assert "vehicle" in output and ("tank_height" in output or "suspension_stiffness" in output), output[-2000:]
+
+
+def test_track_width_designs_need_roads_that_do_not_depend_on_the_track_width():
+    with pytest.raises(ValueError, match="makes the road itself depend on the track width"):
+        sweep.check_design({**SPEC, "coherence": "isotropic", "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
+    sweep.check_design({**SPEC, "coherence": 0.5, "vehicle": {"track_width": [0.7, 0.8]}}, name="s")

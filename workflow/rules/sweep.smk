@@ -1,55 +1,94 @@
 # Ride sweeps (optional config.yaml `sweep` block): fill x ISO 8608 class x speed x seed x slosh off/on,
 # metrics only. `snakemake -j2 sweep` runs every configured sweep: `batches` jobs per sweep, each a
 # contiguous slice of its road cases, gathered into results/sweep/<name>.nc. Not part of `all`.
-# Input functions and resource models: common.smk.
+# `snakemake -j2 sweep` also draws design maps per sweep (results/sweep/<name>/map_<indicator>.png, report
+# category "Sweep"). Input functions and resource models: common.smk.
+from sloshride.plotting import sweep as sweep_plots
+
+
+def get_sweep_maps(wildcards):
+    """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
+    return [
+        f"results/sweep/{name}/map_{stem}.png"
+        for name in config.get("sweep", {})
+        for stem in sweep_plots.map_names()
+    ]
+
+
 rule sweep:
     input:
         get_sweep_outputs,
+        get_sweep_maps,
 
 
 rule sweep_batch:
-    wildcard_constraints:
-        name=r"[A-Za-z0-9_\-]+",
-        batch=r"\d+",
     input:
         parameters=sweep_parameters,
     output:
         "results/sweep/{name}/batch_{batch}.nc",
+    log:
+        "logs/sweep_batch/{name}/batch_{batch}.log",
+    benchmark:
+        "benchmarks/sweep_batch/{name}/batch_{batch}.tsv"
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
+        batch=r"\d+",
+    threads: 1
+    resources:
+        runtime=sweep_batch_runtime,
+        mem_mb=sweep_batch_mem_mb,
     params:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
         halfcar=config["halfcar"],
         tank=config["tank"],
-    log:
-        "logs/sweep_batch/{name}/batch_{batch}.log",
-    benchmark:
-        "benchmarks/sweep_batch/{name}/batch_{batch}.tsv"
-    threads: 1
-    resources:
-        runtime=sweep_batch_runtime,
-        mem_mb=sweep_batch_mem_mb,
     script:
         "../scripts/sweep_batch.py"
 
 
 rule sweep_gather:
-    wildcard_constraints:
-        name=r"[A-Za-z0-9_\-]+",
     input:
         batches=get_sweep_batches,
         parameters=sweep_parameters,
     output:
         "results/sweep/{name}.nc",
+    log:
+        "logs/sweep_gather/{name}.log",
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1000,
     params:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
         tank=config["tank"],
         halfcar=config["halfcar"],
+    script:
+        "../scripts/sweep_gather.py"
+
+
+rule sweep_maps:
+    input:
+        "results/sweep/{name}.nc",
+    output:
+        **{
+            stem: report(
+                f"results/sweep/{{name}}/map_{stem}.png",
+                caption=f"../report/sweep_{stem}.rst",
+                category="Sweep",
+                subcategory="{name}",
+            )
+            for stem in sweep_plots.map_names()
+        },
     log:
-        "logs/sweep_gather/{name}.log",
+        "logs/sweep_maps/{name}.log",
+    wildcard_constraints:
+        name=r"[A-Za-z0-9_\-]+",
     threads: 1
     resources:
         runtime=10,
         mem_mb=1000,
     script:
-        "../scripts/sweep_gather.py"
+        "../scripts/sweep_maps.py"
