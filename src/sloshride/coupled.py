@@ -12,7 +12,8 @@ acceleration ``a_O = (a_y, a_z)`` (the half-car: ``a_y = 0``, ``a_z = Z_b''``).
 With ``R(theta)`` the rotation about x, gravity and ``a_O`` in the tank frame are
 ``R^T (0, -g)`` and ``R^T a_O``; the effective gravity felt in the tank frame is
 
-``g_eff = R^T ((0, -g) - a_O) = (-(g + a_z) sin(theta) - a_y cos(theta), -(g + a_z) cos(theta) + a_y sin(theta))``   (C1)
+``g_eff = R^T ((0, -g) - a_O)``
+``= (-(g + a_z) sin(theta) - a_y cos(theta), -(g + a_z) cos(theta) + a_y sin(theta))``          (C1)
 
 and a fluid particle at ``r`` (tank frame) feels in addition
 ``-Omega x (Omega x r) - dOmega/dt x r - 2 Omega x u``.
@@ -359,7 +360,7 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     ``roll_residual`` = the same for the change an unrelaxed update would
     make, ``theta[S_k] - theta[Q_k]`` (equal to the next ``roll_change``
     when the relaxation is 1, and not made small by a small relaxation),
-    and the relaxation factor used. Converged when ``roll_residual <
+    the roll's r.m.s. (rad) and the relaxation factor used. Converged when ``roll_residual <
     tolerance``; the result is then the pair (motion of ``Q_k``, loads).
     Update ``Q_(k+1) = Q_k + w_k r_k`` with ``w_k = relaxation`` (``constant``)
     or Aitken's dynamic factor ``w_k = -w_(k-1) r_(k-1).(r_k - r_(k-1)) /
@@ -386,7 +387,7 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
         answer = np.stack([s.vertical_force, s.roll_moment], axis=1)
         residual = answer - q
         roll = run.motion.roll_angle
-        record = {"iteration": k, "relaxation": float(weight),
+        record = {"iteration": k, "relaxation": float(weight), "roll_rms": float(rms(roll)),
                   "roll_change": float("nan") if previous_roll is None else _relative_rms(roll - previous_roll, roll)}
         if not (np.all(np.isfinite(answer)) and np.all(np.isfinite(roll))):
             record["roll_residual"] = float("nan")

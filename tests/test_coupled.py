@@ -1,0 +1,379 @@
+"""Tests of sloshride.coupled (no OpenFOAM).
+
+References independent of the code under test: the monolithic half-car with
+the slosh on (sloshride.halfcar + sloshride.simulate, its own block
+algorithm), closed forms of planar rigid-body kinematics, the centroid's
+inertial position differentiated numerically, and the frame's own Newton-Euler
+balance written from the half-car's suspension forces.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sloshride import GRAVITY as G
+from sloshride import road as roads
+from sloshride import simulate as sim
+from sloshride.coupled import (
+    CouplingError,
+    EquivalentFluid,
+    LiquidLoads,
+    TankMotion,
+    check_cases,
+    compare_loads,
+    couple,
+    largest_roll_window,
+    motion_table,
+    resample_loads,
+    rigid_part,
+    simulate_with_loads,
+    sloshing_part,
+)
+from sloshride.halfcar import LiquidParameters, VehicleParameters, build_system
+from sloshride.tank import Tank
+
+TANK = Tank(0.3, 1.0, 1000.0)
+VEHICLE = VehicleParameters()
+
+
+def liquid(fill: float, *, share: float = 0.5, omega: float = 6.0, xi: float = 0.05) -> LiquidParameters:
+    """Equivalent model with the conventions' heights h0 = R, h1 = R - g / omega^2."""
+    m1 = share * float(TANK.liquid_mass(fill))
+    return LiquidParameters.from_tank(TANK, fill, sloshing_mass=m1, stiffness=m1 * omega**2,
+                                      damping=2 * xi * omega * m1, fixed_height=TANK.radius,
+                                      sloshing_height=TANK.radius - G / omega**2)
+
+
+def bump(dt: float, duration: float = 3.0) -> np.ndarray:
+    t = roads.time_grid(duration, dt)
+    return roads.two_track_bump(t, speed=1.4, height=0.05, length=0.5, left_start=1.0, right_start=1.5,
+                                shape="cosine")
+
+
+def offset_road(dt: float, duration: float = 3.0) -> np.ndarray:
+    """Smooth two-track road that starts at unequal heights (the body starts tilted)."""
+    t = roads.time_grid(duration, dt)
+    return np.stack([0.01 + 0.02 * np.sin(2 * np.pi * 1.1 * t), -0.01 + 0.015 * np.sin(2 * np.pi * 1.7 * t + 1.0)])
+
+
+def rel_rms(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.sqrt(np.mean((a - b) ** 2)) / np.sqrt(np.mean(b**2)))
+
+
+def coupled_error(fill: float, road: np.ndarray, dt: float, **kw) -> tuple[float, object]:
+    lq = liquid(fill)
+    reference = sim.simulate(build_system(VEHICLE, lq, slosh=True), road[None], dt, outputs=["roll_angle"])
+    res = couple(build_system(VEHICLE, lq, slosh=False), road, dt, EquivalentFluid(lq), case=f"fill {fill}",
+                 **{"tolerance": 1e-10, "max_iterations": 60, **kw})
+    return rel_rms(res.solution.motion.roll_angle, reference["roll_angle"][0]), res
+
+
+# --------------------------------------------------------------------------- coupling loop
+@pytest.mark.parametrize("fill", [0.1, 0.5, 0.9])
+@pytest.mark.parametrize("road_name", ["bump", "offset"])
+def test_coupling_converges_to_monolithic_halfcar(fill, road_name):
+    dt = 5e-4
+    road = bump(dt) if road_name == "bump" else offset_road(dt)
+    err, res = coupled_error(fill, road, dt)
+    assert err < 1e-6  # the issue's criterion, r.m.s. relative in roll
+    assert res.history[-1]["roll_residual"] < 1e-10
+    assert np.isnan(res.history[0]["roll_change"]) and all(np.isfinite(h["roll_change"]) for h in res.history[1:])
+
+
+def test_coupled_error_is_the_time_discretisation():
+    """The fixed point differs from the monolithic run by the O(dt^2) holds only: halving dt quarters it."""
+    e1, _ = coupled_error(0.5, bump(1e-3), 1e-3)
+    e2, _ = coupled_error(0.5, bump(5e-4), 5e-4)
+    assert 3.6 < e1 / e2 < 4.4
+
+
+def test_constant_relaxation_reaches_the_same_solution():
+    dt = 1e-3
+    _, aitken = coupled_error(0.5, bump(dt), dt, tolerance=1e-8)
+    _, constant = coupled_error(0.5, bump(dt), dt, tolerance=1e-8, scheme="constant", relaxation=0.7,
+                                max_iterations=200)
+    assert constant.iterations > aitken.iterations
+    assert rel_rms(constant.solution.motion.roll_angle, aitken.solution.motion.roll_angle) < 1e-7
+    assert all(h["relaxation"] == 0.7 for h in constant.history)
+
+
+def test_one_percent_criterion_and_one_way_start():
+    """At the issue's 1 % the loop stops early; started from the equivalent model's own loads it is done at once."""
+    dt = 1e-3
+    lq, road = liquid(0.5), bump(dt)
+    off = build_system(VEHICLE, lq, slosh=False)
+    res = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump")
+    assert 2 <= res.iterations <= 6 and res.history[-1]["roll_residual"] < 0.01
+    on = sim.simulate(build_system(VEHICLE, lq, slosh=True), road[None], dt, states=True,
+                      outputs=["roll_angle", "roll_rate", "roll_acceleration", "body_acceleration"])
+    motion = TankMotion.from_halfcar(np.arange(road.shape[1]) * dt, {k: v[0] for k, v in on.items()})
+    s = sloshing_part(EquivalentFluid(lq)(motion), motion, lq)
+    warm = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump",
+                  initial=np.stack([s.vertical_force, s.roll_moment], axis=1))
+    assert warm.iterations == 1
+
+
+def unstable_fluid(lq: LiquidParameters, inertia: float):
+    """A "fluid" with a negative added roll inertia five times the body's: Jacobi iteration diverges."""
+    frozen = EquivalentFluid(LiquidParameters.from_tank(TANK, lq.fill))
+
+    def fluid(motion: TankMotion) -> LiquidLoads:
+        loads = frozen(motion)
+        return LiquidLoads(motion.time, loads.lateral_force, loads.vertical_force,
+                           loads.roll_moment + 5 * inertia * motion.roll_acceleration)
+    return fluid
+
+
+def test_unstable_stand_in_raises_clear_error():
+    dt, lq = 1e-3, liquid(0.5)
+    off = build_system(VEHICLE, lq, slosh=False)
+    with pytest.raises(CouplingError, match=r"coupled case 'fill 0.5 / unstable'") as info:
+        couple(off, bump(dt), dt, unstable_fluid(lq, off.mass[1, 1]), case="fill 0.5 / unstable",
+               scheme="constant", relaxation=1.0, max_iterations=15)
+    history = info.value.history
+    assert len(history) == 15
+    assert not history[-1]["roll_rms"] < 1e3 * history[0]["roll_rms"]  # it grew (or went non-finite)
+
+
+def test_too_few_iterations_raise_with_history():
+    dt, lq = 1e-3, liquid(0.9)
+    with pytest.raises(CouplingError, match=r"'fill 0.9' did not converge within coupled.max_iterations=2") as info:
+        couple(build_system(VEHICLE, lq, slosh=False), bump(dt), dt, EquivalentFluid(lq), case="fill 0.9",
+               max_iterations=2)
+    assert [h["iteration"] for h in info.value.history] == [1, 2]
+
+
+@pytest.mark.parametrize(("key", "value", "match"), [
+    ("relaxation", 0.0, r"coupled.relaxation=0.0 must lie in \(0, 1\]"),
+    ("relaxation", 1.5, r"coupled.relaxation=1.5"),
+    ("max_iterations", 0, r"coupled.max_iterations=0"),
+    ("tolerance", -1.0, r"coupled.tolerance=-1.0"),
+    ("scheme", "newton", r"coupled.scheme='newton' is not known; allowed: aitken, constant"),
+])
+def test_bad_coupling_settings(key, value, match):
+    dt, lq = 1e-3, liquid(0.5)
+    with pytest.raises(ValueError, match=match):
+        couple(build_system(VEHICLE, lq, slosh=False), bump(dt, 0.1), dt, EquivalentFluid(lq), case="c",
+               **{key: value})
+
+
+def test_coupling_refuses_a_sloshing_halfcar():
+    dt, lq = 1e-3, liquid(0.5)
+    with pytest.raises(ValueError, match=r"coupled case 'c': the half-car must carry the rigid liquid"):
+        couple(build_system(VEHICLE, lq, slosh=True), bump(dt, 0.1), dt, EquivalentFluid(lq), case="c")
+
+
+# --------------------------------------------------------------------------- stand-in fluid and decomposition
+def test_equivalent_fluid_closes_the_frame_balance():
+    """On the monolithic slosh-on run, the stand-in's loads balance the frame's own Newton-Euler equations."""
+    dt, lq = 2.5e-4, liquid(0.5)
+    on = build_system(VEHICLE, lq, slosh=True)
+    road = offset_road(dt)
+    out = sim.simulate(on, road[None], dt, states=True)
+    x = out["state"][0]
+    motion = TankMotion.from_halfcar(np.arange(road.shape[1]) * dt, {k: v[0] for k, v in out.items()})
+    loads = EquivalentFluid(lq)(motion)
+    half, ks, cs = VEHICLE.track_width / 2, VEHICLE.suspension_stiffness, VEHICLE.suspension_damping
+    zb, th, zl, zr = x[0], x[1], x[2], x[3]
+    vb, vt, vl, vr = x[5], x[6], x[7], x[8]
+    # upward suspension forces on the body (deviations from the static preload)
+    f_left = ks * (zl - (zb - half * th)) + cs * (vl - (vb - half * vt))
+    f_right = ks * (zr - (zb + half * th)) + cs * (vr - (vb + half * vt))
+    frame_inertia, frame_mass = VEHICLE.frame_roll_inertia(lq), VEHICLE.frame_mass(lq)
+    moment = frame_inertia * motion.roll_acceleration - half * (f_right - f_left)  # frame cog at O
+    np.testing.assert_allclose(loads.roll_moment, moment, atol=1e-5 * np.max(np.abs(moment)))
+    heave = frame_mass * motion.heave_acceleration - (f_left + f_right)
+    np.testing.assert_allclose(loads.vertical_force + lq.liquid_mass * G, heave, atol=1e-9 * np.max(np.abs(heave)))
+
+
+def test_frozen_liquid_has_no_sloshing_part():
+    lq = LiquidParameters.from_tank(TANK, 0.5)  # m1 = 0, h0 = h_c
+    t = np.linspace(0, 2, 401)
+    motion = TankMotion(t, 0.05 * np.sin(3 * t), 0.15 * np.cos(3 * t), -0.45 * np.sin(3 * t), 0.8 * np.cos(5 * t),
+                        lateral_acceleration=0.3 * np.sin(2 * t))
+    s = sloshing_part(EquivalentFluid(lq, fixed_inertia=lq.rigid_roll_inertia)(motion), motion, lq)
+    np.testing.assert_allclose(s.stack(), 0.0, atol=1e-9)
+
+
+# --------------------------------------------------------------------------- tank motion: closed forms
+def _motion(theta, omega, alpha, heave, lateral=None, n=5) -> TankMotion:
+    t = np.linspace(0.0, 1.0, n)
+    full = [np.full(n, float(v)) for v in (theta, omega, alpha, heave)]
+    return TankMotion(t, *full, lateral_acceleration=None if lateral is None else np.full(n, float(lateral)))
+
+
+def test_pure_heave_table():
+    table = motion_table(_motion(0.0, 0.0, 0.0, 2.5), case="c")
+    np.testing.assert_allclose(table[:, 1:], np.tile([0, 0, 2.5, 0, 0, 0, 0, 0, 0], (5, 1)), atol=1e-15)
+
+
+def test_pure_lateral_table_is_todays_lateral_case():
+    table = motion_table(_motion(0.0, 0.0, 0.0, 0.0, lateral=5.0), case="c")
+    np.testing.assert_allclose(table[:, 1:], np.tile([0, 5.0, 0, 0, 0, 0, 0, 0, 0], (5, 1)), atol=1e-15)
+
+
+@pytest.mark.parametrize("theta", [0.1, -0.3])
+def test_gravity_under_a_fixed_roll_angle(theta):
+    m = _motion(theta, 0.0, 0.0, 0.0)
+    gy, gz = m.effective_gravity()
+    np.testing.assert_allclose(gy, -G * np.sin(theta), rtol=1e-14)  # towards the lower side
+    np.testing.assert_allclose(gz, -G * np.cos(theta), rtol=1e-14)
+    table = motion_table(m, case="c")
+    # OpenFOAM's gravity g0 - a, g0 = (0, 0, -g), is the tank-frame gravity of magnitude g
+    np.testing.assert_allclose(np.hypot(-table[:, 2], -G - table[:, 3]), G, rtol=1e-14)
+    np.testing.assert_allclose(table[:, 2], G * np.sin(theta), rtol=1e-14)
+    np.testing.assert_allclose(table[:, 3], -G * (1 - np.cos(theta)), atol=1e-14)
+
+
+def test_constant_rate_roll_centripetal_terms():
+    theta, w, r = 0.2, 1.5, TANK.radius
+    m = _motion(theta, w, 0.0, 0.0)
+    table = motion_table(m, case="c")
+    assert np.allclose(table[:, 4], w) and np.allclose(table[:, 7], 0.0)
+    # mesh origin at the circle centre P = (0, R): P's centripetal acceleration -w^2 R along the tank's z
+    at_centre = motion_table(m, case="c", origin=(0.0, r))
+    np.testing.assert_allclose(at_centre[:, 3], -G * (1 - np.cos(theta)) - w**2 * r, rtol=1e-13)
+    np.testing.assert_allclose(at_centre[:, 2], table[:, 2], rtol=1e-14)
+    # frozen liquid: centrifugal force m w^2 h_c outwards (+z in the tank frame)
+    lq = LiquidParameters.from_tank(TANK, 0.5)
+    loads = rigid_part(m, lq, linear=False)
+    mass, hc = lq.liquid_mass, lq.centroid_height
+    np.testing.assert_allclose(loads.vertical_force, mass * (-G * np.cos(theta) + w**2 * hc), rtol=1e-13)
+    np.testing.assert_allclose(loads.lateral_force, -mass * G * np.sin(theta), rtol=1e-13)
+    np.testing.assert_allclose(loads.roll_moment, mass * hc * G * np.sin(theta), rtol=1e-13)
+
+
+def test_roll_acceleration_about_another_origin():
+    """Euler term: with dOmega = alpha, a point P = (y, z) has relative acceleration (-alpha z, alpha y)."""
+    m = _motion(0.0, 0.0, 2.0, 0.0)
+    table = motion_table(m, case="c", origin=(0.1, 0.3))
+    np.testing.assert_allclose(table[:, 2], -2.0 * 0.3, rtol=1e-14)
+    np.testing.assert_allclose(table[:, 3], 2.0 * 0.1, rtol=1e-14)
+
+
+def test_halfcar_motion_matches_simulate_outputs():
+    """Rates from x' = A x + B u agree with the block simulator's output rows (independent code path)."""
+    dt, lq = 1e-3, liquid(0.5)
+    off = build_system(VEHICLE, lq, slosh=False)
+    road = offset_road(dt)
+    run = simulate_with_loads(off, road, dt, np.zeros((road.shape[1], 2)))
+    out = sim.simulate(off, road[None], dt)
+    for name, ours in (("roll_angle", run.motion.roll_angle), ("roll_acceleration", run.motion.roll_acceleration),
+                       ("body_acceleration", run.motion.heave_acceleration), ("roll_rate", run.motion.roll_rate)):
+        np.testing.assert_allclose(ours, out[name][0], atol=1e-9 * np.max(np.abs(out[name][0])), err_msg=name)
+
+
+# --------------------------------------------------------------------------- rigid part
+def _analytic_motion(scale: float, n: int = 4001) -> tuple[np.ndarray, dict]:
+    t = np.linspace(0.0, 2.0, n)
+    y0 = scale * 0.05 * np.sin(2.1 * t)
+    z0 = scale * 0.04 * np.sin(3.3 * t + 0.4)
+    th = scale * 0.4 * np.sin(1.7 * t + 0.2)
+    return t, {"y": y0, "z": z0, "theta": th}
+
+
+def _d(f: np.ndarray, h: float, order: int) -> np.ndarray:
+    """Fourth-order central differences (interior points)."""
+    if order == 1:
+        return (-f[4:] + 8 * f[3:-1] - 8 * f[1:-3] + f[:-4]) / (12 * h)
+    return (-f[4:] + 16 * f[3:-1] - 30 * f[2:-2] + 16 * f[1:-3] - f[:-4]) / (12 * h**2)
+
+
+@pytest.mark.parametrize("fill", [1.0, 0.3])
+def test_rigid_part_is_newton_euler_of_the_frozen_liquid(fill):
+    """F = m (g - a_C) and M_O = (r_C - r_O) x m (g - a_C) - J_C alpha, with a_C from the centroid's path."""
+    lq = LiquidParameters.from_tank(TANK, fill)
+    t, p = _analytic_motion(1.0)
+    h = t[1] - t[0]
+    th, hc, m = p["theta"], lq.centroid_height, lq.liquid_mass
+    yc, zc = p["y"] - hc * np.sin(th), p["z"] + hc * np.cos(th)  # centroid, inertial
+    inner = slice(2, -2)
+    motion = TankMotion(t[inner], th[inner], _d(th, h, 1), _d(th, h, 2), _d(p["z"], h, 2),
+                        lateral_acceleration=_d(p["y"], h, 2))
+    fy_in, fz_in = -m * _d(yc, h, 2), -m * (G + _d(zc, h, 2))  # inertial components of m (g - a_C)
+    s, c = np.sin(th[inner]), np.cos(th[inner])
+    loads = rigid_part(motion, lq, linear=False)
+    np.testing.assert_allclose(loads.lateral_force, c * fy_in + s * fz_in, atol=1e-6 * m * G)
+    np.testing.assert_allclose(loads.vertical_force, -s * fy_in + c * fz_in, atol=1e-6 * m * G)
+    ry, rz = -hc * s, hc * c
+    j_c = lq.rigid_roll_inertia - m * hc**2
+    moment = ry * fz_in - rz * fy_in - j_c * motion.roll_acceleration
+    np.testing.assert_allclose(loads.roll_moment, moment, atol=1e-6 * m * G * TANK.radius)
+    if fill == 1.0:  # full tank: the centroid is the circle's centre and the force is m (g - a_centre)
+        assert np.isclose(hc, TANK.radius) and np.isclose(m, TANK.density * np.pi * TANK.radius**2 * TANK.length)
+
+
+def test_linear_rigid_part_is_the_first_order_part():
+    lq = LiquidParameters.from_tank(TANK, 0.5)
+    static = np.array([0.0, -lq.liquid_mass * G, 0.0])[:, None]
+    errs = []
+    for scale in (0.02, 0.01):
+        t, p = _analytic_motion(scale)
+        h, inner = t[1] - t[0], slice(2, -2)
+        th = p["theta"]
+        motion = TankMotion(t[inner], th[inner], _d(th, h, 1), _d(th, h, 2), _d(p["z"], h, 2),
+                            lateral_acceleration=_d(p["y"], h, 2))
+        exact = rigid_part(motion, lq, linear=True).stack() - static
+        remainder = np.max(np.abs(rigid_part(motion, lq, linear=False).stack() - static - exact))
+        errs.append((remainder, np.max(np.abs(exact))))
+    # first-order part halves with the amplitude, the remainder quarters (second order)
+    assert 1.9 < errs[0][1] / errs[1][1] < 2.1 and 3.6 < errs[0][0] / errs[1][0] < 4.4
+    assert errs[0][0] < 0.01 * errs[0][1]
+
+
+# --------------------------------------------------------------------------- bad input, utilities
+def test_motion_table_outside_admissible_roll_range():
+    m = _motion(np.radians(31.0), 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match=r"coupled case 'fill 0.1 / iso_E'.*31.00 deg.*coupled.max_roll_angle = 30"):
+        motion_table(m, case="fill 0.1 / iso_E")
+    motion_table(m, case="c", max_roll_angle=35.0)  # admissible with a wider range
+    with pytest.raises(ValueError, match=r"coupled.max_roll_angle=95"):
+        motion_table(m, case="c", max_roll_angle=95.0)
+
+
+def test_unconfigured_fill_or_road():
+    kw = {"configured_fills": [0.1, 0.5, 0.9], "configured_roads": ["bump", "iso_E"]}
+    assert check_cases([0.1, 0.9], ["bump"], **kw) == [(0.1, "bump"), (0.9, "bump")]
+    with pytest.raises(ValueError, match=r"coupled.fills\[1\] = 0.35 is not a configured fill \(config key `fills`"):
+        check_cases([0.1, 0.35], ["bump"], **kw)
+    with pytest.raises(ValueError, match=r"coupled.roads\[0\] = 'iso_X' is not a configured road.*bump, iso_E"):
+        check_cases([0.1], ["iso_X"], **kw)
+
+
+def test_fluid_output_missing_a_time_range():
+    t = np.linspace(0.0, 2.0, 201)
+    loads = LiquidLoads(t[:150], *(np.ones(150) for _ in range(3)))
+    with pytest.raises(ValueError, match=r"coupled case 'fill 0.5 / bump': the OpenFOAM output covers "
+                                         r"\[0, 1.49\] s; the motion needs \[0, 2\] s \(missing time range\)"):
+        resample_loads(loads, t, case="fill 0.5 / bump", source="OpenFOAM")
+    fine = np.linspace(0.0, 2.0, 1001)
+    out = resample_loads(LiquidLoads(fine, fine, 2 * fine, 3 * fine), t, case="c")
+    np.testing.assert_allclose(out.roll_moment, 3 * t, atol=1e-12)
+
+
+def test_tank_motion_rejects_mismatched_histories():
+    with pytest.raises(ValueError, match=r"TankMotion.roll_rate has shape \(3,\)"):
+        TankMotion(np.zeros(4), np.zeros(4), np.zeros(3), np.zeros(4), np.zeros(4))
+
+
+def test_largest_roll_window():
+    t = np.arange(0, 30.0, 0.01)
+    roll = np.sin(t) * np.exp(-((t - 25.0) ** 2))
+    w = largest_roll_window(t, roll, window=10.0)
+    assert w.stop - w.start == 1001 and t[w][0] <= t[np.argmax(np.abs(roll))] <= t[w][-1]
+    assert w.stop <= t.size
+    with pytest.raises(ValueError, match=r"coupled.window=40.0 s is longer than the record"):
+        largest_roll_window(t, roll, window=40.0)
+
+
+def test_compare_loads_metrics():
+    t = np.arange(0, 5.0, 1e-3)
+    ref = LiquidLoads(t, np.sin(2 * np.pi * t), 0 * t, 3 * np.sin(2 * np.pi * t))
+    same = compare_loads(t, ref, ref, period=1.0)
+    assert same["roll_moment"]["nrmse"] == 0 and same["roll_moment"]["peak_error"] == 0
+    assert same["lateral_force"]["lag"] == 0
+    late = LiquidLoads(t, np.sin(2 * np.pi * (t - 0.05)), 0 * t, 1.1 * 3 * np.sin(2 * np.pi * (t - 0.05)))
+    m = compare_loads(t, late, ref, period=1.0)
+    assert m["roll_moment"]["lag"] == pytest.approx(0.05, abs=1e-3)
+    assert m["roll_moment"]["peak_error"] == pytest.approx(0.1, rel=1e-3)
