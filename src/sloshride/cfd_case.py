@@ -37,8 +37,14 @@ from numpy.typing import ArrayLike
 from sloshride import GRAVITY
 from sloshride.tank import check_fill
 
-#: Excitations a case can be driven by (``rest``: no acceleration, a check case).
-EXCITATIONS = ("step", "harmonic", "rest")
+#: Lateral-only excitations with a built-in table (``rest``: no acceleration, a check case).
+LATERAL_EXCITATIONS = ("step", "harmonic", "rest")
+#: Excitations a case can be driven by: the lateral ones and ``motion``, a general planar
+#: rigid motion given as a table (`MOTION_COLUMNS`; see `motion_rows` and docs/model/coupled.md).
+EXCITATIONS = LATERAL_EXCITATIONS + ("motion",)
+#: Columns of a ``motion`` table (physical units): time, linear acceleration (the tank frame's
+#: ``g0 - g_eff``, see `sloshride.coupled.motion_table`), angular velocity, angular acceleration.
+MOTION_COLUMNS = ("t", "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz")
 
 #: Default shell file that puts the OpenFOAM environment in place (Debian's v1912).
 FOAM_BASHRC = "/usr/share/openfoam/etc/bashrc"
@@ -161,8 +167,9 @@ def acceleration_table(excitation: str, *, end_time: float, acceleration: float 
     acceleration (relative spline error below ``(2 pi / points_per_period)^3``).
     ``rest``: zero.
     """
-    if excitation not in EXCITATIONS:
-        raise ValueError(f"excitation={excitation!r} is not one of {EXCITATIONS}")
+    if excitation not in LATERAL_EXCITATIONS:
+        raise ValueError(f"excitation={excitation!r} is not one of {LATERAL_EXCITATIONS} "
+                         "(a 'motion' case carries its own table)")
     if not end_time > 0:
         raise ValueError(f"end_time={end_time!r} must be positive")
     if excitation == "step":
@@ -263,6 +270,12 @@ class CaseSpec:
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"tank.{name}={value!r} must be a positive number")
+        if self.excitation == "motion":
+            check_motion_table(self.excitation_params.get("table"), end_time=self.settings.end_time)
+            roll = self.excitation_params.get("initial_roll", 0.0)
+            if not np.isfinite(roll) or abs(roll) >= math.pi / 2:
+                raise ValueError(f"excitation_params['initial_roll']={roll!r} must be a roll angle in rad "
+                                 "with |angle| < pi/2")
         if self.excitation == "step":
             d = self.excitation_params.get("duration", 0.0)
             if not _is_multiple(d, self.settings.write_interval):
@@ -275,8 +288,14 @@ class CaseSpec:
         return Similarity(self.settings.scale)
 
     def table(self) -> tuple[np.ndarray, np.ndarray]:
-        """Physical acceleration table of this case (see `acceleration_table`)."""
+        """Physical lateral-acceleration table ``(t, a_y)`` of this case (see `acceleration_table`).
+
+        For a ``motion`` case: its table's ``t`` and ``ay`` columns.
+        """
         p = self.excitation_params
+        if self.excitation == "motion":
+            table = np.asarray(p["table"], dtype=float)
+            return table[:, 0], table[:, 2]
         return acceleration_table(self.excitation, end_time=self.settings.end_time,
                                   acceleration=p.get("acceleration", 0.0),
                                   duration=p.get("duration", 0.0),
@@ -284,6 +303,44 @@ class CaseSpec:
                                   frequency=p.get("frequency", 1.0),
                                   step_spacing=self.settings.step_spacing,
                                   points_per_period=self.settings.points_per_period)
+
+
+def check_motion_table(table, *, end_time: float) -> np.ndarray:
+    """A ``motion`` table as a float array (N, 10); ``ValueError`` naming ``excitation_params['table']``.
+
+    Needs finite values, strictly increasing times from ``t <= 0`` to beyond
+    ``end_time`` (a guard node: OpenFOAM's table is fatal past its last
+    node), at least four rows, columns `MOTION_COLUMNS`.
+    """
+    if table is None:
+        raise ValueError("excitation_params['table'] is missing; a 'motion' case needs a table with columns "
+                         f"{MOTION_COLUMNS} (sloshride.coupled.motion_table)")
+    t = np.asarray(table, dtype=float)
+    if t.ndim != 2 or t.shape[1] != len(MOTION_COLUMNS) or t.shape[0] < 4:
+        raise ValueError(f"excitation_params['table'] has shape {t.shape}; expected (N >= 4, "
+                         f"{len(MOTION_COLUMNS)}) with columns {MOTION_COLUMNS}")
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t[:, 0]) <= 0):
+        raise ValueError("excitation_params['table'] must hold finite values with strictly increasing times")
+    if t[0, 0] > 0 or not t[-1, 0] > end_time:
+        raise ValueError(f"excitation_params['table'] spans [{t[0, 0]:.6g}, {t[-1, 0]:.6g}] s; it must start at "
+                         f"t <= 0 and end after cfd.end_time = {end_time:g} s (guard node)")
+    return t
+
+
+def motion_rows(table: np.ndarray, similarity: Similarity) -> np.ndarray:
+    """A physical ``motion`` table in model units: t x sqrt(s), a unchanged, omega / sqrt(s), dOmega/dt / s.
+
+    Froude similarity: times scale by ``sqrt(s)``, so rates by ``1/sqrt(s)``
+    and angular accelerations by ``1/s``; the centrifugal and Euler
+    accelerations ``omega^2 r`` and ``dOmega/dt r`` are then unchanged, as
+    the linear accelerations are.
+    """
+    out = np.array(table, dtype=float)
+    root = math.sqrt(similarity.scale)
+    out[:, 0] *= root
+    out[:, 4:7] /= root
+    out[:, 7:10] /= similarity.scale
+    return out
 
 
 def settings_from_config(block: dict) -> CaseSettings:
@@ -522,7 +579,19 @@ def write_case(spec: CaseSpec, case_dir: str | Path, *, n_procs: int = 1) -> Pat
 
 
 def _acceleration_file(spec: CaseSpec) -> str:
-    """Rows ``(t ((ax ay az) (wx wy wz) (dwx dwy dwz)))`` in model time; lateral is ``y``."""
+    """Rows ``(t ((ax ay az) (wx wy wz) (dwx dwy dwz)))`` in model time; lateral is ``y``.
+
+    A lateral excitation writes ``(0 a 0) (0 0 0) (0 0 0)``; a ``motion`` case
+    every column of its table in model units (`motion_rows`), in the same
+    number format (zeros without sign), so a motion table with only the
+    lateral column set writes the same numbers as the lateral case with the
+    same nodes (the lateral writer keeps the sign of a zero acceleration).
+    """
+    if spec.excitation == "motion":
+        rows = motion_rows(spec.excitation_params["table"], spec.similarity) + 0.0  # + 0.0: no "-0"
+        text = "".join(f"({r[0]:.15g} (({r[1]:.15g} {r[2]:.15g} {r[3]:.15g}) ({r[4]:.15g} {r[5]:.15g} {r[6]:.15g}) "
+                       f"({r[7]:.15g} {r[8]:.15g} {r[9]:.15g})))\n" for r in rows)
+        return f"{rows.shape[0]}\n(\n{text})\n"
     t, a = spec.table()
     t_m = spec.similarity.time(t)
     rows = "".join(f"({tm:.15g} ((0 {ai:.15g} 0) (0 0 0) (0 0 0)))\n" for tm, ai in zip(t_m, a))
@@ -585,11 +654,23 @@ def clip_below(poly: np.ndarray, level: float) -> np.ndarray:
 def write_initial_alpha(spec: CaseSpec, case_dir: str | Path) -> float:
     """Write ``0/alpha.water`` with the exact area fraction of each cell below ``z = 2 R F s``.
 
-    Returns the liquid cross-section area of the mesh (model units, m^2);
-    it differs from `sloshride.tank.segment_area` by the polygonal wall only.
+    For a ``motion`` case with ``excitation_params['initial_roll'] = theta0``
+    (rad) the liquid starts in the tilted hydrostatic state of the tank
+    frame instead: the segment rotated by ``-theta0`` about the circle's
+    centre (its free surface normal to the tilted gravity, same area); the
+    cells are rotated by ``+theta0`` about the centre and clipped below the
+    level. Returns the liquid cross-section area of the mesh (model units,
+    m^2); it differs from `sloshride.tank.segment_area` by the polygonal
+    wall only.
     """
     level = float(spec.similarity.length(2 * spec.radius * spec.fill))
     polys = cell_polygons(case_dir)
+    tilt = float(spec.excitation_params.get("initial_roll", 0.0)) if spec.excitation == "motion" else 0.0
+    if tilt:
+        centre = np.array([0.0, float(spec.similarity.length(spec.radius))])
+        c, s = math.cos(tilt), math.sin(tilt)
+        rot = np.array([[c, -s], [s, c]])
+        polys = [(p - centre) @ rot.T + centre if len(p) else p for p in polys]
     areas = np.array([polygon_area(p) for p in polys])
     wet = np.array([polygon_area(clip_below(p, level)) if len(p) else 0.0 for p in polys])
     alpha = np.clip(wet / areas, 0.0, 1.0)

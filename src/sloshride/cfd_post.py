@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import curve_fit
 
-from sloshride.cfd_case import (CaseSpec, harmonic_acceleration, step_acceleration,
+from sloshride.cfd_case import (CaseSpec, harmonic_acceleration, openfoam_spline, step_acceleration,
                                  surface_line_positions)
 
 #: Column and sign of the tipping moment in ``fill_<F>.dat`` (sloshride M = sign x column).
@@ -160,6 +160,9 @@ def logged_acceleration(log: str | Path, spec: CaseSpec) -> pd.DataFrame:
     elif spec.excitation == "harmonic":
         expected = harmonic_acceleration(t_exact, amplitude=p["amplitude"],
                                          frequency=p["frequency"])
+    elif spec.excitation == "motion":  # the lateral column as the solver interpolates it
+        table_t, table_a = spec.table()
+        expected = openfoam_spline(t_exact, table_t, table_a)
     else:
         expected = np.zeros_like(t)
     return pd.DataFrame({"time": t, "acceleration": a, "expected": expected})
