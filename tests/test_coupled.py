@@ -25,6 +25,7 @@ from sloshride.coupled import (
     couple,
     largest_roll_window,
     motion_table,
+    ramped_window,
     resample_loads,
     rigid_part,
     simulate_with_loads,
@@ -365,6 +366,19 @@ def test_largest_roll_window():
     assert w.stop <= t.size
     with pytest.raises(ValueError, match=r"coupled.window=40.0 s is longer than the record"):
         largest_roll_window(t, roll, window=40.0)
+
+
+def test_ramped_window():
+    dt = 0.01
+    t = np.arange(0, 20.0, dt)
+    tracks = np.stack([0.02 + np.sin(t), 0.01 + np.cos(t)])
+    w = ramped_window(tracks, slice(500, 1501), dt=dt, ramp=1.0)
+    assert w.shape == (2, 1001)
+    np.testing.assert_array_equal(w[:, 0], 0.0)  # flat start
+    np.testing.assert_array_equal(w[:, 100:], tracks[:, 600:1501])  # untouched after the ramp
+    np.testing.assert_allclose(w[:, 50], 0.5 * tracks[:, 550], rtol=1e-12)  # half-way
+    with pytest.raises(ValueError, match=r"coupled.ramp=20.0 s must be positive and shorter than the window"):
+        ramped_window(tracks, slice(500, 1501), dt=dt, ramp=20.0)
 
 
 def test_compare_loads_metrics():

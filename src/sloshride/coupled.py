@@ -440,6 +440,25 @@ def largest_roll_window(time: np.ndarray, roll: np.ndarray, *, window: float) ->
     return slice(start, start + n)
 
 
+def ramped_window(tracks: np.ndarray, window: slice, *, dt: float, ramp: float) -> np.ndarray:
+    """Road tracks (2, n) of `window`, their deviations faded in by ``(1 - cos(pi t / ramp)) / 2`` over `ramp` s.
+
+    ``u_w(t) = w(t) u(t0 + t)`` with ``w`` rising from 0 to 1 on ``[0, ramp]``:
+    the window starts on a flat road, so the half-car starts at rest in its
+    flat-road equilibrium and the CFD with a level liquid at rest, exactly
+    the initial state both assume; the same ramped window drives every
+    model compared.
+    """
+    u = np.array(tracks, dtype=float)[:, window]
+    n_ramp = round(ramp / dt)
+    if not 0 < n_ramp < u.shape[1]:
+        raise ValueError(f"coupled.ramp={ramp!r} s must be positive and shorter than the window "
+                         f"({(u.shape[1] - 1) * dt:.6g} s)")
+    t = np.arange(n_ramp) * dt
+    u[:, :n_ramp] *= 0.5 * (1.0 - np.cos(np.pi * t / ramp))
+    return u
+
+
 def compare_loads(time: np.ndarray, model: LiquidLoads, reference: LiquidLoads, *, period: float
                   ) -> dict[str, dict[str, float]]:
     """NRMSE, correlation, peak error and lag of each load of `model` against `reference`.
