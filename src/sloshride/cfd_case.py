@@ -5,7 +5,10 @@ cross-section). This module writes the open equivalent: a 2D (one cell
 thick, front/back ``empty``) interFoam case of the circular tank, water and
 air, liquid depth ``2 R F``, excited in the tank frame by a tabulated lateral
 acceleration (``tabulatedAccelerationSource``: the solver uses the effective
-gravity ``g - a(t)``).
+gravity ``g - a(t)``) or, with the ``motion`` excitation, by a general planar
+rigid motion (linear acceleration, roll rate and roll acceleration about the
+mesh origin O; table from `sloshride.coupled.motion_table`, what OpenFOAM does
+with it in docs/model/coupled.md).
 
 Geometry: OpenFOAM ``x`` is the slab (tank length) direction, ``y`` lateral,
 ``z`` up; the origin O is the bottom centre of the tank, so the circle's
