@@ -9,7 +9,10 @@ balance written from the half-car's suspension forces.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
+import pandas as pd
 import pytest
 
 from sloshride import GRAVITY as G
@@ -19,6 +22,7 @@ from sloshride.coupled import (
     CouplingError,
     EquivalentFluid,
     LiquidLoads,
+    OpenFOAMFluid,
     TankMotion,
     check_cases,
     compare_loads,
@@ -391,3 +395,100 @@ def test_compare_loads_metrics():
     m = compare_loads(t, late, ref, period=1.0)
     assert m["roll_moment"]["lag"] == pytest.approx(0.05, abs=1e-3)
     assert m["roll_moment"]["peak_error"] == pytest.approx(0.1, rel=1e-3)
+
+
+# --------------------------------------------------------------------------- OpenFOAM fluid adapter (fake solver)
+def _motion_from_table(table: np.ndarray) -> TankMotion:
+    """Invert motion_table for a motion about O without lateral acceleration (exact)."""
+    theta = np.arctan2(table[:, 2], G + table[:, 3])
+    heave = np.hypot(table[:, 2], G + table[:, 3]) - G
+    return TankMotion(table[:, 0], theta, table[:, 4], table[:, 7], heave)
+
+
+def fake_openfoam(loads_of_motion, *, stop: float | None = None, calls: list | None = None):
+    """A runner that writes postProcessing/forces in model units from `loads_of_motion`, as interFoam would."""
+    from sloshride.cfd_post import write_forces_dat
+
+    def runner(spec, case_dir, log):
+        if calls is not None:
+            calls.append(spec)
+        table = np.asarray(spec.excitation_params["table"])[:-1]  # without the guard node
+        motion = _motion_from_table(table)
+        loads = loads_of_motion(motion)
+        s = spec.settings.scale
+        keep = slice(1, None) if stop is None else (motion.time > 0) & (motion.time <= stop)
+        t_model = motion.time[keep] * np.sqrt(s)
+        zero = np.zeros_like(t_model)
+        post = Path(case_dir) / "postProcessing" / "forces" / "0"
+        for name, cols, factor in (("force.dat", (zero, loads.lateral_force[keep], loads.vertical_force[keep]), s**3),
+                                   ("moment.dat", (loads.roll_moment[keep], zero, zero), s**4)):
+            frame = pd.DataFrame({"time": t_model})
+            for i, axis in enumerate("xyz"):
+                frame[f"total_{axis}"] = cols[i] * factor
+                frame[f"pressure_{axis}"] = cols[i] * factor
+                frame[f"viscous_{axis}"] = zero
+            write_forces_dat(post / name, frame, title="fake interFoam")
+        return 1.5
+    return runner
+
+
+def _openfoam_fluid(tmp_path, lq, runner, fill=0.5):
+    from sloshride.cfd_case import CaseSettings
+    return OpenFOAMFluid(tank_radius=TANK.radius, tank_length=TANK.length, density=TANK.density, fill=fill,
+                         settings=CaseSettings(), work_dir=tmp_path / "cases", case=f"fill {fill} / bump",
+                         runner=runner)
+
+
+def test_openfoam_fluid_units_signs_and_start(tmp_path):
+    lq = liquid(0.5)
+    t = np.arange(0, 2.001, 1e-3)
+    c, sn = np.cos(3 * t), np.sin(3 * t)
+    theta = 0.1 + 0.02 * (1 - c) ** 2  # starts at rest (rate and acceleration 0), tilted by 0.1 rad
+    motion = TankMotion(t, theta, 0.12 * (1 - c) * sn, 0.36 * (sn**2 + (1 - c) * c), 0.3 * (1 - c))
+    calls = []
+    fluid = _openfoam_fluid(tmp_path, lq, fake_openfoam(EquivalentFluid(lq), calls=calls))
+    loads = fluid(motion)
+    spec = calls[0]
+    assert spec.excitation == "motion" and spec.settings.end_time == pytest.approx(2.0)
+    assert spec.excitation_params["initial_roll"] == pytest.approx(0.1, rel=1e-12)
+    assert spec.excitation_params["table"][-1, 0] > 2.0  # guard node
+    expected = EquivalentFluid(lq)(_motion_from_table(spec.excitation_params["table"][:-1]))
+    # physical units back (model forces / s^3, moments / s^4, time / sqrt(s)); 11-digit text files
+    np.testing.assert_allclose(loads.stack()[:, 1:], expected.stack()[:, 1:], rtol=1e-6, atol=1e-6)
+    # t = 0: at rest in the tilted hydrostatic state, F = m g_eff, M_x = m g R sin(theta0)
+    m = float(TANK.liquid_mass(0.5))
+    np.testing.assert_allclose([loads.lateral_force[0], loads.vertical_force[0], loads.roll_moment[0]],
+                               [-m * G * np.sin(0.1), -m * G * np.cos(0.1), m * G * TANK.radius * np.sin(0.1)],
+                               rtol=1e-12)
+    assert fluid.runs == [{"case_dir": str(tmp_path / "cases" / "iter_01"), "wall_time": 1.5}]
+
+
+def test_openfoam_fluid_in_the_coupling_loop(tmp_path):
+    """With a fake solver that is the equivalent model, the loop gives the stand-in's coupled solution."""
+    dt, lq = 1e-3, liquid(0.5)
+    road = bump(dt)
+    off = build_system(VEHICLE, lq, slosh=False)
+    direct = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump", tolerance=1e-4)
+    fluid = _openfoam_fluid(tmp_path, lq, fake_openfoam(EquivalentFluid(lq)))
+    via_files = couple(off, road, dt, fluid, case="fill 0.5 / bump", tolerance=1e-4)
+    assert via_files.iterations == direct.iterations == len(fluid.runs)
+    assert rel_rms(via_files.solution.motion.roll_angle, direct.solution.motion.roll_angle) < 1e-6
+    assert [Path(r["case_dir"]).name for r in fluid.runs][:2] == ["iter_01", "iter_02"]
+
+
+def test_openfoam_output_missing_a_time_range(tmp_path):
+    lq = liquid(0.5)
+    t = np.arange(0, 2.001, 1e-3)
+    motion = TankMotion(t, 0 * t, 0 * t, 0 * t, 0 * t)
+    fluid = _openfoam_fluid(tmp_path, lq, fake_openfoam(EquivalentFluid(lq), stop=1.2))
+    with pytest.raises(ValueError, match=r"coupled case 'fill 0.5 / bump': the OpenFOAM output covers \[0, 1.2\] s; "
+                                         r"the motion needs \[0, 2\] s \(missing time range\)"):
+        fluid(motion)
+
+
+def test_openfoam_fluid_needs_a_start_at_rest(tmp_path):
+    t = np.arange(0, 2.001, 1e-3)
+    motion = TankMotion(t, 0.1 * np.sin(t), 0.1 * np.cos(t), -0.1 * np.sin(t), 0 * t)
+    fluid = _openfoam_fluid(tmp_path, liquid(0.5), fake_openfoam(EquivalentFluid(liquid(0.5))))
+    with pytest.raises(ValueError, match=r"'fill 0.5 / bump': the motion must start with zero roll rate"):
+        fluid(motion)

@@ -42,12 +42,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from . import GRAVITY, lti, simulate
 from .halfcar import HalfCarSystem, LiquidParameters
 from .metrics import rms
+from .tank import segment_area
 from .validation import compare_moments
 
 #: Default admissible roll range of a tank motion, degrees (config key ``coupled.max_roll_angle``).
@@ -206,10 +208,12 @@ def resample_loads(loads: LiquidLoads, time: np.ndarray, *, case: str, source: s
     """Loads linearly interpolated on `time`; ``ValueError`` naming `case` if they miss part of its span.
 
     A CFD history (adaptive time steps) must cover ``[time[0], time[-1]]``
-    to within 1e-9 s; no extrapolation.
+    to within a thousandth of the grid step (the solver prints times to 10
+    significant digits); no extrapolation beyond that.
     """
     t = np.asarray(loads.time, dtype=float)
-    if t.size < 2 or t[0] > time[0] + 1e-9 or t[-1] < time[-1] - 1e-9:
+    tol = 1e-3 * float(time[1] - time[0])
+    if t.size < 2 or t[0] > time[0] + tol or t[-1] < time[-1] - tol:
         span = f"[{t[0]:.6g}, {t[-1]:.6g}] s" if t.size else "no times"
         raise ValueError(f"coupled case {case!r}: the {source} output covers {span}; the motion needs "
                          f"[{time[0]:.6g}, {time[-1]:.6g}] s (missing time range)")
@@ -259,6 +263,86 @@ class EquivalentFluid:
         ad, b0, b1 = lti.discretise(a, b, float(time[1] - time[0]), hold="foh")
         x = lti.simulate(ad, b0, b1, a1[:, None], np.array([-a1[0] * m1 / k1, 0.0]))
         return x[:, 0], x[:, 1]
+
+
+# --------------------------------------------------------------------------- OpenFOAM fluid
+@dataclass
+class OpenFOAMFluid:
+    """The interFoam tank as a "fluid": tank motion -> total liquid loads (physical units).
+
+    Each call is one CFD run (`sloshride.cfd_case`, ``motion`` excitation) in
+    ``work_dir/iter_<k>``: the motion's table (:func:`motion_table`, one guard
+    node appended), ``end_time`` = the motion's last time, the liquid
+    starting at rest in the hydrostatic state of the initial effective
+    gravity (``initial_roll``). The ``forces`` output (walls, about O) is
+    mapped to the physical tank (``cfd_post.to_physical_forces``): lateral
+    ``total_y``, vertical ``total_z``, roll moment ``total_x``. The solver
+    writes no row at t = 0; there the liquid is at rest and hydrostatic, so
+    the loads are ``F = m g_eff(0)``, ``M_x = -R F_y`` (pressure acts through
+    the circle's centre). The history is then put on the motion's grid by
+    :func:`resample_loads`, which refuses an output missing part of the span.
+
+    `runner` is ``run_case(spec, case_dir, log=...) -> wall time`` (default
+    `sloshride.cfd_case.run_case` with `run_options`); ``runs`` records the
+    case directory and wall time of every call.
+    """
+
+    tank_radius: float
+    tank_length: float
+    density: float
+    fill: float
+    settings: object
+    work_dir: str | Path
+    case: str
+    max_roll_angle: float = MAX_ROLL_ANGLE
+    runner: Callable | None = None
+    run_options: Mapping = field(default_factory=dict)
+    runs: list = field(default_factory=list)
+
+    def spec(self, motion: TankMotion):
+        """The `CaseSpec` of a run under `motion` (checks the roll range and the start at rest)."""
+        from dataclasses import replace
+
+        from .cfd_case import CaseSpec
+        if abs(motion.roll_rate[0]) > 1e-12 or abs(motion.roll_acceleration[0]) > 1e-12:
+            raise ValueError(f"coupled case {self.case!r}: the motion must start with zero roll rate and "
+                             f"acceleration (the CFD liquid starts at rest); got {motion.roll_rate[0]!r} rad/s, "
+                             f"{motion.roll_acceleration[0]!r} rad/s^2 (use ramped_window)")
+        table = motion_table(motion, case=self.case, max_roll_angle=self.max_roll_angle)
+        guard = table[-1].copy()
+        guard[0] += table[-1, 0] - table[-2, 0]
+        gy, gz = motion.effective_gravity()
+        settings = replace(self.settings, end_time=float(motion.time[-1]))
+        return CaseSpec(radius=self.tank_radius, length=self.tank_length, density=self.density, fill=self.fill,
+                        excitation="motion", settings=settings,
+                        excitation_params={"table": np.vstack([table, guard]),
+                                           "initial_roll": float(np.arctan2(-gy[0], -gz[0]))})
+
+    def __call__(self, motion: TankMotion) -> LiquidLoads:
+        from .cfd_case import run_case
+        from .cfd_post import read_forces_dat, to_physical_forces
+        spec = self.spec(motion)
+        case_dir = Path(self.work_dir) / f"iter_{len(self.runs) + 1:02d}"
+        case_dir.parent.mkdir(parents=True, exist_ok=True)
+        runner = self.runner or (lambda sp, d, log: run_case(sp, d, log=log, **self.run_options))
+        wall = runner(spec, case_dir, log=case_dir.parent / f"{case_dir.name}.log")
+        self.runs.append({"case_dir": str(case_dir), "wall_time": float(wall)})
+        post = case_dir / "postProcessing" / "forces" / "0"
+        for name in ("force.dat", "moment.dat"):
+            if not (post / name).is_file():
+                raise ValueError(f"coupled case {self.case!r}: the OpenFOAM output {post / name} is missing")
+        force = to_physical_forces(read_forces_dat(post / "force.dat"), spec, kind="force")
+        moment = to_physical_forces(read_forces_dat(post / "moment.dat"), spec, kind="moment")
+        if not np.array_equal(force["time"].to_numpy(), moment["time"].to_numpy()):
+            raise ValueError(f"coupled case {self.case!r}: force.dat and moment.dat in {post} have different times")
+        mass = self.density * self.tank_length * float(segment_area(self.fill, self.tank_radius))
+        gy, gz = motion.effective_gravity()
+        later = force["time"].to_numpy() > motion.time[0]
+        t = np.concatenate([[motion.time[0]], force["time"].to_numpy()[later]])
+        fy = np.concatenate([[mass * gy[0]], force["total_y"].to_numpy()[later]])
+        fz = np.concatenate([[mass * gz[0]], force["total_z"].to_numpy()[later]])
+        mx = np.concatenate([[-self.tank_radius * mass * gy[0]], moment["total_x"].to_numpy()[later]])
+        return resample_loads(LiquidLoads(t, fy, fz, mx), motion.time, case=self.case, source="OpenFOAM")
 
 
 # --------------------------------------------------------------------------- half-car with external loads
@@ -364,8 +448,8 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     tolerance``; the result is then the pair (motion of ``Q_k``, loads).
     Update ``Q_(k+1) = Q_k + w_k r_k`` with ``w_k = relaxation`` (``constant``)
     or Aitken's dynamic factor ``w_k = -w_(k-1) r_(k-1).(r_k - r_(k-1)) /
-    |r_k - r_(k-1)|^2`` (``aitken``, first ``w_1 = relaxation``; columns scaled by
-    their first r.m.s.). `initial` is ``Q_1`` (default 0: the frozen liquid).
+    |r_k - r_(k-1)|^2`` (``aitken``, first ``w_1 = relaxation``; force and moment
+    columns scaled by the liquid's weight ``m g`` and ``m g B / 2``). `initial` is ``Q_1`` (default 0: the frozen liquid).
 
     Raises :class:`CouplingError` naming `case` when ``max_iterations`` pass
     without convergence or a history turns non-finite, with the history.
@@ -379,7 +463,11 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     if q.shape != (n_time, 2):
         raise ValueError(f"coupled case {case!r}: initial loads have shape {q.shape}; expected ({n_time}, 2)")
     history: list[dict] = []
-    previous_roll, previous_residual, weight, scale = None, None, relaxation, None
+    previous_roll, previous_residual, weight = None, None, relaxation
+    # Aitken's dot products in comparable units: the liquid's weight and its moment at half-track (a
+    # column scaled by its own size would let the solver noise of a near-zero vertical force dominate)
+    weight_force = max(system.liquid.liquid_mass, 1.0) * system.g
+    scale = np.array([weight_force, weight_force * system.vehicle.track_width / 2])
     for k in range(1, max_iterations + 1):
         run = simulate_with_loads(system, road, dt, q)
         loads = fluid(run.motion)
@@ -398,8 +486,6 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
         history.append(record)
         if record["roll_residual"] < tolerance:
             return CoupledResult(solution=run, loads=loads, external=q, history=history)
-        if scale is None:
-            scale = np.where(rms(answer, axis=0) > 0, rms(answer, axis=0), 1.0)
         r = residual / scale
         if scheme == "aitken" and previous_residual is not None:
             dr = r - previous_residual
