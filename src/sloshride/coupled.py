@@ -41,12 +41,14 @@ coupled solution (waveform relaxation).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from . import GRAVITY, lti, simulate
+from .cfd_case import CaseSettings, CaseSpec, run_case
+from .cfd_post import read_forces_dat, to_physical_forces
 from .halfcar import HalfCarSystem, LiquidParameters
 from .metrics import rms
 from .tank import segment_area
@@ -291,7 +293,7 @@ class OpenFOAMFluid:
     tank_length: float
     density: float
     fill: float
-    settings: object
+    settings: CaseSettings
     work_dir: str | Path
     case: str
     max_roll_angle: float = MAX_ROLL_ANGLE
@@ -299,11 +301,8 @@ class OpenFOAMFluid:
     run_options: Mapping = field(default_factory=dict)
     runs: list = field(default_factory=list)
 
-    def spec(self, motion: TankMotion):
+    def spec(self, motion: TankMotion) -> CaseSpec:
         """The `CaseSpec` of a run under `motion` (checks the roll range and the start at rest)."""
-        from dataclasses import replace
-
-        from .cfd_case import CaseSpec
         if abs(motion.roll_rate[0]) > 1e-12 or abs(motion.roll_acceleration[0]) > 1e-12:
             raise ValueError(f"coupled case {self.case!r}: the motion must start with zero roll rate and "
                              f"acceleration (the CFD liquid starts at rest); got {motion.roll_rate[0]!r} rad/s, "
@@ -319,8 +318,6 @@ class OpenFOAMFluid:
                                            "initial_roll": float(np.arctan2(-gy[0], -gz[0]))})
 
     def __call__(self, motion: TankMotion) -> LiquidLoads:
-        from .cfd_case import run_case
-        from .cfd_post import read_forces_dat, to_physical_forces
         spec = self.spec(motion)
         case_dir = Path(self.work_dir) / f"iter_{len(self.runs) + 1:02d}"
         case_dir.parent.mkdir(parents=True, exist_ok=True)
