@@ -70,6 +70,9 @@ def slosh_state(s):
         "tyre_load_dynamic_right": sine(100.0 * k, 2.0),
         "slosh_displacement": sine(0.03, 1.0) if s else np.zeros(N),
         "load_transfer_ratio": 0.2 + sine(0.5 * k, 1.0),  # from -0.3 (-0.35) to 0.7 (0.75)
+        # slosh off: the left wheel is in the air on samples 3000-3199 (t = 3.000-3.199 s); slosh on: never
+        "tyre_contact_left": np.ones(N) if s else np.where((T >= 3.0 - DT / 2) & (T < 3.2 - DT / 2), 0.0, 1.0),
+        "tyre_contact_right": np.ones(N),
     }
 
 
@@ -119,6 +122,13 @@ SLOSH_PEAK = 0.03
 LINEARITY = 0.03 / (0.5 * FREE_SURFACE_WIDTH)  # peak / free-surface HALF-width = 0.12
 
 
+# lift-off, slosh off: 200 of 20 000 samples = 1 % of the time on the left, none on the right, first at 3.000 s
+LIFT_OFF = {"off": {"tyre_lift_off_left": 0.01, "tyre_lift_off_right": 0.0, "first_lift_off_time": 3.0,
+                    "lift_off": 1.0},
+            "on": {"tyre_lift_off_left": 0.0, "tyre_lift_off_right": 0.0, "first_lift_off_time": np.nan,
+                   "lift_off": 0.0}}
+
+
 @pytest.fixture(scope="module")
 def half_car_metrics():
     return ride.metrics_dataset(histories(), roads=ROADS, speed=SPEED, settle_band=0.05)
@@ -129,6 +139,23 @@ def test_halfcar_exact_indicators(half_car_metrics, name):
     for road in ROADS:
         got = float(half_car_metrics[name].sel(fill=0.5, road=road, slosh=0))
         assert got == pytest.approx(EXACT_OFF[name], rel=1e-9), (name, road)
+
+
+def test_halfcar_lift_off_indicators(half_car_metrics):
+    for slosh, key in ((0, "off"), (1, "on")):
+        for name, want in LIFT_OFF[key].items():
+            got = float(half_car_metrics[name].sel(fill=0.5, road="bump", slosh=slosh))
+            assert got == pytest.approx(want, rel=1e-12, abs=1e-15, nan_ok=True), (name, key)
+    assert not any(name.startswith(("tyre_lift_off", "first_lift_off", "lift_off")) and name.endswith("_change")
+                   for name in half_car_metrics.data_vars)
+
+
+def test_peak_load_transfer_ratio_skips_both_wheels_in_the_air():
+    """LTR = 0/0 = NaN while both wheels fly; the peak is taken over the samples with a tyre down."""
+    hist = {name: np.stack([v, v]) for name, v in slosh_state(0).items()}
+    hist["load_transfer_ratio"][:, 100:110] = np.nan
+    values = ride.indicators(hist, T, static_tyre_load=STATIC, free_surface_width=FREE_SURFACE_WIDTH)
+    assert values["load_transfer_ratio_peak"][0] == pytest.approx(0.7, rel=1e-12)
 
 
 @pytest.mark.parametrize("name", sorted(WEIGHTED_OFF))

@@ -270,6 +270,10 @@ def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time
     # roll: damped oscillations that settle inside the record; slosh on lags slosh off
     freq, phase = np.linspace(1.0, 1.5, 8).reshape(*shape, 1), np.linspace(0, 1, 8).reshape(*shape, 1)
     h["roll_angle"] = (dims, 0.02 * np.exp(-3 * t) * np.sin(2 * np.pi * freq * (t - 0.05 * phase)))
+    # contact: 1 on the ground, 0 in the air, in random bursts; some scenarios never lift
+    for side in ("left", "right"):
+        h[f"tyre_contact_{side}"] = (dims, (rng.uniform(size=(*shape, n)) > 0.02 * rng.integers(0, 2, (*shape, 1)))
+                                     .astype(float))
     h["static_tyre_load"] = (dims[:3], rng.uniform(500, 900, shape))
     h["free_surface_width"] = ("fill", [0.5, 0.55])
     roads = {"bump": {"type": "bump", "right_start": 0.5, "length": 0.5}, "rough": {"type": "iso8608"}}
@@ -305,6 +309,11 @@ def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time
             "tyre_load_dynamic_peak": max(peak(x["tyre_load_dynamic_left"]), peak(x["tyre_load_dynamic_right"])),
             "relative_dynamic_tyre_load": tyre_rms / h.static_tyre_load.values[index],
             "load_transfer_ratio_peak": peak(x["load_transfer_ratio"]),
+            "tyre_lift_off_left": np.mean(x["tyre_contact_left"] == 0),
+            "tyre_lift_off_right": np.mean(x["tyre_contact_right"] == 0),
+            "first_lift_off_time": next((t[k] for k in range(n) if min(x["tyre_contact_left"][k],
+                                                                      x["tyre_contact_right"][k]) == 0), np.nan),
+            "lift_off": float(np.any(x["tyre_contact_left"] == 0) or np.any(x["tyre_contact_right"] == 0)),
             "slosh_displacement_peak": peak(x["slosh_displacement"]),
             "slosh_linearity_ratio": peak(x["slosh_displacement"]) / (0.5 * h.free_surface_width.values[i]),
             "roll_settling_time": (float(metrics.settling_time(t, x["roll_angle"], after=0.5 + 0.5 / speed, band=band))
@@ -312,12 +321,13 @@ def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time
         }
         for name, v in values.items():
             per.setdefault(name, np.empty(shape))[index] = v
-    assert list(m.data_vars) == [*per, *(f"{k}_slosh_change" for k in per if not k.startswith("slosh_")),
-                                 "roll_angle_lag"]
+    changed = [k for k in per if not k.startswith("slosh_") and k not in ride.LIFT_OFF_INDICATORS]
+    assert list(m.data_vars) == [*per, *(f"{k}_slosh_change" for k in changed), "roll_angle_lag"]
+    assert 0 < per["lift_off"].sum() < per["lift_off"].size  # both kinds of scenario are exercised
     for name, want in per.items():
         assert m[name].dims == dims[:3]
         np.testing.assert_allclose(m[name].values, want, rtol=1e-12, atol=0, err_msg=name)
-        if not name.startswith("slosh_"):
+        if name in changed:
             np.testing.assert_allclose(m[f"{name}_slosh_change"].values, want[..., 1] / want[..., 0] - 1,
                                        rtol=1e-10, atol=1e-14, err_msg=name)
     assert np.isfinite(per["roll_settling_time"][:, 0]).all()

@@ -81,13 +81,36 @@ def test_every_scenario_equals_the_halfcar_stage(params, result, case):
                                    err_msg=name)
 
 
-def test_road_class_scales_every_linear_indicator_exactly(result):
+@pytest.fixture(scope="module")
+def linear_result(params):
+    batches = [sweep.simulate_batch(params, SPEC, batch=0, tyre_contact="linear", **SETTINGS)]
+    return sweep.gather(batches, SPEC, params=params, tank=TANK, attrs={"title": "test"})
+
+
+def test_road_class_scales_every_linear_indicator_exactly(linear_result, result):
     # one seed and speed: class E is class C's road times sqrt(Gd_E / Gd_C) = 4 (same normal draws), and the
-    # half-car is linear from rest at equilibrium, so every response, r.m.s., peak, weighted r.m.s. and VDV
-    # scales by exactly 4; ratios and lags do not change. rtol 1e-9: round-off of a 2,000-step linear recursion.
+    # half-car with the linear tyre is linear from rest at equilibrium, so every response, r.m.s., peak,
+    # weighted r.m.s. and VDV scales by exactly 4; ratios and lags do not change. rtol 1e-9: round-off of a
+    # 2,000-step linear recursion.
     ratio = np.sqrt(iso8608_gd0("E") / iso8608_gd0("C"))
     assert ratio == pytest.approx(4.0)
-    c, e = result.sel(road_class="C"), result.sel(road_class="E")
+    c, e = linear_result.sel(road_class="C"), linear_result.sel(road_class="E")
+    _assert_scaled(c, e, ratio)
+    # and the speed changes the road in time (not a copy): the responses differ
+    assert not np.allclose(result.roll_angle_rms.sel(speed=1.4), result.roll_angle_rms.sel(speed=2.8), rtol=1e-3)
+    # with the unilateral tyre (default) class E lifts wheels in some scenarios: those no longer scale, the
+    # others are the linear ones
+    lifted = result.lift_off.sel(road_class="E").values.astype(bool)
+    assert lifted.any() and not lifted.all()
+    assert not result.lift_off.sel(road_class="C").values.any()
+    for name in ("roll_angle_rms", "tyre_load_dynamic_rms"):
+        np.testing.assert_array_equal(result[name].sel(road_class="E").values[~lifted],
+                                      linear_result[name].sel(road_class="E").values[~lifted], err_msg=name)
+        assert not np.allclose(result[name].sel(road_class="E").values[lifted],
+                               linear_result[name].sel(road_class="E").values[lifted], rtol=1e-6)
+
+
+def _assert_scaled(c, e, ratio):
     for name in ("body_acceleration_rms", "body_acceleration_peak", "body_acceleration_wk_rms",
                  "body_acceleration_vdv", "roll_acceleration_we_rms", "roll_angle_rms", "roll_angle_peak",
                  "roll_rate_rms", "suspension_deflection_peak", "tyre_load_dynamic_rms",
@@ -95,8 +118,6 @@ def test_road_class_scales_every_linear_indicator_exactly(result):
         np.testing.assert_allclose(e[name].values, ratio * c[name].values, rtol=1e-9, err_msg=name)
     for name in ("roll_angle_rms_slosh_change", "body_acceleration_vdv_slosh_change", "roll_angle_lag"):
         np.testing.assert_allclose(e[name].values, c[name].values, rtol=1e-9, err_msg=name)
-    # and the speed changes the road in time (not a copy): the responses differ
-    assert not np.allclose(result.roll_angle_rms.sel(speed=1.4), result.roll_angle_rms.sel(speed=2.8), rtol=1e-3)
 
 
 def test_gathered_sweep_is_self_describing(params, result):

@@ -26,7 +26,9 @@ ROAD_TYPES = ("bump", "iso8608")
 #: Time histories :func:`indicators` reads (a subset of :data:`HISTORIES`).
 INDICATOR_INPUTS = ("body_acceleration", "roll_angle", "roll_rate", "roll_acceleration", "suspension_deflection_left",
                     "suspension_deflection_right", "tyre_load_dynamic_left", "tyre_load_dynamic_right",
-                    "slosh_displacement", "load_transfer_ratio")
+                    "slosh_displacement", "load_transfer_ratio", "tyre_contact_left", "tyre_contact_right")
+#: Indicators of wheel lift-off: no slosh change is formed of them (they are 0 in most scenarios).
+LIFT_OFF_INDICATORS = ("tyre_lift_off_left", "tyre_lift_off_right", "first_lift_off_time", "lift_off")
 #: Slosh states along the slosh axis of :func:`indicators`: 0 = liquid frozen, 1 = equivalent slosh model.
 SLOSH = (0, 1)
 #: Largest lag searched between the roll angles with slosh on and off, s.
@@ -215,8 +217,10 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
     put("tyre_load_dynamic_peak", worse(metrics.peak, "tyre_load_dynamic"), "N", "peak |dynamic tyre load| (worse side)")
     put("relative_dynamic_tyre_load", tyre_rms / static_tyre_load, "1",
         "r.m.s. dynamic tyre load / static tyre load (about 1/3 is the usual limit)")
-    put("load_transfer_ratio_peak", metrics.peak(hist["load_transfer_ratio"]), "1",
-        "peak |load transfer ratio| (1 = wheel lift-off)")
+    # LTR is 0/0 = NaN while both wheels are in the air: the peak is taken where a tyre is down
+    put("load_transfer_ratio_peak", metrics.peak(np.nan_to_num(hist["load_transfer_ratio"], nan=0.0)), "1",
+        "peak |load transfer ratio| while a tyre is on the ground (1 = wheel lift-off)")
+    _lift_off(put, hist, t)
     slosh_peak = metrics.peak(hist["slosh_displacement"])
     put("slosh_displacement_peak", slosh_peak, "m", "peak |slosh displacement|")
     put("slosh_linearity_ratio", slosh_peak / (0.5 * free_surface_width), "1",
@@ -231,7 +235,7 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
             settle[where] = metrics.settling_time(t, roll[where], after=float(a), band=settle_band)
         put("roll_settling_time", settle, "s",
             f"time after the bump until |roll angle| stays within {settle_band:g} of its peak (bump roads only)")
-    for name in [n for n in out if not n.startswith("slosh_")]:  # zero with slosh off
+    for name in [n for n in out if not n.startswith("slosh_") and n not in LIFT_OFF_INDICATORS]:
         v, _, long_name = out[name]
         with np.errstate(divide="ignore", invalid="ignore"):
             put(f"{name}_slosh_change", v[..., 1] / v[..., 0] - 1, "1",
@@ -239,6 +243,20 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
     put("roll_angle_lag", metrics.response_lag(t, roll[..., 0, :], roll[..., 1, :], max_lag=MAX_ROLL_LAG), "s",
         "lag of the roll angle with slosh on behind slosh off (cross-correlation; the paper's hysteresis)")
     return out
+
+
+def _lift_off(put, hist: Mapping[str, np.ndarray], t: np.ndarray) -> None:
+    """Wheel lift-off indicators from the contact histories (1 = tyre on the ground)."""
+    off = [1.0 - hist[f"tyre_contact_{side}"] for side in ("left", "right")]
+    for side, o in zip(("left", "right"), off):
+        put(f"tyre_lift_off_{side}", o.mean(axis=-1), "1",
+            f"fraction of the time the {side} tyre is off the ground (with the linear tyre: pulling it)")
+    either = np.maximum(off[0], off[1]) > 0
+    first = np.where(either.any(axis=-1), t[np.argmax(either, axis=-1)], np.nan)
+    put("first_lift_off_time", first, "s", "time of the first wheel lift-off (NaN: none)")
+    put("lift_off", np.isfinite(first).astype(float), "1",
+        "flag: 1 where a wheel left the ground (or, with the linear tyre, pulled it); that scenario's indicators "
+        "include the flight (with the linear tyre they are not physical after first_lift_off_time)")
 
 
 def _time_contiguous(x: np.ndarray) -> np.ndarray:

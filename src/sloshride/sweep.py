@@ -151,7 +151,7 @@ def road_spec(road_class: str, seed: int, *, coherence: str | float) -> dict:
 
 def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
                    vehicle: halfcar.VehicleParameters, hold: str, gravity_roll_stiffness: bool,
-                   settle_band: float) -> xr.Dataset:
+                   settle_band: float, tyre_contact: str = "unilateral") -> xr.Dataset:
     """Indicators of the road cases of batch `batch` of the sweep `spec`, over (road_case, fill, slosh).
 
     Parameters
@@ -165,7 +165,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
         and optionally ``vehicle`` (lists of vehicle parameter values).
     batch : int
         Batch index, ``0 <= batch < spec["batches"]``.
-    tank, vehicle, hold, gravity_roll_stiffness, settle_band
+    tank, vehicle, hold, gravity_roll_stiffness, settle_band, tyre_contact
         As in the half-car stage (:func:`sloshride.ride.simulate_stage`,
         :func:`sloshride.ride.metrics_dataset`). The vehicle's own speed is
         not used: speed only builds the road, and each road case has its own.
@@ -226,7 +226,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
 
     values = simulate.simulate(per_case * len(mine), road, dt, hold=hold,
                                outputs=[*ride.INDICATOR_INPUTS, "static_tyre_load_left"],
-                               chunk_size=chunk * len(per_case), reduce=reduce)
+                               chunk_size=chunk * len(per_case), reduce=reduce, tyre_contact=tyre_contact)
     case_coords = {dim: ("road_case", [cases[k][i] for k in mine], COORD_ATTRS[dim])
                    for i, dim in enumerate(CASE_DIMS)}
     design_coords = {dim: ("design", [d[dim] for d in designs], DESIGN_PARAMETERS[dim]) for dim in design_dims(spec)}

@@ -18,7 +18,7 @@ def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, sou
     ds = sweep.simulate_batch(p, spec, batch=batch, tank=tank_,
                               vehicle=halfcar.VehicleParameters(**settings["vehicle"]), hold=settings["hold"],
                               gravity_roll_stiffness=settings["gravity_roll_stiffness"],
-                              settle_band=settings["settle_band"])
+                              settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"])
     log.info("sweep %s batch %d: road cases %d..%d, %d scenarios", name, batch, ds.road_case.values[0],
              ds.road_case.values[-1], ds.road_case.size * ds.fill.size * ds.slosh.size)
     results.write_netcdf(ds, output)
