@@ -28,6 +28,8 @@ def test_shipped_and_test_configs_are_valid():
     (lambda c: c.__setitem__("dataset", "nope"), r"dataset = 'nope' is not a key of datasets; allowed: paper"),
     (lambda c: c["fit"].__setitem__("excitation", "harmonic"), r"fit.excitation = 'harmonic' must name a step"),
     (lambda c: c["datasets"]["paper"].__setitem__("provenance", "guess"), r"'guess' is not one of"),
+    (lambda c: c["halfcar"].__setitem__("tyre_contact", "unilaterel"),
+     r"halfcar.tyre_contact = 'unilaterel': 'unilaterel' is not one of \['linear', 'unilateral'\]"),
 ])
 def test_bad_values_name_the_key(edit, match):
     cfg = copy.deepcopy(SHIPPED)

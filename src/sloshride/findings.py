@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from . import road as road_model
 from . import validation
 from .cfd_post import zero_crossing_frequency
 
@@ -80,6 +81,32 @@ def halfcar_table(m: xr.Dataset) -> str:
     return _table(["road", "fill", "r.m.s. roll", "peak LTR (off -> on)", "r.m.s. susp. deflection",
                    "r.m.s. dyn. tyre load", "roll lag, on behind off", "Wk r.m.s. (m/s^2, off)",
                    "slosh linearity ratio (on)"], rows)
+
+
+def road_table(h: xr.Dataset, m: xr.Dataset, roads: Mapping[str, Mapping], *, track_width: float) -> str:
+    """Each road's r.m.s. cross-level ``z_L - z_R`` (this record, and the road model's expectation,
+    :func:`sloshride.road.cross_level_variance`) beside the r.m.s. roll, peak |LTR| and wheel lift-off it
+    causes, slosh off -> on, from ``results/halfcar/<source>.nc`` and its metrics."""
+    rows = []
+    for name in m.road.values:
+        spec = roads[str(name)]
+        cross = float(np.sqrt(np.mean((h.road_left.sel(road=name) - h.road_right.sel(road=name)).values ** 2)))
+        if spec["type"] == "iso8608":
+            model = np.sqrt(road_model.cross_level_variance(spec["class"], track_width, coherence=spec["coherence"]))
+            level = (f"{1e3 * cross:.1f} mm, {np.degrees(np.arctan(cross / track_width)):.2f} deg "
+                     f"(model {1e3 * model:.1f} mm, {np.degrees(np.arctan(model / track_width)):.2f} deg)")
+            kind = f"class {spec['class']}, {spec['coherence']}"
+        else:
+            level, kind = f"{1e3 * cross:.1f} mm (bump, {spec['height']:g} m)", "bump"
+        for fill in m.fill.values:
+            q = m.sel(road=name, fill=fill)
+            roll, ltr = np.degrees(q.roll_angle_rms.values), q.load_transfer_ratio_peak.values
+            off = 100 * np.maximum(q.tyre_lift_off_left.values, q.tyre_lift_off_right.values)
+            rows.append([str(name), kind, level, f"{fill:g}", f"{roll[0]:.2f} -> {roll[1]:.2f}",
+                         f"{ltr[0]:.2f} -> {ltr[1]:.2f}", f"{off[0]:.2f} -> {off[1]:.2f}"])
+    return _table(["road", "road model", "r.m.s. cross-level over the track (this record; model)", "fill",
+                   "r.m.s. roll, deg (off -> on)", "peak LTR (off -> on)",
+                   "wheel off the ground, % of time, worse side (off -> on)"], rows)
 
 
 CHANGES = ("roll_angle_rms_slosh_change", "suspension_deflection_rms_slosh_change", "tyre_load_dynamic_rms_slosh_change")
@@ -197,13 +224,19 @@ def paper_table(table3, table4: xr.Dataset, params: xr.Dataset, theory: xr.Datas
 def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr.Dataset], params: xr.Dataset,
                       theory: xr.Dataset, method: str, equivalent: xr.Dataset, bench: xr.Dataset | None,
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
-                      table3=None, table4: xr.Dataset | None = None) -> str:
+                      table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
+                      road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
+                      track_width: float | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
     for source, m in halfcar.items():
         parts += [f"## Half-car, slosh on vs off: parameter source `{source}`", "", block(f"halfcar-{source}",
                                                                                         halfcar_table(m)), ""]
+    if road_histories is not None:
+        parts += [f"## Roads, roll and wheel lift-off: parameter source `{road_source}`", "",
+                  block("roads", road_table(road_histories, halfcar[road_source], roads, track_width=track_width)),
+                  ""]
     if dataset in halfcar and "theory" in halfcar:
         parts += ["## Half-car: two sources", "",
                   block("halfcar-agreement", halfcar_agreement(halfcar[dataset], halfcar["theory"],

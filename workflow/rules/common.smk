@@ -282,6 +282,12 @@ def get_validation_outputs():
     return out
 
 
+def findings_road_source():
+    """Half-car source of the findings' road table: the dataset's own, else the first configured."""
+    sources = config["halfcar"]["sources"]
+    return config["dataset"] if config["dataset"] in sources else next(iter(sources))
+
+
 def findings_method():
     """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
     return (

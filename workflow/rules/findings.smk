@@ -19,6 +19,7 @@ rule findings:
             "results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]
         ),
         moments=f"results/moments/{config['dataset']}.nc",
+        road_histories=f"results/halfcar/{findings_road_source()}.nc",
         table3="data/paper/table3_coefficients.csv",
         table4="results/parameters/paper_table4.nc",
     output:
@@ -39,5 +40,8 @@ rule findings:
         scenarios=list(config["drain"]["scenarios"]),
         method=findings_method(),
         validation=VALIDATION,
+        road_source=findings_road_source(),
+        roads=config["roads"],
+        track_width=config["halfcar"]["vehicle"]["track_width"],
     script:
         "../scripts/findings.py"

@@ -8,7 +8,7 @@ from sloshride import extraction, findings, runlog
 
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
-         method: str, validation: dict) -> None:
+         method: str, validation: dict, road_source: str, roads: dict, track_width: float) -> None:
     text = findings.findings_markdown(
         dataset=dataset, provenance=provenance,
         halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
@@ -17,7 +17,8 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         bench=xr.open_dataset(inputs.bench[0]) if inputs.bench else None, settings=validation,
         drains={s: xr.open_dataset(p) for s, p in zip(scenarios, inputs.drains, strict=True)},
         moments=xr.open_dataset(inputs.moments), table3=extraction.paper_table(inputs.table3),
-        table4=xr.open_dataset(inputs.table4))
+        table4=xr.open_dataset(inputs.table4), road_source=road_source,
+        road_histories=xr.open_dataset(inputs.road_histories), roads=roads, track_width=track_width)
     Path(output).write_text(text)
 
 
