@@ -8,7 +8,7 @@ from conftest import ROOT
 from sloshride import findings
 
 #: Blocks the README quotes (a block dropped from the README or from the generator fails here).
-README_BLOCKS = {"halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
+README_BLOCKS = {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
                  "paper-method", "validation", "frequencies", "paper-tables"}
 
 
@@ -37,8 +37,8 @@ def test_docs_findings_is_the_generated_file(generated):
 def test_findings_of_the_test_run_are_complete(workdir):
     text = (workdir / "results/summary/findings.md").read_text()
     made = findings.blocks(text)
-    assert {"halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain", "frequencies",
-            "paper-tables", "paper-method"} <= set(made)
+    assert {"roads", "halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain",
+            "frequencies", "paper-tables", "paper-method"} <= set(made)
     assert "n/a" not in made["identification"]
     assert "(SYNTHETIC data, not CFD output or measurements)" in text.splitlines()[2]  # the test dataset says so
 
@@ -99,3 +99,22 @@ def test_frequency_table_of_a_pure_oscillation():
     moments = xr.Dataset({"moment": (("fill", "time"), [y])}, coords={"fill": [0.5], "time": t})
     row = findings.frequency_table(moments, theory).splitlines()[2]
     assert row in ("| 0.5 | 6.50 | 6.50 | +0.00 % |", "| 0.5 | 6.50 | 6.50 | -0.00 % |")
+
+
+def test_road_table_reads_the_record_the_model_and_the_indicators():
+    # a 1 s record whose left track is 0.03 sin(2 pi t) over the right: r.m.s. cross-level 0.03 / sqrt(2) =
+    # 21.2 mm, atan(0.02121 / 0.75) = 1.62 deg; the class-E isotropic model over 0.75 m:
+    # sqrt(2 sigma^2 (1 - exp(-2 pi n00 B))), sigma^2 = pi n0^2 Gd(n0) / (2 n00) = 5.849e-3 m^2 -> 24.3 mm, 1.86 deg
+    t = np.arange(1000) * 1e-3
+    h = xr.Dataset(coords={"road": ["rough"], "time": t})
+    h["road_left"] = (("road", "time"), [0.03 * np.sin(2 * np.pi * t)])
+    h["road_right"] = (("road", "time"), [np.zeros_like(t)])
+    m = xr.Dataset(coords={"fill": [0.5], "road": ["rough"], "slosh": [0, 1]})
+    for name, (off, on) in {"roll_angle_rms": (np.radians(2.0), np.radians(2.5)),
+                            "load_transfer_ratio_peak": (0.5, 1.0), "tyre_lift_off_left": (0.0, 0.01),
+                            "tyre_lift_off_right": (0.002, 0.0)}.items():
+        m[name] = (("fill", "road", "slosh"), [[[off, on]]])
+    roads = {"rough": {"type": "iso8608", "class": "E", "seed": 1, "coherence": "isotropic"}}
+    row = findings.road_table(h, m, roads, track_width=0.75).splitlines()[2]
+    assert row == ("| rough | class E, isotropic | 21.2 mm, 1.62 deg (model 24.3 mm, 1.86 deg) | 0.5 | 2.00 -> 2.50 | "
+                   "0.50 -> 1.00 | 0.20 -> 1.00 |")
