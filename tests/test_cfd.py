@@ -17,12 +17,12 @@ import pandas as pd
 import pytest
 
 from sloshride import GRAVITY
-from sloshride.cfd_case import (CaseSettings, CaseSpec, Similarity, acceleration_table,
+from sloshride.cfd.case import (CaseSettings, CaseSpec, Similarity, acceleration_table,
                                 block_mesh_dict, clip_below, harmonic_acceleration,
                                 openfoam_spline, polygon_area, settings_from_config,
                                 solver_command, step_acceleration, surface_line_positions,
                                 write_case)
-from sloshride.cfd_post import (FORCE_HEADER, MOMENT_COLUMN, MOMENT_SIGN, free_decay_fit,
+from sloshride.cfd.post import (FORCE_HEADER, MOMENT_COLUMN, MOMENT_SIGN, free_decay_fit,
                                 read_forces_dat, tipping_moment, write_forces_dat,
                                 zero_crossing_frequency)
 from sloshride.tank import Tank, segment_area
@@ -188,7 +188,7 @@ def test_solver_command():
 
 
 def test_missing_mpirun_stops_before_the_case_is_written(tmp_path):
-    from sloshride.cfd_case import run_case
+    from sloshride.cfd.case import run_case
 
     bashrc = tmp_path / "bashrc"  # an environment in which no mpirun can be found
     bashrc.write_text(f"export PATH={tmp_path / 'empty'}\n")
@@ -318,7 +318,7 @@ def test_committed_step_first_mode_frequency():
 def test_committed_step_frequency_is_just_below_linear_theory_at_every_fill():
     # README "The CFD stage": the CFD first-mode frequencies are 0.2-1.2 % below linear theory at every
     # fill (measured -0.25 % at 30 % to -1.15 % at 80 %). Theory is the independent FEM solution.
-    from sloshride.theory import first_mode_parameters
+    from sloshride.theory.modes import first_mode_parameters
     theory = first_mode_parameters(FILLS, TANK).natural_frequency.values
     for f, w_theory in zip(_committed("step"), theory, strict=True):
         m = read_forces_dat(RAW / "step" / f"fill_{f:.3f}.dat")
@@ -374,8 +374,8 @@ def test_committed_surface_conserves_liquid_area():
 @pytest.mark.skipif(shutil.which("interFoam") is None,
                     reason="interFoam (OpenFOAM) is not on PATH; the similarity run needs it")
 def test_similarity_two_scales_openfoam(tmp_path):
-    from sloshride.cfd_case import run_case
-    from sloshride.cfd_post import read_forces_dat as read, to_physical_forces
+    from sloshride.cfd.case import run_case
+    from sloshride.cfd.post import read_forces_dat as read, to_physical_forces
 
     histories = []
     for s in (20.0, 40.0):
@@ -400,8 +400,8 @@ def test_similarity_two_scales_openfoam(tmp_path):
 @pytest.mark.skipif(shutil.which("interFoam") is None or shutil.which("mpirun") is None,
                     reason="interFoam (OpenFOAM) or mpirun (OpenMPI) is not on PATH")
 def test_parallel_run_matches_serial_openfoam(tmp_path):
-    from sloshride.cfd_case import run_case
-    from sloshride.cfd_post import read_forces_dat as read, surface_elevation, to_physical_forces
+    from sloshride.cfd.case import run_case
+    from sloshride.cfd.post import read_forces_dat as read, surface_elevation, to_physical_forces
 
     spec = _spec(cell_size=0.015, end_time=0.5, monitoring_times=(0.3,))
     histories, surfaces = [], []

@@ -1,7 +1,7 @@
-"""Tests of sloshride.coupled (no OpenFOAM).
+"""Tests of sloshride.stages.coupled (no OpenFOAM).
 
 References independent of the code under test: the monolithic half-car with
-the slosh on (sloshride.halfcar + sloshride.simulate, its own block
+the slosh on (sloshride.vehicle.halfcar + sloshride.vehicle.simulate, its own block
 algorithm), closed forms of planar rigid-body kinematics, the centroid's
 inertial position differentiated numerically, and the frame's own Newton-Euler
 balance written from the half-car's suspension forces.
@@ -16,9 +16,7 @@ import pandas as pd
 import pytest
 
 from sloshride import GRAVITY as G
-from sloshride import road as roads
-from sloshride import simulate as sim
-from sloshride.coupled import (
+from sloshride.stages.coupled import (
     CouplingError,
     EquivalentFluid,
     LiquidLoads,
@@ -35,8 +33,10 @@ from sloshride.coupled import (
     simulate_with_loads,
     sloshing_part,
 )
-from sloshride.halfcar import LiquidParameters, VehicleParameters, build_system
 from sloshride.tank import Tank
+from sloshride.vehicle import road as roads
+from sloshride.vehicle import simulate as sim
+from sloshride.vehicle.halfcar import LiquidParameters, VehicleParameters, build_system
 
 TANK = Tank(0.3, 1.0, 1000.0)
 VEHICLE = VehicleParameters()
@@ -407,7 +407,7 @@ def _motion_from_table(table: np.ndarray) -> TankMotion:
 
 def fake_openfoam(loads_of_motion, *, stop: float | None = None, calls: list | None = None):
     """A runner that writes postProcessing/forces in model units from `loads_of_motion`, as interFoam would."""
-    from sloshride.cfd_post import write_forces_dat
+    from sloshride.cfd.post import write_forces_dat
 
     def runner(spec, case_dir, log):
         if calls is not None:
@@ -433,7 +433,7 @@ def fake_openfoam(loads_of_motion, *, stop: float | None = None, calls: list | N
 
 
 def _openfoam_fluid(tmp_path, lq, runner, fill=0.5):
-    from sloshride.cfd_case import CaseSettings
+    from sloshride.cfd.case import CaseSettings
     return OpenFOAMFluid(tank_radius=TANK.radius, tank_length=TANK.length, density=TANK.density, fill=fill,
                          settings=CaseSettings(), work_dir=tmp_path / "cases", case=f"fill {fill} / bump",
                          runner=runner)

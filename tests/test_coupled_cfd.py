@@ -1,4 +1,4 @@
-"""The OpenFOAM case driven by a general planar rigid motion (sloshride.cfd_case ``motion`` excitation).
+"""The OpenFOAM case driven by a general planar rigid motion (sloshride.cfd.case ``motion`` excitation).
 
 Without OpenFOAM: today's lateral cases are byte-identical to the files the
 generator wrote before the motion extension (SHA-256 pinned below), a motion
@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from sloshride import GRAVITY as G
-from sloshride.cfd_case import (
+from sloshride.cfd.case import (
     CaseSettings,
     CaseSpec,
     Similarity,
@@ -33,9 +33,9 @@ from sloshride.cfd_case import (
     write_case,
     write_initial_alpha,
 )
-from sloshride.coupled import TankMotion, motion_table, rigid_part
-from sloshride.halfcar import LiquidParameters
+from sloshride.stages.coupled import TankMotion, motion_table, rigid_part
 from sloshride.tank import Tank
+from sloshride.vehicle.halfcar import LiquidParameters
 
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 STEP = {"acceleration": 5.0, "duration": 0.1}
@@ -137,7 +137,7 @@ def test_bad_motion_tables(table, match):
 
 
 def test_lateral_table_writer_rejects_motion():
-    from sloshride.cfd_case import acceleration_table
+    from sloshride.cfd.case import acceleration_table
     with pytest.raises(ValueError, match="a 'motion' case carries its own table"):
         acceleration_table("motion", end_time=1.0)
 
@@ -193,8 +193,8 @@ def _const_roll_table(theta: float, end_time: float) -> np.ndarray:
 
 
 def _run(spec: CaseSpec, case: Path):
-    from sloshride.cfd_case import run_case
-    from sloshride.cfd_post import read_forces_dat, to_physical_forces
+    from sloshride.cfd.case import run_case
+    from sloshride.cfd.post import read_forces_dat, to_physical_forces
     run_case(spec, case, log=case.parent / f"{case.name}.log")
     post = case / "postProcessing/forces/0"
     return (to_physical_forces(read_forces_dat(post / "force.dat"), spec, kind="force"),

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from sloshride import drain, extraction, halfcar, ride, road, simulate
+from sloshride.stages import drain, extraction, ride
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar, road, simulate
 
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 VEHICLE = halfcar.VehicleParameters()

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from sloshride import GRAVITY, equivalent, excitation, fitting, lti
+from sloshride import GRAVITY, lti
+from sloshride.slosh import equivalent, excitation, fitting
 from sloshride.tank import Tank
 
 STEP = {"type": "step", "acceleration": 5.0, "duration": 0.1}

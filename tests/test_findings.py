@@ -5,7 +5,7 @@ import pytest
 import xarray as xr
 from conftest import ROOT
 
-from sloshride import findings
+from sloshride.stages import findings
 
 #: Blocks the README quotes (a block dropped from the README or from the generator fails here).
 README_BLOCKS = {"halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
@@ -25,7 +25,7 @@ def test_readme_quotes_the_generated_blocks(generated):
     for name in sorted(quoted):
         assert quoted[name] == made[name], (
             f"README block {name!r} differs from results/summary/findings.md of the default run; rerun "
-            "`python -m sloshride.findings --sync README.md docs/findings.md results/summary/findings.md`")
+            "`python -m sloshride.stages.findings --sync README.md docs/findings.md results/summary/findings.md`")
 
 
 @pytest.mark.slow
@@ -79,7 +79,7 @@ def test_halfcar_table_reads_the_indicators_it_names():
 
 
 def test_drain_table_is_the_largest_window_difference():
-    from sloshride.drain import WINDOW_METRICS
+    from sloshride.stages.drain import WINDOW_METRICS
     ds = xr.Dataset({"fill": ("time", [0.9, 0.5, 0.1])}, attrs={"flow_rate_l_per_min": 25.0, "duration_s": 607.9,
                                                                   "dataset": "theory"})
     for i, k in enumerate(WINDOW_METRICS):  # window / frozen - 1 = +1 %, -(2 + i) %: the largest |.| is 2 + i

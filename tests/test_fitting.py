@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sloshride import fitting
+from sloshride.slosh import fitting
 
 TRUE = {"A": 4.0, "B": -0.9, "C": 5.7, "D": -9.0}
 

@@ -3,8 +3,10 @@
 import numpy as np
 import xarray as xr
 
-from sloshride import extraction, fitting, theory
+from sloshride.slosh import fitting
+from sloshride.stages import extraction
 from sloshride.tank import Tank
+from sloshride.theory import modes as theory
 
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 

@@ -1,4 +1,4 @@
-"""Tests of sloshride.halfcar (model) and sloshride.simulate (exact batched simulation).
+"""Tests of sloshride.vehicle.halfcar (model) and sloshride.vehicle.simulate (exact batched simulation).
 
 References are independent of the code under test: the paper's Eqs. 16-21
 and the Newton-Euler form of the slosh coupling written out here as ODEs and
@@ -16,10 +16,10 @@ from scipy.linalg import eigh
 
 from sloshride import GRAVITY as G
 from sloshride import lti
-from sloshride import simulate as sim
-from sloshride.halfcar import (LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, LiquidParameters, VehicleParameters,
-                               build_system, static_deflection)
 from sloshride.tank import Tank
+from sloshride.vehicle import simulate as sim
+from sloshride.vehicle.halfcar import (LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, LiquidParameters, VehicleParameters,
+                                       build_system, static_deflection)
 
 TANK = Tank(0.3, 1.0, 1000.0)
 VEHICLE = VehicleParameters()

@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sloshride import extraction, io
+from sloshride import io
+from sloshride.stages import extraction
 
 ESI_TABBED = """# Moment
 # CofR                : (0.000000e+00 1.000000e-01 3.000000e-01)

@@ -2,8 +2,8 @@
 
 The definitions (``docs/model/road-metrics.md``, README "Half-car metrics") are tested once, on histories
 whose indicators follow from the arithmetic in the comments, through every stage that reports them:
-the half-car stage (:func:`sloshride.ride.metrics_dataset`), the drain windows
-(:func:`sloshride.drain.window_metrics`) and the sweeps (:func:`sloshride.sweep.simulate_batch`, which must
+the half-car stage (:func:`sloshride.stages.ride.metrics_dataset`), the drain windows
+(:func:`sloshride.stages.drain.window_metrics`) and the sweeps (:func:`sloshride.stages.sweep.simulate_batch`, which must
 give what the same definitions give on the half-car stage's histories of the same scenario).
 
 The ISO 2631-1 weighting factors quoted are the standard's Tables 3 and 4 (the filters themselves are
@@ -20,8 +20,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sloshride import drain, extraction, halfcar, ride, sweep
+from sloshride.stages import drain, extraction, ride, sweep
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar
 
 ROOT = Path(__file__).resolve().parents[1]
 DT = 1e-3
@@ -206,7 +207,7 @@ SPEC = {"source": "paper_table4", "fills": [0.3, 0.6], "road_classes": ["D"], "s
 
 def reference_indicators(h):
     """The README's definitions written out directly on a half-car history Dataset (fill, road, slosh, time)."""
-    from sloshride import metrics
+    from sloshride.vehicle import metrics
 
     def rms(x):
         return np.sqrt(np.mean(np.asarray(x) ** 2, axis=-1))

@@ -1,11 +1,11 @@
-"""Tests of wheel lift-off (sloshride.liftoff through sloshride.simulate, tyre_contact="unilateral").
+"""Tests of wheel lift-off (sloshride.vehicle.liftoff through sloshride.vehicle.simulate, tyre_contact="unilateral").
 
 References independent of the switched scheme: the linear path itself where no
 tyre lifts (bit for bit), an energy written from the states with the
 unilateral tyre's own potential, and an event-driven solve_ivp integration of
 the non-smooth equations of motion ``M q'' + C q' + K_s q = F_t(q, z_t)``
 with ``F_t = max(0, F_s + k_t (z_t - Z_w)) - F_s`` written out here from the
-system's M, C, K (not from :func:`sloshride.halfcar.contact_system`).
+system's M, C, K (not from :func:`sloshride.vehicle.halfcar.contact_system`).
 """
 
 from __future__ import annotations
@@ -15,10 +15,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from sloshride import GRAVITY as G
-from sloshride import road as rd
-from sloshride import simulate as sim
-from sloshride.halfcar import LiquidParameters, VehicleParameters, build_system
 from sloshride.tank import Tank
+from sloshride.vehicle import road as rd
+from sloshride.vehicle import simulate as sim
+from sloshride.vehicle.halfcar import LiquidParameters, VehicleParameters, build_system
 
 TANK = Tank(0.3, 1.0, 1000.0)
 SPEED = 1.4

@@ -1,10 +1,10 @@
-"""Tests of sloshride.metrics against ISO 2631-1 tables and closed forms."""
+"""Tests of sloshride.vehicle.metrics against ISO 2631-1 tables and closed forms."""
 
 import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from sloshride import metrics
+from sloshride.vehicle import metrics
 
 # ISO 2631-1:1997 Tables 3 and 4, weighting factor x 1000 at the nominal
 # one-third-octave frequencies, as reprinted in two independent public code
@@ -256,7 +256,7 @@ def test_halfcar_metrics_equal_their_definitions_computed_one_scenario_at_a_time
     import xarray as xr
     from scipy.signal import sosfilt
 
-    from sloshride import ride
+    from sloshride.stages import ride
 
     rng = np.random.default_rng(11)
     dt, n = 1e-3, 2501

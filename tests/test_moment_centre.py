@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
-from sloshride import config, extraction, io, moment_centre
+from sloshride import config, io
+from sloshride.io import moment_centre
+from sloshride.stages import extraction
 
 R, RHO, G = 0.3, 1000.0, 9.81
 

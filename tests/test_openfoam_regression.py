@@ -3,7 +3,7 @@
 Runs the library chain of the default pipeline (collect -> Eq. 9 fit -> `constrained` equivalent model)
 on the committed step files with the shipped config.yaml settings, once per session (a few seconds), and
 checks README "Identification and validation on the shipped data" fill by fill. Theory is the
-independent FEM solution (:func:`sloshride.theory.first_mode_parameters`), not a fit.
+independent FEM solution (:func:`sloshride.theory.modes.first_mode_parameters`), not a fit.
 """
 
 from pathlib import Path
@@ -13,8 +13,10 @@ import pytest
 import yaml
 
 from sloshride import config as config_mod
-from sloshride import excitation, extraction, theory
+from sloshride.slosh import excitation
+from sloshride.stages import extraction
 from sloshride.tank import Tank
+from sloshride.theory import modes as theory
 
 ROOT = Path(__file__).resolve().parents[1]
 FILLS = [round(0.1 * k, 1) for k in range(1, 10)]

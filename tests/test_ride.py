@@ -3,8 +3,10 @@
 import numpy as np
 import pytest
 
-from sloshride import equivalent, extraction, halfcar, ride
+from sloshride.slosh import equivalent
+from sloshride.stages import extraction, ride
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar
 
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 ROADS = {"bump": {"type": "bump", "shape": "cosine", "height": 0.05, "length": 0.5, "left_start": 0.5,

@@ -1,4 +1,4 @@
-"""Tests of sloshride.road: ISO 8608 random profiles and bumps.
+"""Tests of sloshride.vehicle.road: ISO 8608 random profiles and bumps.
 
 Statistical tolerances are 4 standard errors derived from the sample size
 and the AR(1) correlation, so a correct generator fails about once in 10^4
@@ -13,7 +13,7 @@ from scipy.integrate import quad
 from scipy.signal import csd, welch
 from scipy.special import j0, kv
 
-from sloshride import road
+from sloshride.vehicle import road
 
 SPEED = 1.4  # m/s, the paper's Table 7
 N00 = road.DEFAULT_N00

@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 import yaml
 
-from sloshride import extraction, halfcar, ride, sweep
-from sloshride.road import iso8608_gd0
+from sloshride.stages import extraction, ride, sweep
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar
+from sloshride.vehicle.road import iso8608_gd0
 
 ROOT = Path(__file__).resolve().parents[1]
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
@@ -145,7 +146,7 @@ def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
 
 
 def test_sweep_benchmark_splits_the_batch_time():
-    from sloshride import bench
+    from sloshride import benchmark as bench
 
     spec = {**SPEC, "batches": 2, "duration": 2.0}
     t = bench.time_sweep_batch(spec, batch=1)

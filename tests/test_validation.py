@@ -13,9 +13,12 @@ import xarray as xr
 import yaml
 
 from conftest import ROOT, run_snakemake
-from sloshride import GRAVITY, bench_traces, theory, validation
+from sloshride import GRAVITY
 from sloshride.io import InputError
+from sloshride.io import surfaces as bench_traces
+from sloshride.stages import validation
 from sloshride.tank import Tank
+from sloshride.theory import modes as theory
 
 R = 0.3
 TANK = Tank(radius=R, length=1.0, density=1000.0)

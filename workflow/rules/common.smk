@@ -124,8 +124,8 @@ def get_final_outputs():
 # --- ride sweeps (workflow/rules/sweep.smk) ---
 import math
 
-from sloshride import sweep as sloshride_sweep
-from sloshride.road import time_grid
+from sloshride.stages import sweep as sloshride_sweep
+from sloshride.vehicle.road import time_grid
 
 #: Resource model of a sweep batch job, from the 1,000-scenario sweep of config.yaml on the 2-core development
 #: machine (20,001 samples each: 14-20 s of CPU, peak RSS 320 MB with about 190 MB of interpreter and

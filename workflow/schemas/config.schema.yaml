@@ -469,7 +469,7 @@ properties:
       settings:
         type: object
         additionalProperties: false
-        description: sloshride.cfd_case.CaseSettings, physical units
+        description: sloshride.cfd.case.CaseSettings, physical units
         properties:
           scale: {$ref: "#/$defs/positive", default: 20.0, description: "geometric scale of the run"}
           cell_size: {$ref: "#/$defs/positive", default: 0.01, description: "physical cell edge, m"}

@@ -10,7 +10,7 @@ import json
 import logging
 from pathlib import Path
 
-from sloshride.cfd_post import write_provenance
+from sloshride.cfd.post import write_provenance
 
 logger = logging.getLogger(__name__)
 

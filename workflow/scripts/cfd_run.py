@@ -14,8 +14,8 @@ import json
 import logging
 from pathlib import Path
 
-from sloshride.cfd_case import CaseSpec, run_case, settings_from_config
-from sloshride.cfd_post import run_summary, write_raw_dataset
+from sloshride.cfd.case import CaseSpec, run_case, settings_from_config
+from sloshride.cfd.post import run_summary, write_raw_dataset
 
 logger = logging.getLogger(__name__)
 

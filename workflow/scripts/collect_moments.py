@@ -1,6 +1,7 @@
 """Read the raw moment files of one dataset into results/moments/<dataset>.nc (dims fill, time)."""
 
-from sloshride import extraction, results, runlog
+from sloshride import results, runlog
+from sloshride.stages import extraction
 
 
 def main(paths: list[str], output: str, *, name: str, fills: list[float], dataset: dict, excitation: str,

@@ -4,7 +4,8 @@ from pathlib import Path
 
 import xarray as xr
 
-from sloshride import extraction, findings, runlog
+from sloshride import runlog
+from sloshride.stages import extraction, findings
 
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],

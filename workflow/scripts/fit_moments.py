@@ -2,8 +2,9 @@
 
 import xarray as xr
 
-from sloshride import extraction, results, runlog
+from sloshride import results, runlog
 from sloshride.plotting import fit as fit_plots
+from sloshride.stages import extraction
 
 
 def main(moments: str, fit_out: str, figure: str, *, spec: dict, fit: dict) -> None:

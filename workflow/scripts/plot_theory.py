@@ -3,8 +3,9 @@
 import numpy as np
 import xarray as xr
 
-from sloshride import extraction, runlog
+from sloshride import runlog
 from sloshride.plotting import theory as plots
+from sloshride.stages import extraction
 
 
 def overlays(parameter_files: list[str], table3: str) -> tuple[dict, dict]:

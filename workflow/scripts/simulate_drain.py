@@ -3,9 +3,11 @@
 import numpy as np
 import xarray as xr
 
-from sloshride import drain, halfcar, results, ride, runlog
+from sloshride import results, runlog
 from sloshride.plotting import drain as plots
+from sloshride.stages import drain, ride
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar
 
 
 def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict, road: dict, source: dict,

@@ -4,9 +4,11 @@ import logging
 
 import xarray as xr
 
-from sloshride import halfcar, results, ride, runlog
+from sloshride import results, runlog
 from sloshride.plotting import halfcar as plots
+from sloshride.stages import ride
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar
 
 log = logging.getLogger(__name__)
 

@@ -4,8 +4,10 @@ import logging
 
 import xarray as xr
 
-from sloshride import halfcar, results, ride, runlog, sweep
+from sloshride import results, runlog
+from sloshride.stages import ride, sweep
 from sloshride.tank import Tank
+from sloshride.vehicle import halfcar
 
 log = logging.getLogger(__name__)
 

@@ -5,7 +5,8 @@ import logging
 
 import xarray as xr
 
-from sloshride import results, ride, runlog, sweep
+from sloshride import results, runlog
+from sloshride.stages import ride, sweep
 from sloshride.tank import Tank
 
 log = logging.getLogger(__name__)

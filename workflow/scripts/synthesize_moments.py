@@ -5,7 +5,10 @@ Input: the Table 3 CSV. Output: results/synthetic/<dataset>/<excitation>/fill_<f
 
 import logging
 
-from sloshride import extraction, io, runlog, synthetic
+from sloshride import runlog
+from sloshride.io import write_fluent_out
+from sloshride.slosh import synthetic
+from sloshride.stages import extraction
 
 log = logging.getLogger(__name__)
 
@@ -23,7 +26,7 @@ def main(table: str, output: str, *, fill: float, spec: dict, synthetic_settings
     title = (f"SYNTHETIC (not CFD, not measured): reconstructed from {table}, fill {fill:.3f}, Eq. 9 with "
              f"t0 = {time[0]:g} s, phi0 = {phi0:.6f} rad, noise {synthetic_settings['noise_fraction']:g} x peak, "
              f"seed {synthetic_settings['seed']}")
-    io.write_fluent_out(output, time, moment, title=title)
+    write_fluent_out(output, time, moment, title=title)
     log.info("wrote %s (%d samples, phi0 = %.4f rad)", output, time.size, phi0)
 
 

@@ -1,6 +1,7 @@
 """The paper's Table 4 as a parameter file, results/parameters/paper_table4.nc (values as printed, flagged)."""
 
-from sloshride import extraction, results, runlog
+from sloshride import results, runlog
+from sloshride.stages import extraction
 from sloshride.tank import Tank
 
 

@@ -1,7 +1,8 @@
 """Linear sloshing theory over fill: results/theory/modes.nc (dims fill, mode)."""
 
-from sloshride import results, runlog, theory
+from sloshride import results, runlog
 from sloshride.tank import Tank
+from sloshride.theory import modes as theory
 
 
 def main(output: str, *, fills: list[float], settings: dict, tank: dict) -> None:

@@ -1,7 +1,10 @@
 """First-mode equivalent model from linear theory as a parameter source: results/parameters/theory.nc."""
 
-from sloshride import equivalent, extraction, results, runlog, theory
+from sloshride import results, runlog
+from sloshride.slosh import equivalent
+from sloshride.stages import extraction
 from sloshride.tank import Tank
+from sloshride.theory import modes as theory
 
 
 def main(output: str, *, fills: list[float], settings: dict, tank: dict) -> None:

@@ -1,7 +1,9 @@
 """Free-surface check (the paper's bench test): results/validation/bench_<dataset>.nc and its two figures."""
 
-from sloshride import bench_traces, extraction, results, runlog, validation
+from sloshride import results, runlog
+from sloshride.io import surfaces as bench_traces
 from sloshride.plotting import validation as plots
+from sloshride.stages import extraction, validation
 from sloshride.tank import Tank
 
 

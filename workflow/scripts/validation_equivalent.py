@@ -2,7 +2,8 @@
 
 import xarray as xr
 
-from sloshride import extraction, results, runlog, validation
+from sloshride import results, runlog
+from sloshride.stages import extraction, validation
 from sloshride.tank import Tank
 
 

@@ -4,7 +4,8 @@ from pathlib import Path
 
 import xarray as xr
 
-from sloshride import runlog, validation
+from sloshride import runlog
+from sloshride.stages import validation
 
 
 def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: dict, settings: dict,

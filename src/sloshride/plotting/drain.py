@@ -6,7 +6,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from ..drain import WINDOW_METRICS
+from ..stages.drain import WINDOW_METRICS
 
 SCALE = {"roll_angle_rms": (np.degrees(1.0), "deg"), "suspension_deflection_rms": (1e3, "mm")}
 

@@ -7,7 +7,7 @@ import pandas as pd
 import xarray as xr
 from matplotlib.figure import Figure
 
-from ..fitting import damped_sinusoid
+from ..slosh.fitting import damped_sinusoid
 
 
 def provenance_note(ds: xr.Dataset) -> str:

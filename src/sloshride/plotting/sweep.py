@@ -4,7 +4,7 @@ Each map cell is the median over the sweep's seeds (road realisations); the
 annotation under it is the seed spread, the interquartile range (IQR) over
 seeds. Thresholds: peak |LTR| 0.6 (hatched ``//``) and 1.0 (wheel lift-off,
 hatched ``xx``); the Wk-weighted r.m.s. body acceleration is coloured by
-the ISO 2631-1 Annex C comfort bands (:data:`sloshride.metrics.COMFORT_SCALE`).
+the ISO 2631-1 Annex C comfort bands (:data:`sloshride.vehicle.metrics.COMFORT_SCALE`).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from matplotlib import colormaps
 from matplotlib.colors import BoundaryNorm, Normalize
 from matplotlib.figure import Figure
 
-from ..metrics import COMFORT_SCALE
+from ..vehicle.metrics import COMFORT_SCALE
 
 #: Load transfer ratio thresholds drawn on the LTR maps: (value, hatch, meaning).
 LTR_THRESHOLDS = ((0.6, "//", "|LTR| >= 0.6"), (1.0, "xx", "|LTR| >= 1: wheel lift-off"))

@@ -1,4 +1,4 @@
-"""Figures of the linear sloshing theory (:func:`sloshride.theory.theory_dataset`).
+"""Figures of the linear sloshing theory (:func:`sloshride.theory.modes.theory_dataset`).
 
 Each function draws on `ax` when given (returning its figure) or on a new
 ``matplotlib.figure.Figure`` (no pyplot state, safe with the Agg backend), and

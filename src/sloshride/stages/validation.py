@@ -27,12 +27,13 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from . import equivalent, excitation, theory
-from . import tank as tank_geometry
-from .bench_traces import SurfaceCurve
-from .results import TIME_ATTRS, fill_coord
-from .tank import Tank
-from .theory_response import forced_response
+from .. import tank as tank_geometry
+from ..io.surfaces import SurfaceCurve
+from ..results import TIME_ATTRS, fill_coord
+from ..slosh import equivalent, excitation
+from ..tank import Tank
+from ..theory import modes as theory
+from ..theory.response import forced_response
 
 #: Label of a reference computed from linear theory (never called "bench").
 LINEAR_THEORY = "linear theory"
@@ -126,8 +127,8 @@ def linear_theory_curves(fills: Sequence[float], tank: Tank, spec: Mapping, *, m
     """Free surface of linear theory's forced response at `monitor_times` (the reference without bench data).
 
     The tank starts from rest at t = 0 under the excitation `spec`
-    (:mod:`sloshride.excitation`); the modal response
-    (:func:`sloshride.theory_response.forced_response`, `n_modes` modes,
+    (:mod:`sloshride.slosh.excitation`); the modal response
+    (:func:`sloshride.theory.response.forced_response`, `n_modes` modes,
     Stokes-layer damping, static correction) is exact for an acceleration
     piecewise linear between samples `dt` apart: second order in `dt` for the
     harmonic, a ramp of one `dt` at each edge of a step. Elevations are above
@@ -214,8 +215,8 @@ def bench_dataset(simulated: Sequence[SurfaceCurve], reference: Sequence[Surface
 def simulate_moment(parameters: Mapping[str, float], spec: Mapping, time: np.ndarray) -> np.ndarray:
     """Moment (N m) of the equivalent model from rest at t = 0 under `spec`, on the uniform grid `time`.
 
-    :func:`sloshride.equivalent.moment_response` with the hold of
-    :func:`sloshride.excitation.hold`: exact (ZOH, mid-interval samples) for
+    :func:`sloshride.slosh.equivalent.moment_response` with the hold of
+    :func:`sloshride.slosh.excitation.hold`: exact (ZOH, mid-interval samples) for
     a step whose edges lie on the grid, FOH for a harmonic. NaN everywhere if
     omega, xi, m1 or h1 is not finite (a failed identification). The fixed
     mass acts only through ``-m0 h0 a``: where ``a = 0`` (a free decay) the
@@ -320,7 +321,7 @@ def parameter_sets(parameter_files: Mapping[str, xr.Dataset], fills: Sequence[fl
     """Every method of every parameter file, at `fills`.
 
     A fill present in a file is taken as it is; one between its fills is
-    interpolated (:func:`sloshride.equivalent.interpolate`) and flagged; one
+    interpolated (:func:`sloshride.slosh.equivalent.interpolate`) and flagged; one
     outside its range gives NaN parameters, flagged. A method name that
     occurs in two files is prefixed with the file's label.
     """
@@ -365,7 +366,7 @@ def equivalent_dataset(sets: Sequence[ParameterSet], data: Mapping[str, xr.Datas
         From :func:`parameter_sets`; flagged sets are compared too (``usable`` = 0).
     data : mapping
         Excitation name -> moments Dataset (``moment`` over fill, time, as from
-        :func:`sloshride.extraction.collect_moments`) or None where the
+        :func:`sloshride.stages.extraction.collect_moments`) or None where the
         dataset has no moment of that excitation.
     specs : mapping
         Excitation name -> excitation spec.

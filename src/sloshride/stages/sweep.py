@@ -5,18 +5,18 @@ A sweep (one entry of config.yaml ``sweep``) is the grid
 ``fill x road_class x speed x seed x slosh``,  slosh in (0, 1),
 
 of half-car scenarios on two-track ISO 8608 roads
-(:func:`sloshride.road.two_track_profiles`). The *scenario list* is that grid
+(:func:`sloshride.vehicle.road.two_track_profiles`). The *scenario list* is that grid
 in the order ``(road_class, speed, seed, fill, slosh)``: one *road case*
 ``(road_class, speed, seed)`` is one road realisation, driven by every fill
 with slosh off and on. A batch (one workflow job) is a contiguous slice of
 the road cases, hence of the scenario list; batches are gathered into one
 Dataset over ``(fill, road_class, speed, seed, slosh)``.
 
-Within a batch the scenarios are simulated by :func:`sloshride.simulate.simulate`
+Within a batch the scenarios are simulated by :func:`sloshride.vehicle.simulate.simulate`
 in chunks of whole road cases; a ``reduce`` callback turns each chunk's time
 histories, as plain arrays ``(road case, fill, slosh, time)``, into the
-indicators of :func:`sloshride.ride.indicators` (the one implementation
-behind :func:`sloshride.ride.metrics_dataset` of the half-car stage), so no
+indicators of :func:`sloshride.stages.ride.indicators` (the one implementation
+behind :func:`sloshride.stages.ride.metrics_dataset` of the half-car stage), so no
 more than one chunk of histories is ever held and no Dataset is built per
 chunk.
 
@@ -41,10 +41,11 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
-from . import halfcar, ride, simulate
-from .results import fill_coord
-from .road import time_grid
-from .tank import Tank
+from ..results import fill_coord
+from ..tank import Tank
+from ..vehicle import halfcar, simulate
+from ..vehicle.road import time_grid
+from . import ride
 
 #: Slosh states of every scenario: 0 = liquid frozen, 1 = equivalent slosh model.
 SLOSH = ride.SLOSH
@@ -52,7 +53,7 @@ SLOSH = ride.SLOSH
 CASE_DIMS = ("road_class", "speed", "seed")
 #: Dimensions of the gathered sweep, per-scenario indicators.
 DIMS = ("fill", *CASE_DIMS, "slosh")
-#: Indicators of :func:`sloshride.ride.metrics_dataset` a sweep leaves out: bump-only, NaN on ISO 8608 roads.
+#: Indicators of :func:`sloshride.stages.ride.metrics_dataset` a sweep leaves out: bump-only, NaN on ISO 8608 roads.
 BUMP_ONLY = ("roll_settling_time", "roll_settling_time_slosh_change")
 #: Vehicle parameters a sweep may vary (config.yaml ``sweep.<name>.vehicle``), with their coordinate attributes.
 #: Each varied parameter becomes a dimension of the gathered sweep, in this order, between ``seed`` and ``slosh``.
@@ -140,12 +141,12 @@ def batch_slices(n_cases: int, batches: int) -> list[slice]:
 
 
 def cases_per_chunk(n_fills: int, n_designs: int = 1) -> int:
-    """Road cases simulated together: :data:`sloshride.simulate.CALLABLE_CHUNK` scenarios, at least one case."""
+    """Road cases simulated together: :data:`sloshride.vehicle.simulate.CALLABLE_CHUNK` scenarios, at least one case."""
     return max(1, simulate.CALLABLE_CHUNK // (n_designs * n_fills * len(SLOSH)))
 
 
 def road_spec(road_class: str, seed: int, *, coherence: str | float) -> dict:
-    """config.yaml ``roads`` entry of one road case (the form :func:`sloshride.ride.road_tracks` reads)."""
+    """config.yaml ``roads`` entry of one road case (the form :func:`sloshride.stages.ride.road_tracks` reads)."""
     return {"type": "iso8608", "class": road_class, "seed": int(seed), "coherence": coherence}
 
 
@@ -158,7 +159,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     ----------
     params : xarray.Dataset
         Equivalent-model parameters at exactly ``spec["fills"]``, e.g. from
-        :func:`sloshride.ride.select_parameters`.
+        :func:`sloshride.stages.ride.select_parameters`.
     spec : mapping
         One config.yaml ``sweep`` entry: ``fills``, ``road_classes``,
         ``speeds``, ``seeds``, ``coherence``, ``duration``, ``dt``, ``batches``
@@ -166,8 +167,8 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     batch : int
         Batch index, ``0 <= batch < spec["batches"]``.
     tank, vehicle, hold, gravity_roll_stiffness, settle_band
-        As in the half-car stage (:func:`sloshride.ride.simulate_stage`,
-        :func:`sloshride.ride.metrics_dataset`). The vehicle's own speed is
+        As in the half-car stage (:func:`sloshride.stages.ride.simulate_stage`,
+        :func:`sloshride.stages.ride.metrics_dataset`). The vehicle's own speed is
         not used: speed only builds the road, and each road case has its own.
 
     Returns

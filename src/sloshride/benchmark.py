@@ -1,8 +1,8 @@
 """Benchmark: batched exact simulation against ``scipy.integrate.solve_ivp``.
 
-Run ``python -m sloshride.bench``. The same 18 scenarios (fills 0.1, 0.5,
+Run ``python -m sloshride.benchmark``. The same 18 scenarios (fills 0.1, 0.5,
 0.9 x slosh on/off x 3 roads, 10 s at dt = 1 ms) are simulated by
-:func:`sloshride.simulate.simulate` (FOH, all scenarios at once) and by
+:func:`sloshride.vehicle.simulate.simulate` (FOH, all scenarios at once) and by
 ``solve_ivp`` (RK45, rtol 1e-6, one scenario at a time), and both are
 compared with a fine reference (``solve_ivp`` DOP853, rtol 1e-12). Each road
 is a sum of sinusoids with ISO 8608 class E amplitudes (0.05 to 3 cycles/m,
@@ -16,13 +16,13 @@ The slosh parameters are illustrative (not the project's fitted values):
 ``omega1`` from the paper's Table 3 (5.75, 6.11, 6.62 rad/s), ``xi1 = 0.05``,
 ``m1 / m = 0.6, 0.4, 0.2``, ``h0 = R`` and ``h1 = R - g / omega1^2``.
 
-``python -m sloshride.bench --sweep`` times one batch of a ride sweep
-(:func:`sloshride.sweep.simulate_batch`) in this process instead: by default
+``python -m sloshride.benchmark --sweep`` times one batch of a ride sweep
+(:func:`sloshride.stages.sweep.simulate_batch`) in this process instead: by default
 batch 0 of 4 of the config.yaml ``field`` sweep (fills 0.1-0.9 x classes A-E
 x 4 speeds x 5 seeds x slosh off/on, 20 s at 1 ms: 250 scenarios) on the
 paper's Table 4 parameters. It prints the wall and CPU time in simulation
-(:func:`sloshride.simulate._simulate_chunk`), in metrics
-(:func:`sloshride.ride.indicators`) and in the rest (roads, systems,
+(:func:`sloshride.vehicle.simulate._simulate_chunk`), in metrics
+(:func:`sloshride.stages.ride.indicators`) and in the rest (roads, systems,
 bookkeeping), the scenarios per second, and as its last line
 ``sim_fraction=<simulation wall time / total wall time>``.
 """
@@ -43,11 +43,17 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-from . import GRAVITY, extraction, ride, sweep  # noqa: E402
-from . import simulate as simulate_module
-from .halfcar import HalfCarSystem, LiquidParameters, VehicleParameters, build_system  # noqa: E402
-from .simulate import equilibrium_state, simulate  # noqa: E402
+from . import GRAVITY  # noqa: E402
+from .stages import extraction, ride, sweep
 from .tank import Tank  # noqa: E402
+from .vehicle import simulate as simulate_module
+from .vehicle.halfcar import (  # noqa: E402
+    HalfCarSystem,
+    LiquidParameters,
+    VehicleParameters,
+    build_system,
+)
+from .vehicle.simulate import equilibrium_state, simulate  # noqa: E402
 
 FILLS = (0.1, 0.5, 0.9)
 OMEGA1 = (5.75, 6.11, 6.62)
@@ -216,9 +222,9 @@ class _Clock:
 def time_sweep_batch(spec: dict, *, batch: int = 0, table4: Path = TABLE4) -> dict[str, float]:
     """Wall and CPU seconds of one sweep batch, split into simulation, metrics and the rest; and its size.
 
-    Simulation is the time in :func:`sloshride.simulate._simulate_chunk`, metrics the time in
-    :func:`sloshride.ride.indicators` (both wrapped for the call), the rest is everything else in
-    :func:`sloshride.sweep.simulate_batch`.
+    Simulation is the time in :func:`sloshride.vehicle.simulate._simulate_chunk`, metrics the time in
+    :func:`sloshride.stages.ride.indicators` (both wrapped for the call), the rest is everything else in
+    :func:`sloshride.stages.sweep.simulate_batch`.
     """
     tank = Tank(0.3, 1.0, 1000.0)
     params = ride.select_parameters(extraction.table4_parameters(extraction.paper_table(table4), tank=tank, attrs={}),
@@ -259,7 +265,7 @@ def main_sweep(repeats: int = 3) -> float:
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(prog="python -m sloshride.bench", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m sloshride.benchmark", description=__doc__.split("\n")[0])
     parser.add_argument("--sweep", action="store_true", help="time one ride-sweep batch instead (see module docstring)")
     parser.add_argument("--repeats", type=int, default=3, help="runs of the sweep batch; the fastest is reported")
     args = parser.parse_args()

@@ -46,12 +46,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import GRAVITY, lti, simulate
-from .cfd_case import CaseSettings, CaseSpec, run_case
-from .cfd_post import read_forces_dat, to_physical_forces
-from .halfcar import HalfCarSystem, LiquidParameters
-from .metrics import rms
-from .tank import segment_area
+from .. import GRAVITY, lti
+from ..cfd.case import CaseSettings, CaseSpec, run_case
+from ..cfd.post import read_forces_dat, to_physical_forces
+from ..tank import segment_area
+from ..vehicle import simulate
+from ..vehicle.halfcar import HalfCarSystem, LiquidParameters
+from ..vehicle.metrics import rms
 from .validation import compare_moments
 
 #: Default admissible roll range of a tank motion, degrees (config key ``coupled.max_roll_angle``).
@@ -103,7 +104,7 @@ class TankMotion:
 
     @classmethod
     def from_halfcar(cls, time: np.ndarray, outputs: Mapping[str, np.ndarray], *, g: float = GRAVITY) -> TankMotion:
-        """Motion of the half-car body from its outputs (names of :data:`sloshride.halfcar.OUTPUTS`, one scenario).
+        """Motion of the half-car body from its outputs (names of :data:`sloshride.vehicle.halfcar.OUTPUTS`, one scenario).
 
         O is the roll centre, which does not move laterally (``a_y = 0``);
         ``body_acceleration`` is ``Z_b''``.
@@ -272,7 +273,7 @@ class EquivalentFluid:
 class OpenFOAMFluid:
     """The interFoam tank as a "fluid": tank motion -> total liquid loads (physical units).
 
-    Each call is one CFD run (`sloshride.cfd_case`, ``motion`` excitation) in
+    Each call is one CFD run (`sloshride.cfd.case`, ``motion`` excitation) in
     ``work_dir/iter_<k>``: the motion's table (:func:`motion_table`, one guard
     node appended), ``end_time`` = the motion's last time, the liquid
     starting at rest in the hydrostatic state of the initial effective
@@ -285,7 +286,7 @@ class OpenFOAMFluid:
     :func:`resample_loads`, which refuses an output missing part of the span.
 
     `runner` is ``run_case(spec, case_dir, log=...) -> wall time`` (default
-    `sloshride.cfd_case.run_case` with `run_options`); ``runs`` records the
+    `sloshride.cfd.case.run_case` with `run_options`); ``runs`` records the
     case directory and wall time of every call.
     """
 
@@ -349,7 +350,7 @@ def external_input_matrix(system: HalfCarSystem) -> np.ndarray:
     ``x' = A x + B u + B_ext Q`` with ``B_ext = [[0], [M^-1 E_ext]]`` on the
     active degrees of freedom, ``E_ext`` the unit columns of ``Z_b`` and
     ``theta`` (the same construction as the road input of
-    :func:`sloshride.halfcar.build_system`).
+    :func:`sloshride.vehicle.halfcar.build_system`).
     """
     n = system.mass.shape[0]
     idx = np.flatnonzero(system.active)
@@ -375,7 +376,7 @@ def simulate_with_loads(system: HalfCarSystem, road: np.ndarray, dt: float, exte
     Exact for first-order holds of road and loads (:func:`sloshride.lti.discretise`);
     starts in the static equilibrium under the initial road and loads
     (``K q = E u(0) + E_ext Q(0)`` on the active degrees of freedom), as
-    :func:`sloshride.simulate.simulate` does for the road alone.
+    :func:`sloshride.vehicle.simulate.simulate` does for the road alone.
     """
     b_ext = external_input_matrix(system)
     b_all = np.hstack([system.b, b_ext])
@@ -546,7 +547,7 @@ def compare_loads(time: np.ndarray, model: LiquidLoads, reference: LiquidLoads, 
                   ) -> dict[str, dict[str, float]]:
     """NRMSE, correlation, peak error and lag of each load of `model` against `reference`.
 
-    Per component :func:`sloshride.validation.compare_moments` (NRMSE over
+    Per component :func:`sloshride.stages.validation.compare_moments` (NRMSE over
     the reference's range, peak error relative to its peak, lag by
     cross-correlation within half a `period`).
     """

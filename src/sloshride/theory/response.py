@@ -2,7 +2,7 @@
 
 The tank translates laterally with a prescribed acceleration ``a(t)``. In the
 tank frame the relative potential is expanded in the antisymmetric modes of
-:mod:`sloshride.theory`; with the coordinates ``y_n`` of the spring-mass
+:mod:`sloshride.theory.modes`; with the coordinates ``y_n`` of the spring-mass
 analogue (shared conventions) each mode obeys
 
     y_n'' + 2 zeta_n omega_n y_n' + omega_n^2 y_n = -a(t),
@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike
 from scipy.linalg import expm
 
 from sloshride.tank import Tank
-from sloshride.theory import WATER_VISCOSITY, SloshModes, stokes_damping_ratio
+from sloshride.theory.modes import WATER_VISCOSITY, SloshModes, stokes_damping_ratio
 
 
 def _augmented(omega: float, zeta: float) -> np.ndarray:
@@ -70,7 +70,7 @@ def forced_response(modes: SloshModes, tank: Tank, acceleration: ArrayLike, dt: 
     Parameters
     ----------
     modes : SloshModes
-        Antisymmetric modes (:func:`sloshride.theory.sloshing_modes`) of the tank's radius.
+        Antisymmetric modes (:func:`sloshride.theory.modes.sloshing_modes`) of the tank's radius.
     tank : Tank
         Supplies the liquid mass (density, length); its radius must equal ``modes.radius``.
     acceleration : array_like
@@ -81,7 +81,7 @@ def forced_response(modes: SloshModes, tank: Tank, acceleration: ArrayLike, dt: 
         Sample spacing, s.
     damping_ratio : float or array_like, optional
         Modal damping ratios; default the Stokes-layer estimate of
-        :func:`sloshride.theory.stokes_damping_ratio` with `viscosity`.
+        :func:`sloshride.theory.modes.stokes_damping_ratio` with `viscosity`.
     snapshot_times : array_like
         Times (s, within the record) at which to return the free-surface
         elevation; the state there is propagated exactly from the previous sample.

@@ -5,7 +5,7 @@ The unilateral tyre carries ``F_t = max(0, phi)`` with the would-be load
 load). ``phi`` is continuous in time, so the contact state of each tyre is
 simply ``phi > 0``. Between switches the half-car is linear in each of four
 contact modes (both tyres on, left off, right off, both off:
-:func:`sloshride.halfcar.contact_system`), and each mode is discretised exactly
+:func:`sloshride.vehicle.halfcar.contact_system`), and each mode is discretised exactly
 for the road hold. So the scheme is *exact switched-linear*:
 
 - steps without a switch use the mode's exact discrete matrices;
@@ -17,7 +17,7 @@ for the road hold. So the scheme is *exact switched-linear*:
 
 The only errors are the road hold's (as in the linear path) and switches
 missed inside one step (a tyre that leaves and regains the ground within one
-step, here 1 ms). :func:`sloshride.simulate.simulate` runs the fast linear
+step, here 1 ms). :func:`sloshride.vehicle.simulate.simulate` runs the fast linear
 path first and hands over only the scenarios whose linear tyre load turns
 negative, from the sample before the first crossing; a scenario in which no
 tyre lifts is never touched, so it stays identical to the linear path. While
@@ -32,7 +32,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from scipy.optimize import brentq
 
-from . import lti
+from .. import lti
 from .halfcar import HalfCarSystem, contact_system
 
 #: Holds the switched continuation supports (the input inside a step is constant or linear).
@@ -90,7 +90,7 @@ def continue_switched(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float
     systems : the scenarios' systems (S)
     u : ndarray (S, 2, N)
         Road samples.
-    rows : indices into :data:`~sloshride.halfcar.LINEAR_OUTPUTS` of the rows of `y`.
+    rows : indices into :data:`~sloshride.vehicle.halfcar.LINEAR_OUTPUTS` of the rows of `y`.
     starts : ndarray (S,) of int
         Per scenario, a sample before which no tyre lifted (the linear path is exact up to it).
     y, states : ndarray (S, p, N), (S, 10, N)

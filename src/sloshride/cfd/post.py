@@ -2,7 +2,7 @@
 
 Reads a case's ``postProcessing`` output (``forces``, ``liquidVolume``,
 ``surface`` sets) and its solver log, maps everything back to the physical
-tank with `sloshride.cfd_case.Similarity`, and writes
+tank with `sloshride.cfd.case.Similarity`, and writes
 ``data/raw/openfoam/<excitation>/``:
 
 * ``fill_<F:.3f>.dat``: moment about O (N m, whole tank length) in the
@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import curve_fit
 
-from sloshride.cfd_case import (CaseSpec, harmonic_acceleration, openfoam_spline, step_acceleration,
+from sloshride.cfd.case import (CaseSpec, harmonic_acceleration, openfoam_spline, step_acceleration,
                                  surface_line_positions)
 
 #: Column and sign of the tipping moment in ``fill_<F>.dat`` (sloshride M = sign x column).
@@ -141,7 +141,7 @@ def logged_acceleration(log: str | Path, spec: CaseSpec) -> pd.DataFrame:
 
     Parses the ``Time = t accelerations: ((ax ay az) ...)`` lines that
     ``tabulated6DoFAcceleration`` prints; ``expected`` is the intended
-    excitation (`sloshride.cfd_case.step_acceleration` or
+    excitation (`sloshride.cfd.case.step_acceleration` or
     ``harmonic_acceleration``) at the same time.
     """
     pattern = re.compile(r"Time = (\S+) accelerations: \(\((\S+) (\S+) (\S+)\)")
@@ -289,8 +289,8 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
     lines = [
         "# Provenance of data/raw/openfoam",
         "",
-        f"Generated {date} by `snakemake cfd` (workflow/rules/cfd.smk, sloshride.cfd_case, "
-        "sloshride.cfd_post); method in docs/model/cfd.md.",
+        f"Generated {date} by `snakemake cfd` (workflow/rules/cfd.smk, sloshride.cfd.case, "
+        "sloshride.cfd.post); method in docs/model/cfd.md.",
         "",
         f"- Solver: OpenFOAM ({first['openfoam_build']}, Debian package `openfoam`), interFoam "
         "(VOF, MULES), laminar, no surface tension, water/air.",

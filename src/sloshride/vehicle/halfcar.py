@@ -41,8 +41,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import GRAVITY
-from .tank import Tank, check_fill
+from .. import GRAVITY
+from ..tank import Tank, check_fill
 
 #: Allowed interpretations of the paper's sprung mass and inertia (Table 7).
 SPRUNG_MASS_MODES = ("frame_plus_liquid", "total")
@@ -57,7 +57,7 @@ STATE_NAMES = DOF_NAMES + tuple(name + "_rate" for name in DOF_NAMES)
 #: Road inputs u.
 INPUT_NAMES = ("road_left", "road_right")
 
-#: Outputs of :func:`sloshride.simulate.simulate`: name -> (units, long name, dims).
+#: Outputs of :func:`sloshride.vehicle.simulate.simulate`: name -> (units, long name, dims).
 #: Every dynamic quantity is a deviation from the static equilibrium.
 OUTPUTS = {
     "body_acceleration": ("m/s^2", "vertical acceleration of the body at the roll centre O", ("scenario", "time")),

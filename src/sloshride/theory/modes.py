@@ -9,7 +9,7 @@ linear sloshing modes solve
     d(phi)/dz = (lambda / R) phi on the free surface z = 2 R F,
 
 with ``lambda = omega^2 R / g`` (McIver 1989, J. Fluid Mech. 201; Faltinsen and
-Timokha, *Sloshing*, 2009). :mod:`sloshride.theory_fem` solves this by finite
+Timokha, *Sloshing*, 2009). :mod:`sloshride.theory.fem` solves this by finite
 elements in conformal coordinates; derivations, the convergence table and
 the comparison with the paper are in ``docs/model/theory.md``.
 
@@ -34,9 +34,9 @@ import xarray as xr
 from numpy.typing import ArrayLike
 
 from sloshride import GRAVITY, tank as tank_geometry
-from sloshride.equivalent import PARAMETERS
+from sloshride.slosh.equivalent import PARAMETERS
 from sloshride.tank import Tank
-from sloshride.theory_fem import (
+from sloshride.theory.fem import (
     DEFAULT_RESOLUTION, SYMMETRIES, TRUNCATION, SloshModes, impulsive_mass_ratio, solve_modes,
 )
 
@@ -97,7 +97,7 @@ def sloshing_modes(fill: float, radius: float, *, n_modes: int = 4, symmetry: st
     SloshModes
         ``frequency_parameter`` lambda_n = omega_n^2 R / g, ``natural_frequency``
         (rad/s), ``sloshing_mass_ratio``, ``surface_shape(y)`` and the modal
-        integrals used by :mod:`sloshride.theory_response`.
+        integrals used by :mod:`sloshride.theory.response`.
 
     Examples
     --------
@@ -115,7 +115,7 @@ def fixed_mass_ratio(fill: float, *, resolution: int = DEFAULT_RESOLUTION) -> fl
     ``m0 = rho L int |grad Phi|^2 dA`` for the potential ``Phi`` of the liquid at
     the instant a lateral motion of unit velocity starts: ``Phi = 0`` on the free
     surface, ``dPhi/dn = n_y`` on the wall (see
-    :func:`sloshride.theory_fem.impulsive_mass_ratio`). It equals
+    :func:`sloshride.theory.fem.impulsive_mass_ratio`). It equals
     ``1 - sum_n m_n / m`` over all antisymmetric modes. Independent of R and g.
     """
     return impulsive_mass_ratio(_scalar_fill(fill), resolution=resolution)
@@ -308,7 +308,7 @@ def _provenance(tank: Tank, *, gravity: float, resolution: int, viscosity: float
         "title": "linear potential-flow sloshing theory, horizontal circular tank",
         "method": ("Q2 finite elements of the linear sloshing (mixed Steklov) problem in conformal "
                    "coordinates y + i(z - H) = b tanh(w/2) of the circular segment "
-                   f"(sloshride.theory_fem, strip cut at |u| = {TRUNCATION})"),
+                   f"(sloshride.theory.fem, strip cut at |u| = {TRUNCATION})"),
         "resolution": int(resolution),
         "accuracy": ACCURACY,
         "radius_m": tank.radius, "length_m": tank.length, "density_kg_m3": tank.density,

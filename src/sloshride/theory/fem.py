@@ -28,7 +28,7 @@ surface weight below ``2 b exp(-TRUNCATION)``). The strip is meshed with
 biquadratic (Q2) quadrilaterals, half of it (``u >= 0``) by symmetry:
 antisymmetric modes vanish on ``u = 0``, symmetric modes have zero flux there.
 All modal quantities in this module are dimensionless (``R = 1``, unit density,
-unit length of tank); :mod:`sloshride.theory` gives them units.
+unit length of tank); :mod:`sloshride.theory.modes` gives them units.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ half-car stage) follow the instantaneous fill.
 
 Discretisation: the parameters are held constant over segments of
 `segment` seconds, evaluated at the segment's mid-time fill, and each
-segment is simulated exactly (:func:`sloshride.simulate.simulate`). The
+segment is simulated exactly (:func:`sloshride.vehicle.simulate.simulate`). The
 state (positions and velocities) is continuous across segment boundaries;
 since the model's coordinates are deviations from the static equilibrium of
 the current mass, the equilibrium shift ``q_s(old) - q_s(new)`` is added to
@@ -30,10 +30,11 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from . import equivalent, halfcar, metrics, simulate
-from .results import TIME_ATTRS
+from ..results import TIME_ATTRS
+from ..slosh import equivalent
+from ..tank import Tank
+from ..vehicle import halfcar, metrics, simulate
 from .ride import HISTORIES, liquid_at, road_tracks
-from .tank import Tank
 
 LITRE_PER_MIN = 1e-3 / 60.0  # m^3/s
 

@@ -16,10 +16,13 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import equivalent, excitation, fitting, io, moment_centre, theory
-from .config import FREE_DECAY
-from .results import TIME_ATTRS, fill_coord
-from .tank import Tank
+from .. import io
+from ..config import FREE_DECAY
+from ..io import moment_centre
+from ..results import TIME_ATTRS, fill_coord
+from ..slosh import equivalent, excitation, fitting
+from ..tank import Tank
+from ..theory import modes as theory
 
 log = logging.getLogger(__name__)
 
@@ -53,7 +56,7 @@ def collect_moments(paths: Sequence[str], fills: Sequence[float], *, fmt: str, t
     say). Choose a step that divides the excitation's duration, so that the
     step's end lies on the grid. Moments taken about another point
     (`moment_about`) are moved to the bottom centre with the force history
-    (:mod:`sloshride.moment_centre`). What the readers decided (restarts,
+    (:mod:`sloshride.io.moment_centre`). What the readers decided (restarts,
     runs, joins, the transfer) is in the attribute ``read_decisions`` (JSON).
     """
     centre = moment_centre.centre_in_tank_frame(moment_about, radius if radius is not None else np.nan)
@@ -157,7 +160,7 @@ def fit_origin(moments: xr.Dataset, spec: Mapping) -> float:
 
 
 def fit_dataset(moments: xr.Dataset, *, t0: float, options: Mapping, min_r2: float) -> xr.Dataset:
-    """Eq. 9 fits of the free decay (t >= t0) for every fill; see :func:`sloshride.fitting.fit_moment`."""
+    """Eq. 9 fits of the free decay (t >= t0) for every fill; see :func:`sloshride.slosh.fitting.fit_moment`."""
     rows = []
     for fill in moments.fill.values:
         m = moments.moment.sel(fill=fill)
@@ -198,7 +201,7 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
     `spec` None means a free decay without a recorded excitation: the methods that need the excitation
     (``paper``: the step's end state; ``constrained``: the forcing) are skipped with a flag, and the method
     :data:`DECAY_THEORY_MASS` takes omega and xi from the fit (omega = |B + iC|, xi = -B/omega) and m1, h1 from
-    linear theory (:func:`sloshride.theory.first_mode_parameters`), flagged as such.
+    linear theory (:func:`sloshride.theory.modes.first_mode_parameters`), flagged as such.
     """
     fills = moments.fill.values
     methods = list(methods) + ([DECAY_THEORY_MASS] if spec is None else [])

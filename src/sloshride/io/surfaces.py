@@ -36,8 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import tank as tank_geometry
-from .io import InputError, read_table
+from .. import tank as tank_geometry
+from .common import InputError
+from .tables import read_table
 
 #: Required columns of a free-surface file; ``fill`` is optional.
 COLUMNS = ("time", "y", "elevation")

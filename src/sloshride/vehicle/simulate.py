@@ -1,7 +1,7 @@
 """Exact, batched simulation of many half-car scenarios at once.
 
 Each scenario is a linear system ``x' = A x + B u`` (a
-:class:`sloshride.halfcar.HalfCarSystem`) driven by its own two road tracks
+:class:`sloshride.vehicle.halfcar.HalfCarSystem`) driven by its own two road tracks
 ``u = (z_tL, z_tR)`` sampled at ``t_k = k dt``. Between samples the road is
 held (:func:`hold_matrices`): constant (``zoh``), linear (``foh``, the
 triangle hold, default) or cubic through the four nearest samples
@@ -31,7 +31,7 @@ from math import factorial
 import numpy as np
 from scipy.linalg import expm
 
-from . import lti
+from .. import lti
 from .halfcar import LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, TYRE_CONTACTS, HalfCarSystem
 from .liftoff import continue_switched
 
@@ -262,11 +262,11 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         Road between samples: linear, constant, or cubic through the four
         nearest samples (needs N >= 4). See the module docstring.
     outputs : sequence of str, optional
-        Names from :data:`sloshride.halfcar.OUTPUTS`; default all.
+        Names from :data:`sloshride.vehicle.halfcar.OUTPUTS`; default all.
     initial : {"equilibrium", "zero"} or ndarray (S, 10)
         Initial state: static equilibrium on the initial road heights
         (default), the flat-road equilibrium (zero deviations), or given
-        (order :data:`sloshride.halfcar.STATE_NAMES`).
+        (order :data:`sloshride.vehicle.halfcar.STATE_NAMES`).
     states : bool
         Also return the states as ``"state"``, shape (S, 10, N).
     chunk_size : int, optional
@@ -278,7 +278,7 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         concatenated over chunks, are the result instead of the histories.
     tyre_contact : {"linear", "unilateral"}
         ``linear``: the tyre is a spring that can pull the ground. ``unilateral``:
-        it carries load only in compression (:mod:`sloshride.liftoff`); the
+        it carries load only in compression (:mod:`sloshride.vehicle.liftoff`); the
         scenarios in which no tyre load turns negative are the linear ones,
         bit for bit, the others are continued exactly through each lift-off
         and landing (holds ``zoh`` and ``foh``).
@@ -287,7 +287,7 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
     -------
     dict of str to ndarray
         Shapes (S, N) for time histories, (S,) for static loads (see
-        :data:`~sloshride.halfcar.OUTPUTS`), or whatever `reduce` returns.
+        :data:`~sloshride.vehicle.halfcar.OUTPUTS`), or whatever `reduce` returns.
     """
     systems = [systems] if isinstance(systems, HalfCarSystem) else list(systems)
     names = _check_outputs(outputs)
@@ -371,7 +371,7 @@ def _continue_lifted(systems: Sequence[HalfCarSystem], u: np.ndarray, dt: float,
     """Replace the outputs of the scenarios whose linear tyre pulls by the unilateral-tyre solution.
 
     The linear path is exact up to the sample before each scenario's first
-    negative tyre load; from there :func:`sloshride.liftoff.continue_switched`
+    negative tyre load; from there :func:`sloshride.vehicle.liftoff.continue_switched`
     takes over, with this module's block solver for the stretches on the
     ground (the outputs `y` and the states `x`, if kept, are written in place).
     """

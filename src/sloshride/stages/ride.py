@@ -1,8 +1,8 @@
 """Half-car ride stage: scenarios fill x road x slosh on/off, their time histories and metrics.
 
-Assembles :mod:`sloshride.halfcar` systems from identified equivalent-model
-parameters, roads from :mod:`sloshride.road`, simulates them together with
-:mod:`sloshride.simulate` and reduces them with :mod:`sloshride.metrics`.
+Assembles :mod:`sloshride.vehicle.halfcar` systems from identified equivalent-model
+parameters, roads from :mod:`sloshride.vehicle.road`, simulates them together with
+:mod:`sloshride.vehicle.simulate` and reduces them with :mod:`sloshride.vehicle.metrics`.
 """
 
 from __future__ import annotations
@@ -12,9 +12,10 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
-from . import equivalent, halfcar, metrics, road, simulate
-from .results import TIME_ATTRS, fill_coord
-from .tank import Tank
+from ..results import TIME_ATTRS, fill_coord
+from ..slosh import equivalent
+from ..tank import Tank
+from ..vehicle import halfcar, metrics, road, simulate
 
 SLOSH_ATTRS = {"long_name": "liquid model: 1 = equivalent slosh model, 0 = liquid frozen as a rigid body",
                "units": "1"}
@@ -91,7 +92,7 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
                    gravity_roll_stiffness: bool, attrs: Mapping, tyre_contact: str = "unilateral") -> xr.Dataset:
     """Time histories over (fill, road, slosh, time) for every scenario, simulated in one batch.
 
-    `tyre_contact` is the tyre law of :func:`sloshride.simulate.simulate` (``unilateral``: lift-off).
+    `tyre_contact` is the tyre law of :func:`sloshride.vehicle.simulate.simulate` (``unilateral``: lift-off).
     """
     fills, names, sloshes = params.fill.values, list(roads), [0, 1]
     tracks = {n: road_tracks(roads[n], name=n, speed=vehicle.speed, duration=duration, dt=dt,
@@ -158,7 +159,7 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
     (Eq. 9), the We-weighted roll acceleration once. Worse side = the larger
     of left and right. Slosh changes are ``on / off - 1`` of every indicator
     that is not a slosh quantity; the roll lag is
-    :func:`sloshride.metrics.response_lag` of the roll angle with slosh on
+    :func:`sloshride.vehicle.metrics.response_lag` of the roll angle with slosh on
     behind slosh off within +-:data:`MAX_ROLL_LAG` s.
 
     Parameters

@@ -36,7 +36,8 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import PchipInterpolator
 
-from . import GRAVITY, excitation, lti
+from .. import GRAVITY, lti
+from . import excitation
 from .fitting import rotate_phase
 
 #: Variable names and units of the equivalent-model parameters (results/parameters/<dataset>.nc).

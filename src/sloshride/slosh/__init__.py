@@ -1,0 +1,1 @@
+"""Slosh identification: damped-sinusoid fits, the equivalent mechanical model, excitations, synthetic moments."""

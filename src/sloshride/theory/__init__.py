@@ -1,0 +1,1 @@
+"""Potential-flow sloshing theory: modes of the cylindrical tank (FEM), first-mode parameters, forced response."""
