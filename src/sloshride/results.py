@@ -20,6 +20,11 @@ def fill_coord(fills) -> xr.DataArray:
     return xr.DataArray(np.asarray(fills, dtype=float), dims="fill", attrs=FILL_ATTRS)
 
 
+def json_attr(value) -> str:
+    """A dict or list as a NetCDF attribute: JSON (``json.loads`` reads it back), keys sorted."""
+    return json.dumps(value, sort_keys=True, default=str)
+
+
 def provenance(*, dataset: str, dataset_config: Mapping, stage: str, settings: Mapping | None = None) -> dict:
     """Global attributes every result carries: what the data are, which settings made them."""
     return {
@@ -28,7 +33,7 @@ def provenance(*, dataset: str, dataset_config: Mapping, stage: str, settings: M
         "data_provenance": dataset_config.get("provenance", "unknown"),
         "data_description": " ".join(str(dataset_config.get("description", "")).split()),
         "stage": stage,
-        "settings": json.dumps(settings or {}, sort_keys=True, default=str),
+        "settings": json_attr(settings or {}),
         "software": f"sloshride {__version__}",
         "Conventions": "CF-1.10",
     }

@@ -211,6 +211,12 @@ def validation_settings():
 VALIDATION = validation_settings()
 
 
+def validation_thresholds():
+    """The pass/fail thresholds (`min_*`, `max_*` keys) of validation.bench and validation.equivalent."""
+    return {part: {k: v for k, v in VALIDATION[part].items() if k.startswith(("min_", "max_"))}
+            for part in ("bench", "equivalent")}
+
+
 def _check_validation_settings():
     excitations = config["excitations"]
     named = [("validation.bench.excitation", VALIDATION["bench"]["excitation"])]

@@ -51,7 +51,12 @@ rule fit_moments:
         ),
     params:
         spec=config["excitations"][config["fit"]["excitation"]],
-        fit=config["fit"],
+        method=config["fit"]["method"],
+        loss=config["fit"]["loss"],
+        ftol=config["fit"]["ftol"],
+        xtol=config["fit"]["xtol"],
+        max_nfev=config["fit"]["max_nfev"],
+        min_r2=config["fit"]["min_r2"],
     log:
         "logs/fit_moments/{dataset}.log",
     benchmark:
@@ -86,7 +91,11 @@ rule extract_parameters:
     params:
         tank=config["tank"],
         spec=config["excitations"][config["fit"]["excitation"]],
-        equivalent=config["equivalent"],
+        methods=config["equivalent"]["methods"],
+        loss=config["equivalent"]["loss"],
+        max_nfev=config["equivalent"]["max_nfev"],
+        max_dt=config["equivalent"]["max_dt"],
+        heights=config["equivalent"]["heights"],
         min_r2=config["fit"]["min_r2"],
     log:
         "logs/extract_parameters/{dataset}.log",

@@ -38,6 +38,6 @@ rule findings:
         sources=list(config["halfcar"]["sources"]),
         scenarios=list(config["drain"]["scenarios"]),
         method=findings_method(),
-        validation=VALIDATION,
+        thresholds=validation_thresholds(),
     script:
         "../scripts/findings.py"

@@ -31,7 +31,14 @@ rule simulate_halfcar:
         ),
     params:
         source=lambda w: halfcar_source(w.source),
-        halfcar=config["halfcar"],
+        fills=config["halfcar"]["fills"],
+        duration=config["halfcar"]["duration"],
+        dt=config["halfcar"]["dt"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+        settle_band=config["halfcar"]["settle_band"],
+        vehicle=config["halfcar"]["vehicle"],
         roads=config["roads"],
         tank=config["tank"],
     log:

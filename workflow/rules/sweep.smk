@@ -40,7 +40,10 @@ rule sweep_batch:
     params:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
-        halfcar=config["halfcar"],
+        vehicle=config["halfcar"]["vehicle"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        settle_band=config["halfcar"]["settle_band"],
         tank=config["tank"],
     script:
         "../scripts/sweep_batch.py"
@@ -64,7 +67,10 @@ rule sweep_gather:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
         tank=config["tank"],
-        halfcar=config["halfcar"],
+        vehicle=config["halfcar"]["vehicle"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        settle_band=config["halfcar"]["settle_band"],
     script:
         "../scripts/sweep_gather.py"
 

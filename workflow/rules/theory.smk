@@ -6,7 +6,9 @@ rule theory_modes:
         "results/theory/modes.nc",
     params:
         fills=theory_fills(),
-        theory=config["theory"],
+        n_modes=config["theory"]["n_modes"],
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
         tank=config["tank"],
     log:
         "logs/theory_modes/modes.log",
@@ -24,7 +26,8 @@ rule theory_parameters:
         "results/parameters/theory.nc",
     params:
         fills=theory_fills(),
-        theory=config["theory"],
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
         tank=config["tank"],
     log:
         "logs/theory_parameters/theory.log",

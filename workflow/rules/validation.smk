@@ -31,9 +31,14 @@ rule validation_bench:
         fills=lambda w: dataset_fills(w.dataset),
         excitation=VALIDATION["bench"]["excitation"],
         spec=config["excitations"][VALIDATION["bench"]["excitation"]],
-        settings=VALIDATION["bench"],
+        grid_points=VALIDATION["bench"]["grid_points"],
+        min_coverage=VALIDATION["bench"]["min_coverage"],
+        min_correlation=VALIDATION["bench"]["min_correlation"],
+        figure_fills=VALIDATION["bench"]["figure_fills"],
         monitor_times=VALIDATION["monitoring_times"],
-        theory=config["theory"],
+        n_modes=config["theory"]["n_modes"],
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
         tank=config["tank"],
     log:
         "logs/validation_bench/{dataset}.log",
@@ -61,7 +66,8 @@ rule validation_equivalent:
         dataset=lambda w: dataset_config(w.dataset),
         fills=lambda w: dataset_fills(w.dataset),
         specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
-        settings=VALIDATION["equivalent"],
+        dt=VALIDATION["equivalent"]["dt"],
+        end_time=VALIDATION["equivalent"]["end_time"],
         tank=config["tank"],
     log:
         "logs/validation_equivalent/{dataset}.log",
@@ -111,7 +117,7 @@ rule validation_summary:
         ),
     params:
         dataset=lambda w: dataset_config(w.dataset),
-        settings=VALIDATION,
+        thresholds=validation_thresholds(),
         specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
     log:
         "logs/validation_summary/{dataset}.log",

@@ -8,13 +8,13 @@ from sloshride import extraction, findings, runlog
 
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
-         method: str, validation: dict) -> None:
+         method: str, thresholds: dict) -> None:
     text = findings.findings_markdown(
         dataset=dataset, provenance=provenance,
         halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
         params=xr.open_dataset(inputs.parameters), theory=xr.open_dataset(inputs.theory), method=method,
         equivalent=xr.open_dataset(inputs.equivalent),
-        bench=xr.open_dataset(inputs.bench[0]) if inputs.bench else None, settings=validation,
+        bench=xr.open_dataset(inputs.bench[0]) if inputs.bench else None, settings=thresholds,
         drains={s: xr.open_dataset(p) for s, p in zip(scenarios, inputs.drains, strict=True)},
         moments=xr.open_dataset(inputs.moments), table3=extraction.paper_table(inputs.table3),
         table4=xr.open_dataset(inputs.table4))

@@ -8,6 +8,11 @@ from sloshride.plotting import drain as plots
 from sloshride.tank import Tank
 
 
+#: The drain and halfcar config keys this stage reads (rule simulate_drain passes each as its own param).
+DRAIN_SETTINGS = ("window", "segment", "output_dt")
+HALFCAR_SETTINGS = ("vehicle", "dt", "hold", "gravity_roll_stiffness", "tyre_contact")
+
+
 def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict, road: dict, source: dict,
          source_name: str, settings: dict, halfcar_settings: dict, tank: dict) -> None:
     tank_ = Tank(**tank)
@@ -23,7 +28,8 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
         window=settings["window"], segment=settings["segment"], output_dt=settings["output_dt"],
         hold=halfcar_settings["hold"], gravity_roll_stiffness=halfcar_settings["gravity_roll_stiffness"],
         tyre_contact=halfcar_settings["tyre_contact"])
-    out.attrs.update(results.provenance(dataset=source_name, stage="drain", settings={"scenario": scenario, **settings},
+    out.attrs.update(results.provenance(dataset=source_name, stage="drain", settings={"scenario": scenario, **settings,
+                                                                                   **halfcar_settings},
                                         dataset_config={"provenance": params.attrs.get("data_provenance", "?"),
                                                         "description": params.attrs.get("data_description", "")}))
     out.attrs["scenario"] = name
@@ -42,5 +48,6 @@ if __name__ == "__main__":
     main(snakemake.input.parameters, snakemake.output.result, snakemake.output.figure,  # noqa: F821
          name=snakemake.wildcards.scenario, scenario=snakemake.params.scenario, road=snakemake.params.road,  # noqa: F821
          source=snakemake.params.source, source_name=snakemake.params.source_name,  # noqa: F821
-         settings=snakemake.params.drain, halfcar_settings=snakemake.params.halfcar,  # noqa: F821
+         settings={k: getattr(snakemake.params, k) for k in DRAIN_SETTINGS},  # noqa: F821
+         halfcar_settings={k: getattr(snakemake.params, k) for k in HALFCAR_SETTINGS},  # noqa: F821
          tank=snakemake.params.tank)  # noqa: F821

@@ -10,6 +10,9 @@ from sloshride.tank import Tank
 
 log = logging.getLogger(__name__)
 
+#: The halfcar config keys this stage reads (rule simulate_halfcar passes each as its own param).
+SETTINGS = ("fills", "duration", "dt", "hold", "gravity_roll_stiffness", "tyre_contact", "settle_band", "vehicle")
+
 
 def main(parameters: str, histories: str, metrics: str, figure: str, *, name: str, source: dict, settings: dict,
          roads: dict, tank: dict) -> None:
@@ -21,7 +24,7 @@ def main(parameters: str, histories: str, metrics: str, figure: str, *, name: st
                     list(p.fill.values[p.flagged_source.values.astype(bool)]))
     attrs = dict(p.attrs)
     attrs.update(stage="halfcar", parameter_source=f"{name} ({source['method']})",
-                 settings=str({"halfcar": settings, "roads": roads}))
+                 settings=results.json_attr({"halfcar": settings, "roads": roads}))
     h = ride.simulate_stage(p, tank=tank_, vehicle=halfcar.VehicleParameters(**settings["vehicle"]), roads=roads,
                             duration=settings["duration"], dt=settings["dt"], hold=settings["hold"],
                             gravity_roll_stiffness=settings["gravity_roll_stiffness"], attrs=attrs,
@@ -36,4 +39,5 @@ if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
     main(snakemake.input.parameters, snakemake.output.histories, snakemake.output.metrics,  # noqa: F821
          snakemake.output.figure, name=snakemake.wildcards.source, source=snakemake.params.source,  # noqa: F821
-         settings=snakemake.params.halfcar, roads=snakemake.params.roads, tank=snakemake.params.tank)  # noqa: F821
+         settings={k: getattr(snakemake.params, k) for k in SETTINGS}, roads=snakemake.params.roads,  # noqa: F821
+         tank=snakemake.params.tank)  # noqa: F821

@@ -9,6 +9,9 @@ from sloshride.tank import Tank
 
 log = logging.getLogger(__name__)
 
+#: The halfcar config keys this stage reads (the rule passes each as its own param).
+SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "settle_band")
+
 
 def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, source: dict, settings: dict,
          tank: dict) -> None:
@@ -28,4 +31,5 @@ if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
     main(snakemake.input.parameters, snakemake.output[0], name=snakemake.wildcards.name,  # noqa: F821
          batch=int(snakemake.wildcards.batch), spec=snakemake.params.spec,  # noqa: F821
-         source=snakemake.params.source, settings=snakemake.params.halfcar, tank=snakemake.params.tank)  # noqa: F821
+         source=snakemake.params.source, settings={k: getattr(snakemake.params, k) for k in SETTINGS},  # noqa: F821
+         tank=snakemake.params.tank)  # noqa: F821

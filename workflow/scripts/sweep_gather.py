@@ -10,6 +10,9 @@ from sloshride.tank import Tank
 
 log = logging.getLogger(__name__)
 
+#: The halfcar config keys this stage reads (the rule passes each as its own param).
+SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "settle_band")
+
 
 def main(batches: list[str], parameters: str, output: str, *, name: str, spec: dict, source: dict,
          settings: dict, tank: dict) -> None:
@@ -29,4 +32,4 @@ if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
     main(list(snakemake.input.batches), snakemake.input.parameters, snakemake.output[0],  # noqa: F821
          name=snakemake.wildcards.name, spec=snakemake.params.spec, source=snakemake.params.source,  # noqa: F821
-         settings=snakemake.params.halfcar, tank=snakemake.params.tank)  # noqa: F821
+         settings={k: getattr(snakemake.params, k) for k in SETTINGS}, tank=snakemake.params.tank)  # noqa: F821

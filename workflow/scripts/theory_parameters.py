@@ -3,6 +3,9 @@
 from sloshride import equivalent, extraction, results, runlog, theory
 from sloshride.tank import Tank
 
+#: The `theory` config keys this stage reads (the rule passes each as its own param).
+SETTINGS = ("resolution", "viscosity")
+
 
 def main(output: str, *, fills: list[float], settings: dict, tank: dict) -> None:
     tank_ = Tank(**tank)
@@ -19,5 +22,6 @@ def main(output: str, *, fills: list[float], settings: dict, tank: dict) -> None
 
 if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
-    main(snakemake.output[0], fills=snakemake.params.fills, settings=snakemake.params.theory,  # noqa: F821
+    main(snakemake.output[0], fills=snakemake.params.fills,  # noqa: F821
+         settings={k: getattr(snakemake.params, k) for k in SETTINGS},  # noqa: F821
          tank=snakemake.params.tank)  # noqa: F821

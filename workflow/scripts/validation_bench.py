@@ -4,6 +4,10 @@ from sloshride import bench_traces, extraction, results, runlog, validation
 from sloshride.plotting import validation as plots
 from sloshride.tank import Tank
 
+#: The validation.bench and theory config keys this stage reads (rule validation_bench passes each as a param).
+SETTINGS = ("grid_points", "min_coverage", "min_correlation", "figure_fills")
+THEORY_SETTINGS = ("n_modes", "resolution", "viscosity")
+
 
 def main(table6: str, output: str, table_figure: str, curves_figure: str, *, name: str, dataset: dict,
          fills: list[float], excitation: str, spec: dict, settings: dict, monitor_times: list[float],
@@ -48,5 +52,5 @@ if __name__ == "__main__":
     p = snakemake.params  # noqa: F821
     main(snakemake.input.table6, snakemake.output.result, snakemake.output.table,  # noqa: F821
          snakemake.output.curves, name=snakemake.wildcards.dataset, dataset=p.dataset, fills=p.fills,  # noqa: F821
-         excitation=p.excitation, spec=p.spec, settings=p.settings, monitor_times=p.monitor_times,
-         theory=p.theory, tank=p.tank)
+         excitation=p.excitation, spec=p.spec, settings={k: getattr(p, k) for k in SETTINGS},
+         monitor_times=p.monitor_times, theory={k: getattr(p, k) for k in THEORY_SETTINGS}, tank=p.tank)

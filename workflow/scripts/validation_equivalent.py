@@ -28,4 +28,4 @@ if __name__ == "__main__":
     p = snakemake.params  # noqa: F821
     main(snakemake.input.parameters, list(snakemake.input.sources), snakemake.output[0],  # noqa: F821
          name=snakemake.wildcards.dataset, source_names=p.source_names, moment_files=p.moment_files,  # noqa: F821
-         dataset=p.dataset, fills=p.fills, specs=p.specs, settings=p.settings, tank=p.tank)
+         dataset=p.dataset, fills=p.fills, specs=p.specs, settings={"dt": p.dt, "end_time": p.end_time}, tank=p.tank)

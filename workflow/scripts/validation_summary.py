@@ -7,20 +7,20 @@ import xarray as xr
 from sloshride import runlog, validation
 
 
-def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: dict, settings: dict,
+def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: dict, thresholds: dict,
          specs: dict) -> None:
     eq = xr.open_dataset(equivalent)
     checks, notes, not_run = [], [], []
     if bench:
         surface = xr.open_dataset(bench[0])
-        checks += validation.bench_checks(surface, settings["bench"])
+        checks += validation.bench_checks(surface, thresholds["bench"])
         notes += validation.linear_theory_notes(surface)
     else:
         not_run.append(("free-surface correlation (bench test, Eq. 13, Table 6)",
                         f"dataset `{name}` has neither `surfaces` (CFD free-surface CSVs) nor `bench` (measured "
                         "traces) in config.yaml. The paper's bench traces are not public, so its Table 6 "
                         "(data/paper/table6_correlation.csv) is not recomputed here."))
-    checks += validation.equivalent_checks(eq, settings["equivalent"])
+    checks += validation.equivalent_checks(eq, thresholds["equivalent"])
     notes += validation.equivalent_notes(eq, specs)
     for exc in eq.excitation.values:
         if not int(eq.data_available.sel(excitation=exc)):
@@ -28,8 +28,6 @@ def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: 
                             f"dataset `{name}` has no {exc} moment files (datasets.{name}.excitations = "
                             f"{list(dataset['excitations'])}); results/validation/{name}/equivalent_{exc}.png "
                             "shows the models' predictions without data."))
-    thresholds = {part: {k: v for k, v in settings[part].items() if k.startswith(("min_", "max_"))}
-                  for part in ("bench", "equivalent")}
     Path(output).write_text(validation.summary_markdown(dataset=name, dataset_config=dataset, checks=checks,
                                                         not_run=not_run, thresholds=thresholds, notes=notes))
 
@@ -38,5 +36,5 @@ if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
     p = snakemake.params  # noqa: F821
     main(snakemake.input.equivalent, list(snakemake.input.bench), snakemake.output[0],  # noqa: F821
-         name=snakemake.wildcards.dataset, dataset=p.dataset, settings=p.settings,  # noqa: F821
+         name=snakemake.wildcards.dataset, dataset=p.dataset, thresholds=p.thresholds,  # noqa: F821
          specs=p.specs)
