@@ -84,6 +84,6 @@ def test_free_decay_dataset_runs_to_parameters(tmp_path):
     assert any("join" in n and "replaces 60 row(s)" in n for n in decisions[0]["notes"])
     assert any("moved from 'axis'" in n for n in decisions[0]["notes"])
     params = xr.open_dataset(tmp_path / "results/parameters/mine.nc")
-    p = params.sel({"method": "decay_theory_mass"})
+    p = params.sel({"identification": "decay_theory_mass"})
     np.testing.assert_allclose(p.natural_frequency, omega, rtol=1e-3)
-    assert params.sel({"method": "constrained"}).flags.values[0].startswith("skipped")
+    assert params.sel({"identification": "constrained"}).flags.values[0].startswith("skipped")

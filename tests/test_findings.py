@@ -93,8 +93,8 @@ def test_frequency_table_of_a_pure_oscillation():
     # a cosine at exactly the theory frequency after 1 s, preceded by a slower transient (the step's forced
     # part) that the zero crossings must ignore: the data column equals theory, difference 0
     t = np.arange(0, 5, 0.001)
-    theory = xr.Dataset({"natural_frequency": (("method", "fill"), [[6.5]])},
-                        coords={"method": ["theory"], "fill": [0.5]})
+    theory = xr.Dataset({"natural_frequency": (("identification", "fill"), [[6.5]])},
+                        coords={"identification": ["theory"], "fill": [0.5]})
     y = np.where(t < 1.0, np.sin(2.0 * t), np.cos(6.5 * t + 0.3))
     moments = xr.Dataset({"moment": (("fill", "time"), [y])}, coords={"fill": [0.5], "time": t})
     row = findings.frequency_table(moments, theory).splitlines()[2]

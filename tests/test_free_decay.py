@@ -25,8 +25,8 @@ def test_free_decay_gets_the_fit_and_the_theory_mass_method(caplog):
     fits = extraction.fit_dataset(moments, t0=0.5, options={}, min_r2=0.95)
     params = extraction.parameters_dataset(moments, fits, tank=TANK, spec=None, methods=["paper", "constrained"],
                                            options={}, min_r2=0.95, max_dt=1e-3)
-    assert list(params.method.values) == ["paper", "constrained", "decay_theory_mass"]
-    p = params.sel({"method": "decay_theory_mass"})
+    assert list(params.identification.values) == ["paper", "constrained", "decay_theory_mass"]
+    p = params.sel({"identification": "decay_theory_mass"})
     np.testing.assert_allclose(p.natural_frequency, omega, rtol=1e-6)
     np.testing.assert_allclose(p.damping_ratio, xi, rtol=1e-5)
     linear = theory.first_mode_parameters([0.3, 0.6], TANK)
@@ -35,6 +35,6 @@ def test_free_decay_gets_the_fit_and_the_theory_mass_method(caplog):
     np.testing.assert_allclose(p.stiffness, linear.sloshing_mass * omega**2, rtol=1e-5)
     assert all("from linear theory" in f for f in p.flags.values) and p.usable.values.tolist() == [1, 1]
     for method in ("paper", "constrained"):
-        skipped = params.sel({"method": method})
+        skipped = params.sel({"identification": method})
         assert np.isnan(skipped.sloshing_mass).all() and skipped.usable.values.tolist() == [0, 0]
         assert all(f.startswith(f"skipped: the {method} method needs the excitation") for f in skipped.flags.values)

@@ -46,7 +46,7 @@ def shipped():
     params = extraction.parameters_dataset(moments, fits, tank=tank, spec=spec, methods=["constrained"],
                                            options={"loss": eq["loss"], "max_nfev": eq["max_nfev"]},
                                            min_r2=fit["min_r2"], max_dt=eq["max_dt"], heights=eq["heights"])
-    return params.sel({"method": "constrained"}), theory.first_mode_parameters(FILLS, tank)
+    return params.sel({"identification": "constrained"}), theory.first_mode_parameters(FILLS, tank)
 
 
 def test_identified_fills_are_the_shipped_ones(shipped):

@@ -1,5 +1,6 @@
 """The whole pipeline on the small test config, in a temporary directory."""
 
+import json
 import shutil
 import pytest
 import xarray as xr
@@ -13,14 +14,44 @@ def test_extraction_outputs_are_self_describing(workdir):
     assert fit.attrs["data_provenance"] == "synthetic"
     assert (fit.r2 > 0.95).all()
     params = xr.open_dataset(workdir / "results/parameters/paper.nc")
-    assert set(params.method.values) == {"paper", "constrained"}
+    assert set(params.identification.values) == {"paper", "constrained"}
     for var in ("natural_frequency", "sloshing_mass", "stiffness", "fixed_height"):
         assert params[var].attrs["units"]
     # the fitted frequency is Table 3's: sqrt(B^2 + C^2) = 5.750 rad/s at 10 %
-    w = params.natural_frequency.sel({"method": "paper", "fill": 0.1})
+    w = params.natural_frequency.sel({"identification": "paper", "fill": 0.1})
     assert float(w) == pytest.approx(5.750, rel=0.01)
     assert "SYNTHETIC" in (workdir / "results/synthetic/paper/step/fill_0.100.out").read_text().splitlines()[0]
     assert (workdir / "results/parameters/paper_parameters.png").stat().st_size > 10_000
+
+
+def test_parameter_files_select_by_identification(workdir):
+    # the dimension is not called `method`: ds.sel(method=...) is Dataset.sel's own keyword and selected nothing
+    params = xr.open_dataset(workdir / "results/parameters/paper.nc")
+    assert "method" not in params.dims
+    constrained = params.sel(identification="constrained")
+    assert "identification" not in constrained.dims
+    assert constrained.natural_frequency.dims == ("fill",)
+    for name in ("theory", "paper_table4"):
+        assert "identification" in xr.open_dataset(workdir / f"results/parameters/{name}.nc").dims
+
+
+def test_every_dict_or_list_attribute_of_every_result_is_json(workdir):
+    files = sorted((workdir / "results").rglob("*.nc"))
+    assert len(files) >= 10
+    checked = 0
+    for path in files:
+        with xr.open_dataset(path) as ds:
+            for owner, attrs in [("", ds.attrs), *((f"{v}.", ds[v].attrs) for v in ds.variables)]:
+                for key, value in attrs.items():
+                    if isinstance(value, str) and value.lstrip()[:1] in ("{", "["):
+                        try:
+                            json.loads(value)
+                        except json.JSONDecodeError as err:
+                            raise AssertionError(f"{path.relative_to(workdir)}: {owner}{key} is not JSON: "
+                                                 f"{value[:80]!r}") from err
+                        checked += 1
+        assert "settings" in xr.open_dataset(path).attrs or path.parent.name == "synthetic", path
+    assert checked >= len(files)
 
 
 def test_bad_config_stops_before_any_job(tmp_path):

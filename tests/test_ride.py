@@ -21,7 +21,7 @@ def test_interpolation_reproduces_identified_fills_and_flags_the_rest():
     out = equivalent.interpolate(params, "paper_table4", [0.3, 0.35], TANK.liquid_mass([0.3, 0.35]))
     assert float(out.natural_frequency[0]) == pytest.approx(float(params.natural_frequency.sel(fill=0.3)[0]))
     assert list(out.interpolated.values) == [0, 1]
-    w = params.natural_frequency.sel({"method": "paper_table4"})
+    w = params.natural_frequency.sel({"identification": "paper_table4"})
     # PCHIP is monotone between data: the value lies between its neighbours
     lo, hi = sorted([float(w.sel(fill=0.3)), float(w.sel(fill=0.4))])
     assert lo <= float(out.natural_frequency[1]) <= hi

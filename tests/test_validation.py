@@ -320,20 +320,20 @@ def test_bench_checks_pass_fail_and_unassessed_curves():
 
 
 def _eq_ds(**metrics):
-    dims = ("excitation", "method", "fill")
+    dims = ("excitation", "identification", "fill")
     base = {"nrmse": 0.05, "correlation": 0.95, "peak_error": -0.1, "lag": 0.01, "lag_fraction": 0.01}
     data = {k: (dims, np.full((2, 2, 2), v)) for k, v in base.items()}
     for k, v in metrics.items():
         data[k][1][0, 1, 1] = v
     t = np.linspace(0, 1, 11)
-    ds = xr.Dataset(data, coords={"excitation": ["step", "harmonic"], "method": ["a", "b"], "fill": [0.1, 0.5],
+    ds = xr.Dataset(data, coords={"excitation": ["step", "harmonic"], "identification": ["a", "b"], "fill": [0.1, 0.5],
                                   "time": t}, attrs={"data_provenance": "cfd", "dataset": "x"})
     obs = np.ones((2, 2, 11))
     obs[:, :, :2] = np.nan
     ds["data_moment"] = (("excitation", "fill", "time"), obs)
     ds["data_available"] = ("excitation", np.array([1, 0], dtype=np.int8))
-    ds["usable"] = (("method", "fill"), np.array([[1, 1], [1, 0]], dtype=np.int8))
-    ds["method_source"] = ("method", np.array(["p.nc", "q.nc"], dtype=object))
+    ds["usable"] = (("identification", "fill"), np.array([[1, 1], [1, 0]], dtype=np.int8))
+    ds["method_source"] = ("identification", np.array(["p.nc", "q.nc"], dtype=object))
     return ds
 
 
@@ -431,7 +431,7 @@ def test_pipeline_equivalent_model_reproduces_its_own_moments(synth_workdir):
     eq = xr.open_dataset(synth_workdir / "results/validation/equivalent_synth_lt.nc")
     assert eq.attrs["data_provenance"] == "synthetic"
     assert list(eq.data_available.values) == [1, 1]
-    q = eq.sel({"method": "theory", "fill": FILL})
+    q = eq.sel({"identification": "theory", "fill": FILL})
     # data = the theory model sampled every 2 ms and written with 11 significant digits: compared at the
     # data times, the model is the data to that rounding (1e-10 relative; 1e-8 leaves a factor 100)
     assert (q.nrmse < 1e-8).all()

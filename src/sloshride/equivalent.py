@@ -276,9 +276,9 @@ def interpolate(params: xr.Dataset, method: str, fills: np.ndarray, liquid_mass:
     not identified. `liquid_mass` (kg, per fill in `fills`) comes from the tank geometry. A fill
     outside the identified range is an error; so is a method not in the file.
     """
-    if method not in params.method.values:
-        raise ValueError(f"method {method!r} is not in the parameters file; available: {[str(m) for m in params.method.values]}")
-    p = params.sel({"method": method})
+    if method not in params.identification.values:
+        raise ValueError(f"method {method!r} is not in the parameters file; available: {[str(m) for m in params.identification.values]}")
+    p = params.sel({"identification": method})
     known = p.fill.values
     fills = np.asarray(fills, dtype=float)
     outside = (fills < known.min() - 1e-9) | (fills > known.max() + 1e-9)

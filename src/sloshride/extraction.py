@@ -18,7 +18,7 @@ import xarray as xr
 
 from . import equivalent, excitation, fitting, io, moment_centre, theory
 from .config import FREE_DECAY
-from .results import TIME_ATTRS, fill_coord
+from .results import TIME_ATTRS, fill_coord, json_attr
 from .tank import Tank
 
 log = logging.getLogger(__name__)
@@ -181,7 +181,7 @@ def fit_dataset(moments: xr.Dataset, *, t0: float, options: Mapping, min_r2: flo
                     {"units": "1", "long_name": "1 if the fit raised no flag", "flag_values": "0 1"})
     ds["fit_flags"] = ("fill", np.array(["; ".join(r.flags) for r in rows], dtype=object),
                        {"long_name": "reasons not to trust the fit (empty = none)"})
-    ds.attrs.update(time_origin_s=t0, fit_options=str(dict(options)))
+    ds.attrs.update(time_origin_s=t0, fit_options=json_attr(dict(options)))
     return ds
 
 
@@ -242,7 +242,7 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
                 log.warning("fill %.3f, method %s: %s", fill, method, "; ".join(fl))
             results[method].append((p, se, fl))
     ds = assemble_parameters(results, fills, tank=tank, attrs=moments.attrs)
-    ds.attrs.update(excitation=str(dict(spec)) if spec is not None else FREE_DECAY, constrained_heights=heights)
+    ds.attrs.update(excitation=json_attr(dict(spec)) if spec is not None else FREE_DECAY, constrained_heights=heights)
     return ds
 
 
@@ -250,17 +250,17 @@ def assemble_parameters(results: Mapping[str, Sequence[tuple[Mapping, Mapping, S
                         fills: Sequence[float], *, tank: Tank, attrs: Mapping) -> xr.Dataset:
     """Parameter Dataset over (method, fill) from ``results[method][i] = (values, stderr, flags)``."""
     methods = list(results)
-    ds = xr.Dataset(coords={"method": ("method", methods, {"long_name": "identification method"}),
+    ds = xr.Dataset(coords={"identification": ("identification", methods, {"long_name": "identification method"}),
                             "fill": fill_coord(fills)}, attrs=dict(attrs))
     for k, (unit, long_name) in equivalent.PARAMETERS.items():
-        ds[k] = (("method", "fill"), [[r[0][k] for r in results[m]] for m in methods],
+        ds[k] = (("identification", "fill"), [[r[0][k] for r in results[m]] for m in methods],
                  {"units": unit, "long_name": long_name})
-        ds[f"{k}_stderr"] = (("method", "fill"), [[r[1].get(k, np.nan) for r in results[m]] for m in methods],
+        ds[f"{k}_stderr"] = (("identification", "fill"), [[r[1].get(k, np.nan) for r in results[m]] for m in methods],
                              {"units": unit, "long_name": f"standard error of {k}"})
     flags = np.array([["; ".join(r[2]) for r in results[m]] for m in methods], dtype=object)
-    ds["flags"] = (("method", "fill"), flags, {"long_name": "reasons not to use these parameters (empty = none)"})
+    ds["flags"] = (("identification", "fill"), flags, {"long_name": "reasons not to use these parameters (empty = none)"})
     usable = [[not any(_blocking(f) for f in r[2]) for r in results[m]] for m in methods]
-    ds["usable"] = (("method", "fill"), np.array(usable, dtype=np.int8),
+    ds["usable"] = (("identification", "fill"), np.array(usable, dtype=np.int8),
                     {"units": "1", "long_name": "1 if physically admissible and well fitted",
                      "comment": "unidentifiable-h0 and linear-theory-mass notes alone do not block use"})
     ds["liquid_mass"] = ("fill", tank.liquid_mass(fills), {"units": "kg", "long_name": "liquid mass"})
@@ -299,9 +299,9 @@ def audit_table(params: xr.Dataset, table4: pd.DataFrame) -> pd.DataFrame:
     names = {"m1": "sloshing_mass", "h1": "sloshing_height", "k1": "stiffness", "c1": "damping",
              "m0": "fixed_mass", "h0": "fixed_height"}
     t4 = table4.set_index("fill")
-    for method in params.method.values:
+    for method in params.identification.values:
         for fill in params.fill.values:
-            p = params.sel({"method": method, "fill": fill})
+            p = params.sel({"identification": method, "fill": fill})
             paper_row = t4.loc[round(float(fill), 6)] if round(float(fill), 6) in t4.index else None
             for sym, var in names.items():
                 ours = float(p[var])

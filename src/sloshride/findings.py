@@ -95,8 +95,8 @@ def halfcar_agreement(a: xr.Dataset, b: xr.Dataset, *, names: tuple[str, str]) -
 
 def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str) -> str:
     """Identified first mode (``method``) against linear theory at every identified fill."""
-    p = params.sel({"method": method})
-    t = theory.sel({"method": "theory"}).sel(fill=p.fill.values, method="nearest", tolerance=1e-9)
+    p = params.sel({"identification": method})
+    t = theory.sel({"identification": "theory"}).sel(fill=p.fill.values, method="nearest", tolerance=1e-9)
     rows = []
     for i, fill in enumerate(p.fill.values):
         pi, ti = p.isel(fill=i), t.isel(fill=i)
@@ -111,7 +111,7 @@ def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str)
 
 def paper_method_sentence(params: xr.Dataset) -> str:
     """Range of the sloshing mass the paper's Eq. 10 recipe (method ``paper``) gives, against the liquid mass."""
-    m1 = params.sloshing_mass.sel({"method": "paper"}).values
+    m1 = params.sloshing_mass.sel({"identification": "paper"}).values
     liquid = params.liquid_mass.values if "liquid_mass" in params else np.full(m1.shape, np.nan)
     return (f"The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from {np.nanmin(m1):.3g} to "
             f"{np.nanmax(m1):.3g} kg (liquid mass {np.nanmin(liquid):.1f}-{np.nanmax(liquid):.1f} kg).")
@@ -129,8 +129,8 @@ def validation_table(eq: xr.Dataset, bench: xr.Dataset | None, settings: Mapping
     for exc in eq.excitation.values:
         if not int(eq.data_available.sel(excitation=exc)):
             continue
-        for method in eq.method.values:
-            q = eq.sel({"excitation": exc, "method": method})
+        for method in eq.identification.values:
+            q = eq.sel({"excitation": exc, "identification": method})
             ok = validation.equivalent_passes(q, settings["equivalent"])
             rows.append(["equivalent model vs moments", str(exc), f"`{method}`", f"{int(ok.sum())}/{ok.size}",
                          f"{float(np.nanmax(q.nrmse.values)):.3g}"])
@@ -151,7 +151,7 @@ def drain_table(scenarios: Mapping[str, xr.Dataset]) -> str:
 
 def frequency_table(moments: xr.Dataset, theory: xr.Dataset) -> str:
     """First-mode frequency of the dataset's step moments (zero crossings) against linear theory."""
-    t = theory.sel({"method": "theory"})
+    t = theory.sel({"identification": "theory"})
     rows = []
     for fill in moments.fill.values:
         w = zero_crossing_frequency(moments.time.values, moments.moment.sel(fill=fill).values,
@@ -169,9 +169,9 @@ def paper_table(table3, table4: xr.Dataset, params: xr.Dataset, theory: xr.Datas
 
     ``table3``: the transcribed Table 3 (``data/paper/table3_coefficients.csv`` as a DataFrame).
     """
-    t4 = table4.sel({"method": "paper_table4"})
-    ours = params.sel({"method": method})
-    th = theory.sel({"method": "theory"})
+    t4 = table4.sel({"identification": "paper_table4"})
+    ours = params.sel({"identification": method})
+    th = theory.sel({"identification": "theory"})
     def has(ds, fill):
         return bool(np.isclose(ds.fill.values, fill, atol=1e-9).any())
 
@@ -210,7 +210,7 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                                                                names=(dataset, "theory"))), ""]
     parts += [f"## Identification (`{method}`) vs linear theory", "",
               block("identification", identification_table(params, theory, method=method)), "",
-              *(["", block("paper-method", paper_method_sentence(params))] if "paper" in params.method.values else []),
+              *(["", block("paper-method", paper_method_sentence(params))] if "paper" in params.identification.values else []),
               "", "## Validation pass counts", "", block("validation", validation_table(equivalent, bench, settings)), "",
               "## Draining tank: window vs frozen-fill indicators (largest difference over the windows)", "",
               block("drain", drain_table(drains)), "",

@@ -59,10 +59,10 @@ def select_parameters(params: xr.Dataset, *, method: str, fills: Sequence[float]
     Every identified fill that brackets a requested fill must be ``usable`` unless
     `allow_flagged`; the error names the fills and their flags.
     """
-    if method not in params.method.values:
+    if method not in params.identification.values:
         raise ValueError(f"halfcar.sources.{source}.method = {method!r} is not in results/parameters/{source}.nc; "
-                         f"available: {[str(m) for m in params.method.values]}")
-    p = params.sel({"method": method})
+                         f"available: {[str(m) for m in params.identification.values]}")
+    p = params.sel({"identification": method})
     fills = np.asarray(fills, dtype=float)
     out = equivalent.interpolate(params, method, fills, tank.liquid_mass(fills))  # range checked here
     known, usable = p.fill.values, p.usable.values.astype(bool)

@@ -30,7 +30,7 @@ import xarray as xr
 from . import equivalent, excitation, theory
 from . import tank as tank_geometry
 from .bench_traces import SurfaceCurve
-from .results import TIME_ATTRS, fill_coord
+from .results import TIME_ATTRS, fill_coord, json_attr
 from .tank import Tank
 from .theory_response import forced_response
 
@@ -327,8 +327,8 @@ def parameter_sets(parameter_files: Mapping[str, xr.Dataset], fills: Sequence[fl
     sets, seen = [], set()
     fills = np.asarray(fills, dtype=float)
     for label, ds in parameter_files.items():
-        for method in [str(m) for m in ds.method.values]:
-            p = ds.sel({"method": method})
+        for method in [str(m) for m in ds.identification.values]:
+            p = ds.sel({"identification": method})
             values, usable, flags = [], [], []
             for fill in fills:
                 hit = np.flatnonzero(np.isclose(p.fill.values, fill, atol=1e-6))
@@ -404,7 +404,7 @@ def equivalent_dataset(sets: Sequence[ParameterSet], data: Mapping[str, xr.Datas
                     res = compare_moments(time, model[e, s, f], t, m.values, period=period[e, s, f])
                     for k in metric_names:
                         metrics[k][e, s, f] = res[k]
-    dims = ("excitation", "method", "fill")
+    dims = ("excitation", "identification", "fill")
     info = {
         "nrmse": ("1", "r.m.s. model - data / (max - min of data)"),
         "correlation": ("1", "correlation coefficient of model and data moments (Eq. 13)"),
@@ -414,7 +414,7 @@ def equivalent_dataset(sets: Sequence[ParameterSet], data: Mapping[str, xr.Datas
     }
     out = xr.Dataset({k: (dims, metrics[k], {"units": u, "long_name": ln}) for k, (u, ln) in info.items()},
                      coords={"excitation": ("excitation", excs, {"long_name": "excitation (config.yaml excitations)"}),
-                             "method": ("method", methods, {"long_name": "identification method"}),
+                             "identification": ("identification", methods, {"long_name": "identification method"}),
                              "fill": fill_coord(fills), "time": ("time", time, TIME_ATTRS)},
                      attrs=dict(attrs))
     out["reference_period"] = (dims, period, {"units": "s", "long_name":
@@ -425,13 +425,13 @@ def equivalent_dataset(sets: Sequence[ParameterSet], data: Mapping[str, xr.Datas
                           "dataset moment about the tank bottom centre (NaN where the dataset has none)"})
     out["data_available"] = ("excitation", np.array([data.get(x) is not None for x in excs], dtype=np.int8),
                              {"units": "1", "long_name": "1 if the dataset has moments of this excitation"})
-    out["usable"] = (("method", "fill"), np.array([s.usable for s in sets], dtype=np.int8),
+    out["usable"] = (("identification", "fill"), np.array([s.usable for s in sets], dtype=np.int8),
                      {"units": "1", "long_name": "1 if the parameter set is usable (not flagged)"})
-    out["flags"] = (("method", "fill"), np.array([s.flags for s in sets], dtype=object),
+    out["flags"] = (("identification", "fill"), np.array([s.flags for s in sets], dtype=object),
                     {"long_name": "reasons the parameter set is flagged (empty = none)"})
-    out["method_source"] = ("method", np.array([s.source for s in sets], dtype=object),
+    out["method_source"] = ("identification", np.array([s.source for s in sets], dtype=object),
                             {"long_name": "parameter file the method comes from"})
-    out.attrs.update(excitations=str({k: dict(v) for k, v in specs.items()}), simulation_dt_s=dt,
+    out.attrs.update(excitations=json_attr({k: dict(v) for k, v in specs.items()}), simulation_dt_s=dt,
                      end_time_s=end_time)
     return out
 
@@ -517,8 +517,8 @@ def equivalent_checks(ds: xr.Dataset, settings: Mapping) -> list[Check]:
     for exc in ds.excitation.values:
         if not int(ds.data_available.sel(excitation=exc)):
             continue
-        for method in ds.method.values:
-            q = ds.sel({"excitation": exc, "method": method})
+        for method in ds.identification.values:
+            q = ds.sel({"excitation": exc, "identification": method})
             ok = equivalent_passes(q, settings)
             usable = q.usable.values.astype(bool)
             flagged = ("" if usable.all()

@@ -14,8 +14,8 @@ def overlays(parameter_files: list[str], table3: str) -> tuple[dict, dict]:
     freq["paper Table 3 (sqrt(B^2 + C^2))"] = (t3.fill.values, np.hypot(t3.B, t3.C).values)
     for path in parameter_files:
         p = xr.open_dataset(path)
-        for method in p.method.values:
-            q = p.sel({"method": method})
+        for method in p.identification.values:
+            q = p.sel({"identification": method})
             label = (f"sloshride fit of dataset {p.attrs.get('dataset')} ({p.attrs.get('data_provenance')}), "
                      f"method {method}" + (" (flagged)" if not q.usable.all() else ""))
             if p.attrs.get("dataset") == "paper_table4":

@@ -71,8 +71,8 @@ def parameters(params: xr.Dataset, table4: pd.DataFrame, table3: pd.DataFrame) -
     fig = Figure(figsize=(12, 6.5), layout="constrained")
     axes = fig.subplots(2, 3).ravel()
     for ax, (var, label) in zip(axes, panels):
-        for k, method in enumerate(params.method.values):
-            p = params.sel({"method": method})
+        for k, method in enumerate(params.identification.values):
+            p = params.sel({"identification": method})
             usable = p.usable.values.astype(bool)
             x, y = p.fill.values, p[var].values
             ax.plot(x, y, "-", color=f"C{k}", lw=0.8, alpha=0.6)

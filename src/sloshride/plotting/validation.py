@@ -96,8 +96,8 @@ def moment_overlays(eq: xr.Dataset, excitation: str) -> Figure:
         p = q.sel(fill=fill)
         if has_data:
             ax.plot(t, p.data_moment, color="k", lw=1.4, label="data")
-        for k, method in enumerate(p.method.values):
-            r = p.sel({"method": method})
+        for k, method in enumerate(p.identification.values):
+            r = p.sel({"identification": method})
             usable = bool(int(r.usable))
             metrics = f", NRMSE {float(r.nrmse):.2f}" if has_data and np.isfinite(r.nrmse) else ""
             ax.plot(t, r.model_moment, color=f"C{k}", lw=0.9, ls="-" if usable else "--",
