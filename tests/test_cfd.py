@@ -116,7 +116,7 @@ def test_step_table_is_exact_at_solver_sample_times():
     ringing = (samples > 0.1 - h) & (samples < 0.1 + 2 * h) & (samples != 0.1)
     got = openfoam_spline(samples[~ringing], t, a)
     # Exact (not approximate): the spline through constant nodes is the constant.
-    np.testing.assert_array_equal(got, step_acceleration(samples[~ringing], **STEP))
+    np.testing.assert_array_equal(got, step_acceleration(samples[~ringing], **STEP, include_end=True))
     assert openfoam_spline([0.1], t, a)[0] == 5.0  # the step's last sample keeps the step value
 
 

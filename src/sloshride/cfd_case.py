@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from sloshride import GRAVITY
+from sloshride.excitation import harmonic_acceleration, step_acceleration
 from sloshride.tank import check_fill
 
 #: Lateral-only excitations with a built-in table (``rest``: no acceleration, a check case).
@@ -100,29 +101,8 @@ class Similarity:
 
 
 # --------------------------------------------------------------------------- excitation
-def step_acceleration(t: ArrayLike, *, acceleration: float, duration: float) -> np.ndarray:
-    """Lateral tank acceleration of the step excitation, paper Eq. 14.
-
-    ``a = acceleration`` for ``0 <= t <= duration``, 0 otherwise. The end
-    point belongs to the step: interFoam's implicit Euler step from
-    ``t_n`` to ``t_{n+1}`` samples ``a(t_{n+1})``, so with a time step ending
-    exactly at ``duration`` the velocity impulse is ``acceleration x duration``
-    exactly.
-    """
-    t = np.asarray(t, dtype=float)
-    return np.where((t >= 0) & (t <= duration), float(acceleration), 0.0)
-
-
-def harmonic_acceleration(t: ArrayLike, *, amplitude: float, frequency: float) -> np.ndarray:
-    """Lateral tank acceleration of the harmonic excitation, paper Eq. 15.
-
-    Eq. 15 gives the velocity ``v = A w cos(w t)`` (``0.16 pi cos 8 pi t`` for
-    ``A = 0.02`` m, 4 Hz), i.e. the displacement ``A sin(w t)``, ``w = 2 pi f``;
-    the tank-frame acceleration is ``a = dv/dt = -A w^2 sin(w t)``. The
-    tank's initial velocity does not enter the tank-frame problem.
-    """
-    omega = 2.0 * np.pi * frequency
-    return -amplitude * omega**2 * np.sin(omega * np.asarray(t, dtype=float))
+# step_acceleration (Eq. 14) and harmonic_acceleration (Eq. 15) live in sloshride.excitation; the table below
+# gives the step's end node the step value (include_end=True), as interFoam samples the end of each step.
 
 
 def openfoam_spline(x: ArrayLike, xs: ArrayLike, ys: ArrayLike) -> np.ndarray:
@@ -186,7 +166,7 @@ def acceleration_table(excitation: str, *, end_time: float, acceleration: float 
         coarse = np.arange(2, int(math.floor(end_time / duration)) + 1) * duration
         t = np.unique(np.concatenate([fine, coarse[coarse > fine[-1]], [end_time]]))
         t = np.append(t[t <= end_time], end_time + duration)
-        a = step_acceleration(t, acceleration=acceleration, duration=duration)
+        a = step_acceleration(t, acceleration=acceleration, duration=duration, include_end=True)
         a[np.arange(t.size) > n_fine] = 0.0  # the node at `duration` keeps the step value
         return t, a
     if excitation == "harmonic":

@@ -141,7 +141,7 @@ def logged_acceleration(log: str | Path, spec: CaseSpec) -> pd.DataFrame:
 
     Parses the ``Time = t accelerations: ((ax ay az) ...)`` lines that
     ``tabulated6DoFAcceleration`` prints; ``expected`` is the intended
-    excitation (`sloshride.cfd_case.step_acceleration` or
+    excitation (`sloshride.excitation.step_acceleration`, the step's end included, or
     ``harmonic_acceleration``) at the same time.
     """
     pattern = re.compile(r"Time = (\S+) accelerations: \(\((\S+) (\S+) (\S+)\)")
@@ -156,7 +156,7 @@ def logged_acceleration(log: str | Path, spec: CaseSpec) -> pd.DataFrame:
     p = spec.excitation_params
     if spec.excitation == "step":
         expected = step_acceleration(t_exact, acceleration=p["acceleration"],
-                                     duration=p["duration"])
+                                     duration=p["duration"], include_end=True)
     elif spec.excitation == "harmonic":
         expected = harmonic_acceleration(t_exact, amplitude=p["amplitude"],
                                          frequency=p["frequency"])

@@ -14,17 +14,25 @@ import numpy as np
 KINDS = ("step", "harmonic")
 
 
-def step_acceleration(time: np.ndarray, *, acceleration: float, duration: float) -> np.ndarray:
-    """Eq. 14: a = `acceleration` for 0 <= t < `duration`, else 0 (m/s^2)."""
+def step_acceleration(time: np.ndarray, *, acceleration: float, duration: float,
+                      include_end: bool = False) -> np.ndarray:
+    """Eq. 14: a = `acceleration` for 0 <= t < `duration`, else 0 (m/s^2).
+
+    The pulse is half-open, so a zero-order hold of samples every ``dt`` (``duration`` a multiple of ``dt``)
+    carries the impulse ``acceleration x duration`` exactly. ``include_end=True`` gives ``t = duration`` the
+    step value (the left limit): what a solver that samples the acceleration at the end of each time step
+    (interFoam's implicit Euler) must see there for the same impulse; the CFD table and its log check use it.
+    """
     t = np.asarray(time, dtype=float)
-    return np.where((t >= 0) & (t < duration), acceleration, 0.0)
+    inside = (t <= duration) if include_end else (t < duration)
+    return np.where((t >= 0) & inside, float(acceleration), 0.0)
 
 
 def harmonic_acceleration(time: np.ndarray, *, amplitude: float, frequency: float) -> np.ndarray:
-    """Acceleration of the displacement ``x = X sin(2 pi f t)`` (m/s^2).
+    """Eq. 15: acceleration of the displacement ``x = X sin(2 pi f t)``, ``a = -X (2 pi f)^2 sin(2 pi f t)``.
 
-    Eq. 15 gives the velocity ``v = 0.16 pi cos(8 pi t)``, i.e. X = 0.02 m and
-    f = 4 Hz: ``a = -X (2 pi f)^2 sin(2 pi f t)``.
+    Eq. 15 gives the velocity ``v = X w cos(w t)`` (``0.16 pi cos 8 pi t``: X = 0.02 m, f = 4 Hz); the
+    tank-frame acceleration is ``dv/dt``. The tank's initial velocity does not enter the tank-frame problem.
     """
     w = 2 * np.pi * frequency
     return -amplitude * w**2 * np.sin(w * np.asarray(time, dtype=float))
