@@ -119,7 +119,7 @@ halfcar:
   vehicle:                 # the paper's Table 7, units corrected
     sprung_mass: 103.7           # kg
     sprung_roll_inertia: 89.7    # kg m^2 about the roll centre (printed kg m^3)
-    sprung_mass_mode: frame_plus_liquid   # 103.7 kg is the frame's share; the liquid is added per fill
+    sprung_mass_mode: frame_plus_liquid   # sprung_mass is the frame's share; the liquid is added per fill
     unsprung_mass: 15.8          # kg, each side
     suspension_stiffness: 16000.0   # N/m (printed kg m^-1)
     suspension_damping: 500.0    # N s/m

@@ -69,3 +69,30 @@ def test_negative_track_width_names_the_key():
     cfg["halfcar"]["vehicle"]["track_width"] = -0.75
     with pytest.raises(config.ConfigError, match=r"halfcar.vehicle.track_width = -0.75"):
         config.validate(cfg, SCHEMA)
+
+
+def _object_schemas(node):
+    if isinstance(node, dict):
+        if "properties" in node:
+            yield node
+        for value in node.values():
+            yield from _object_schemas(value)
+    elif isinstance(node, list):
+        for value in node:
+            yield from _object_schemas(value)
+
+
+def test_no_key_is_both_required_and_defaulted():
+    # a default of a required key never applies: defaults live in the schema, and a key with one is optional
+    raw = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    both = [(key, sorted(node["properties"])[:3]) for node in _object_schemas(raw) for key in node.get("required", [])
+            if "default" in node["properties"].get(key, {})]
+    assert both == []
+
+
+def test_vehicle_defaults_come_from_the_schema():
+    cfg = copy.deepcopy(SHIPPED)
+    cfg["halfcar"]["vehicle"] = {}
+    config.validate(cfg, SCHEMA)
+    vehicle = config.with_defaults(cfg, SCHEMA)["halfcar"]["vehicle"]
+    assert vehicle == SHIPPED["halfcar"]["vehicle"]  # the shipped config states the schema's Table 7 values

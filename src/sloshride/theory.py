@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike
 
 from sloshride import GRAVITY, tank as tank_geometry
 from sloshride.equivalent import PARAMETERS
+from sloshride.results import FILL_ATTRS
 from sloshride.tank import Tank
 from sloshride.theory_fem import (
     DEFAULT_RESOLUTION, SYMMETRIES, TRUNCATION, SloshModes, impulsive_mass_ratio, solve_modes,
@@ -54,8 +55,6 @@ ACCURACY = ("max relative error at resolution 8 over fills 0.05-0.98 (reference:
             "lambda_1 2.3e-7, lambda_2 6.4e-6, lambda_4 1.4e-4, symmetric lambda_1 1.6e-6, m_1/m 5.0e-7, "
             "fixed mass ratio 1.9e-6 (fill <= 0.7; 1.6e-5 at 0.9, 3.5e-4 at 0.98), "
             "Stokes wall integral 1.7e-6")
-
-FILL_ATTRS = {"units": "1", "long_name": "fill level (liquid depth / tank diameter)"}
 
 
 def _scalar_fill(fill: float) -> float:

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: sloshride configuration (config.yaml). Fills are fractions of the tank diameter (liquid depth / 2R).
 type: object
 additionalProperties: false
-required: [dataset, datasets, tank, fills, excitations, fit, equivalent, halfcar, roads, drain, theory]
+required: [datasets, tank, excitations, fit, equivalent, halfcar, roads, drain, theory]
 $defs:
   fill:
     type: number
@@ -33,7 +33,7 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [description, provenance, moments]
+      required: [description, moments]
       properties:
         description:
           type: string
@@ -141,7 +141,7 @@ properties:
         synthetic:
           type: object
           additionalProperties: false
-          required: [table, dt, end_time, noise_fraction, seed]
+          required: [table]
           description: reconstruct the moment files from the paper's Table 3 (synthetic datasets only)
           properties:
             table: {type: string, description: "CSV of Eq. 9 coefficients per fill (the paper's Table 3)"}
@@ -153,7 +153,6 @@ properties:
   tank:
     type: object
     additionalProperties: false
-    required: [radius, length, density]
     properties:
       radius: {$ref: "#/$defs/positive", description: "tank cross-section radius R, m", default: 0.3}
       length: {$ref: "#/$defs/positive", description: "tank length L, m", default: 1.0}
@@ -187,7 +186,6 @@ properties:
   fit:
     type: object
     additionalProperties: false
-    required: [excitation, method, loss, ftol, xtol, max_nfev, min_r2]
     properties:
       excitation: {type: string, default: step, description: "excitation whose free decay is fitted with Eq. 9"}
       method: {enum: [least_squares], default: least_squares, description: "lmfit method (trust-region reflective)"}
@@ -200,7 +198,6 @@ properties:
   equivalent:
     type: object
     additionalProperties: false
-    required: [methods, loss, max_nfev, max_dt]
     properties:
       methods:
         type: array
@@ -281,7 +278,7 @@ properties:
   halfcar:
     type: object
     additionalProperties: false
-    required: [sources, fills, duration, dt, hold, gravity_roll_stiffness, settle_band, figure_fill, vehicle]
+    required: [sources, vehicle]
     properties:
       sources:
         type: object
@@ -314,8 +311,6 @@ properties:
       vehicle:
         type: object
         additionalProperties: false
-        required: [sprung_mass, sprung_roll_inertia, sprung_mass_mode, unsprung_mass, suspension_stiffness,
-                   suspension_damping, tyre_stiffness, track_width, speed, frame_cog_height]
         properties:
           sprung_mass: {$ref: "#/$defs/positive", default: 103.7, description: "half-car sprung mass m_b, kg (Table 7)"}
           sprung_roll_inertia: {$ref: "#/$defs/positive", default: 89.7, description: "roll inertia I_b about the roll centre, kg m^2"}
@@ -356,7 +351,7 @@ properties:
   drain:
     type: object
     additionalProperties: false
-    required: [source, window, segment, output_dt, scenarios]
+    required: [scenarios]
     properties:
       source: {type: string, default: theory, description: "a key of halfcar.sources: the equivalent-model parameters used"}
       window: {$ref: "#/$defs/positive", default: 10.0, description: "window of the indicators along a pass, s"}
@@ -382,7 +377,7 @@ properties:
   theory:
     type: object
     additionalProperties: false
-    required: [n_modes, resolution, viscosity, grid]
+    required: [grid]
     properties:
       n_modes: {type: integer, minimum: 1, maximum: 12, default: 4, description: "sloshing modes computed per symmetry"}
       resolution: {type: integer, minimum: 2, maximum: 32, default: 8, description: "finite-element refinement level"}
@@ -390,7 +385,6 @@ properties:
       grid:
         type: object
         additionalProperties: false
-        required: [start, stop, step]
         description: regular fill grid added to `fills` for the theory plots and parameter source
         properties:
           start: {$ref: "#/$defs/fill", default: 0.05, description: "first fill"}
@@ -454,7 +448,7 @@ properties:
   cfd:
     type: object
     additionalProperties: false
-    required: [output_dir, work_dir, foam_bashrc, niceness, runtime_min, mem_mb, settings]
+    required: [settings]
     description: the OpenFOAM stage (`snakemake cfd`); optional, the default run does not use it
     properties:
       output_dir: {type: string, pattern: "^(?!data/raw)", default: results/cfd/openfoam,
