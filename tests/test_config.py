@@ -96,3 +96,17 @@ def test_vehicle_defaults_come_from_the_schema():
     config.validate(cfg, SCHEMA)
     vehicle = config.with_defaults(cfg, SCHEMA)["halfcar"]["vehicle"]
     assert vehicle == SHIPPED["halfcar"]["vehicle"]  # the shipped config states the schema's Table 7 values
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda c: c.setdefault("validation", {}).setdefault("bench", {}).update(excitation="sine"),
+     "validation.bench.excitation = 'sine' is not a key of excitations"),
+    (lambda c: c["sweep"]["field"].update(batches=10_000), "sweep.field.batches:"),
+    (lambda c: c["sweep"]["field"].update(vehicle={"track_width": [0.7, 0.8]}), "sweep.field.vehicle.track_width is varied"),
+])
+def test_cross_checks_live_in_config_validate(edit, message):
+    # every config check is in sloshride.config.validate (common.smk only calls it)
+    cfg = copy.deepcopy(SHIPPED)
+    edit(cfg)
+    with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("(", r"\(")):
+        config.validate(cfg, SCHEMA)

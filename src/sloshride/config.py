@@ -77,7 +77,7 @@ def validate(config: Mapping, schema: Mapping, *, source: str = "config.yaml") -
         value = f" = {err.instance!r}" if not isinstance(err.instance, (dict, list)) else ""
         problems.append(f"{source}: {_key(err.absolute_path)}{value}: {_describe(err)}")
     if not problems:
-        problems += _cross_checks(config, source)
+        problems += _cross_checks(with_defaults(config, schema), source, schema)
     if problems:
         raise ConfigError("\n".join(problems))
 
@@ -95,8 +95,50 @@ def _matching_alternative(err: jsonschema.ValidationError) -> jsonschema.Validat
     return err
 
 
-def _cross_checks(config: Mapping, source: str) -> list[str]:
+def validation_settings(config: Mapping, schema: Mapping) -> dict:
+    """config `validation:` with every schema default filled in; the block and its parts may be absent."""
+    given = config.get("validation", {})
+    seeded = {**given, "bench": dict(given.get("bench", {})), "equivalent": dict(given.get("equivalent", {}))}
+    return with_defaults(seeded, schema["properties"]["validation"])
+
+
+def _validation_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
+    """Excitations and parameter sources named by `validation:` exist."""
+    settings, problems = validation_settings(config, schema), []
+    named = [("validation.bench.excitation", settings["bench"]["excitation"])]
+    named += [(f"validation.equivalent.excitations[{i}]", e) for i, e in enumerate(settings["equivalent"]["excitations"])]
+    for key, name in named:
+        if name not in config["excitations"]:
+            problems.append(f"{source}: {key} = {name!r} is not a key of excitations; "
+                            f"allowed: {', '.join(config['excitations'])}")
+    known = [*RESERVED_SOURCES, *config["datasets"]]
+    for i, name in enumerate(settings["equivalent"]["sources"]):
+        if name not in known:
+            problems.append(f"{source}: validation.equivalent.sources[{i}] = {name!r} is not a parameter "
+                            f"source; allowed: {', '.join(known)}")
+    return problems
+
+
+def _sweep_checks(config: Mapping, source: str) -> list[str]:
+    """Every sweep's batch count fits its road cases, and its vehicle design points can run."""
+    from . import sweep  # the simulation stack, only for configs with a sweep
+
     problems = []
+    for name, spec in config.get("sweep", {}).items():
+        try:
+            sweep.batch_slices(len(sweep.road_cases(spec)), spec["batches"])
+        except ValueError as err:
+            problems.append(f"{source}: sweep.{name}.batches: {err}")
+        try:
+            sweep.check_design(spec, name=name)
+        except ValueError as err:
+            problems.append(f"{source}: {err}")
+    return problems
+
+
+def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
+    """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
+    problems = _validation_checks(config, source, schema) + _sweep_checks(config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

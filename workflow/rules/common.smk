@@ -144,22 +144,6 @@ def sweep_config(name):
     return sweeps[name]
 
 
-def _check_sweeps():
-    """Stop the run at parse time on a sweep whose batch count or vehicle design points cannot work."""
-    for name, spec in config.get("sweep", {}).items():
-        try:
-            sloshride_sweep.batch_slices(len(sloshride_sweep.road_cases(spec)), spec["batches"])
-        except ValueError as err:
-            raise WorkflowError(f"config.yaml: sweep.{name}.batches: {err}") from None
-        try:
-            sloshride_sweep.check_design(spec, name=name)
-        except ValueError as err:
-            raise WorkflowError(f"config.yaml: {err}") from None
-
-
-_check_sweeps()
-
-
 def get_sweep_outputs(wildcards):
     """Every configured sweep's NetCDF (an input function, so the error only concerns runs that ask for it)."""
     if not config.get("sweep"):
@@ -201,14 +185,7 @@ def sweep_batch_mem_mb(wildcards, attempt):
 
 
 # --- validation (workflow/rules/validation.smk) ---
-def validation_settings():
-    """config.yaml `validation:` with every schema default filled in; the block and its parts may be absent."""
-    given = config.get("validation", {})
-    seeded = {**given, "bench": dict(given.get("bench", {})), "equivalent": dict(given.get("equivalent", {}))}
-    return sloshride_config.with_defaults(seeded, _SCHEMA["properties"]["validation"])
-
-
-VALIDATION = validation_settings()
+VALIDATION = sloshride_config.validation_settings(config, _SCHEMA)
 
 
 def validation_thresholds():
@@ -217,23 +194,6 @@ def validation_thresholds():
             for part in ("bench", "equivalent")}
 
 
-def _check_validation_settings():
-    excitations = config["excitations"]
-    named = [("validation.bench.excitation", VALIDATION["bench"]["excitation"])]
-    named += [(f"validation.equivalent.excitations[{i}]", e)
-              for i, e in enumerate(VALIDATION["equivalent"]["excitations"])]
-    for key, name in named:
-        if name not in excitations:
-            raise WorkflowError(f"config.yaml: {key} = {name!r} is not a key of excitations; "
-                                f"allowed: {', '.join(excitations)}")
-    known = [*sloshride_config.RESERVED_SOURCES, *config["datasets"]]
-    for i, name in enumerate(VALIDATION["equivalent"]["sources"]):
-        if name not in known:
-            raise WorkflowError(f"config.yaml: validation.equivalent.sources[{i}] = {name!r} is not a parameter "
-                                f"source; allowed: {', '.join(known)}")
-
-
-_check_validation_settings()
 
 
 def has_surface_check(name):
