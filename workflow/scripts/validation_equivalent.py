@@ -14,8 +14,9 @@ def main(parameters: str, sources: list[str], output: str, *, name: str, source_
     data = {}
     for exc in specs:
         options = extraction.reading_options(dataset, excitation=exc, fills=fills, radius=tank["radius"])
+        # the reader and time grid of results/moments (rule collect_moments): the fit's data, resampled alike
         data[exc] = None if exc not in moment_files else extraction.collect_moments(
-            moment_files[exc], fills, attrs={}, **options)
+            moment_files[exc], fills, attrs={}, resample_dt=dataset["resample_dt"], **options)
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (equivalent model)",
                                settings={"equivalent": settings, "sources": [name, *source_names]})
     ds = validation.equivalent_dataset(sets, data, specs, fills, dt=settings["dt"], end_time=settings["end_time"],
