@@ -1,7 +1,10 @@
 # sloshride: liquid slosh in a horizontal cylindrical tank -> equivalent model -> half-car ride and roll.
 # `snakemake -j2` runs every stage on the dataset named by `dataset:` in config.yaml.
 
+
 configfile: "config.yaml"
+
+
 report: "workflow/report/workflow.rst"
 
 
@@ -14,6 +17,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/findings.smk"
 
+
 # The OpenFOAM stage (`snakemake -j2 cfd`) exists only with a `cfd:` block in the config.
 if "cfd" in config:
 
@@ -21,6 +25,6 @@ if "cfd" in config:
 
 
 rule all:
+    default_target: True
     input:
         get_final_outputs() + get_validation_outputs() + ["results/summary/findings.md"],
-    default_target: True

@@ -17,14 +17,32 @@ import pandas as pd
 import pytest
 
 from sloshride import GRAVITY
-from sloshride.cfd_case import (CaseSettings, CaseSpec, Similarity, acceleration_table,
-                                block_mesh_dict, clip_below, harmonic_acceleration,
-                                openfoam_spline, polygon_area, settings_from_config,
-                                solver_command, step_acceleration, surface_line_positions,
-                                write_case)
-from sloshride.cfd_post import (FORCE_HEADER, MOMENT_COLUMN, MOMENT_SIGN, free_decay_fit,
-                                read_forces_dat, tipping_moment, write_forces_dat,
-                                zero_crossing_frequency)
+from sloshride.cfd_case import (
+    CaseSettings,
+    CaseSpec,
+    Similarity,
+    acceleration_table,
+    block_mesh_dict,
+    clip_below,
+    harmonic_acceleration,
+    openfoam_spline,
+    polygon_area,
+    settings_from_config,
+    solver_command,
+    step_acceleration,
+    surface_line_positions,
+    write_case,
+)
+from sloshride.cfd_post import (
+    FORCE_HEADER,
+    MOMENT_COLUMN,
+    MOMENT_SIGN,
+    free_decay_fit,
+    read_forces_dat,
+    tipping_moment,
+    write_forces_dat,
+    zero_crossing_frequency,
+)
 from sloshride.tank import Tank, segment_area
 
 RAW = Path(__file__).resolve().parents[1] / "data" / "raw" / "openfoam"
@@ -375,7 +393,8 @@ def test_committed_surface_conserves_liquid_area():
                     reason="interFoam (OpenFOAM) is not on PATH; the similarity run needs it")
 def test_similarity_two_scales_openfoam(tmp_path):
     from sloshride.cfd_case import run_case
-    from sloshride.cfd_post import read_forces_dat as read, to_physical_forces
+    from sloshride.cfd_post import read_forces_dat as read
+    from sloshride.cfd_post import to_physical_forces
 
     histories = []
     for s in (20.0, 40.0):
@@ -401,7 +420,8 @@ def test_similarity_two_scales_openfoam(tmp_path):
                     reason="interFoam (OpenFOAM) or mpirun (OpenMPI) is not on PATH")
 def test_parallel_run_matches_serial_openfoam(tmp_path):
     from sloshride.cfd_case import run_case
-    from sloshride.cfd_post import read_forces_dat as read, surface_elevation, to_physical_forces
+    from sloshride.cfd_post import read_forces_dat as read
+    from sloshride.cfd_post import surface_elevation, to_physical_forces
 
     spec = _spec(cell_size=0.015, end_time=0.5, monitoring_times=(0.3,))
     histories, surfaces = [], []

@@ -102,7 +102,8 @@ def test_vehicle_defaults_come_from_the_schema():
     (lambda c: c.setdefault("validation", {}).setdefault("bench", {}).update(excitation="sine"),
      "validation.bench.excitation = 'sine' is not a key of excitations"),
     (lambda c: c["sweep"]["field"].update(batches=10_000), "sweep.field.batches:"),
-    (lambda c: c["sweep"]["field"].update(vehicle={"track_width": [0.7, 0.8]}), "sweep.field.vehicle.track_width is varied"),
+    (lambda c: c["sweep"]["field"].update(vehicle={"track_width": [0.7, 0.8]}),
+     "sweep.field.vehicle.track_width is varied"),
 ])
 def test_cross_checks_live_in_config_validate(edit, message):
     # every config check is in sloshride.config.validate (common.smk only calls it)

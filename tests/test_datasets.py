@@ -71,7 +71,8 @@ def test_free_decay_dataset_runs_to_parameters(tmp_path):
                 d = root / f"{t[0] - 0.01:g}"
                 d.mkdir(parents=True, exist_ok=True)
                 (d / f"{kind}.dat").write_text(ESI.replace("# Moment", f"# {kind.title()}") + "".join(
-                    f"{a!r}\t{b!r}\t{c!r}\t{e!r}\t{b!r}\t{c!r}\t{e!r}\t0\t0\t0\n" for a, b, c, e in zip(t.tolist(), x.tolist(), y.tolist(), z.tolist())))
+                    f"{a!r}\t{b!r}\t{c!r}\t{e!r}\t{b!r}\t{c!r}\t{e!r}\t0\t0\t0\n"
+                    for a, b, c, e in zip(t.tolist(), x.tolist(), y.tolist(), z.tolist())))
     dataset = {"description": "test free decay (synthetic)", "provenance": "synthetic", "fills": "auto",
                "moments": "data/raw/mine/{excitation}/fill_{fill}/postProcessing/forces", "format": "openfoam",
                "moment_column": "total_x", "moment_sign": -1.0, "moment_about": "axis",

@@ -63,7 +63,8 @@ def test_segment_halving_converges():
 
 
 def test_leaving_the_identified_range_names_time_and_fill():
-    with pytest.raises(ValueError, match=r"the fill 0\.0\d+ at t = .* s leaves the identified range \[0\.100, 0\.900\]"):
+    with pytest.raises(ValueError,
+                       match=r"the fill 0\.0\d+ at t = .* s leaves the identified range \[0\.100, 0\.900\]"):
         drain.simulate_drain(PARAMS, method="paper_table4", tank=TANK, vehicle=VEHICLE, tracks=tracks(60.0), dt=DT,
                              initial_fill=0.12, flow_rate=10.0, segment=1.0)
     with pytest.raises(ValueError, match="runs dry"):

@@ -131,7 +131,7 @@ def test_constrained_with_circular_heights_recovers_the_sloshing_mass():
     tf = np.arange(0, 5.0 + 1e-9, 1e-3)
     m = equivalent.moment_response(tf, excitation.acceleration(STEP, tf + 5e-4), hold="zoh", **true)[::5]
     m = m + 0.01 * np.abs(m).max() * np.random.default_rng(2).standard_normal(m.size)
-    p, se, flags, r2 = equivalent.constrained_method(
+    p, _se, flags, r2 = equivalent.constrained_method(
         tf[::5], m, spec=STEP, liquid_mass=mass, centroid_height=float(TANK.centroid_height(0.5)), radius=radius,
         guess={"natural_frequency": 6.5, "damping_ratio": 0.01})
     assert flags == [] and r2 > 0.99

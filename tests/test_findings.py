@@ -21,7 +21,7 @@ def generated(default_workdir):
 def test_readme_quotes_the_generated_blocks(generated):
     quoted, made = findings.blocks((ROOT / "README.md").read_text()), findings.blocks(generated)
     assert set(quoted) == README_BLOCKS
-    assert README_BLOCKS <= set(made)
+    assert set(made) >= README_BLOCKS
     for name in sorted(quoted):
         assert quoted[name] == made[name], (
             f"README block {name!r} differs from results/summary/findings.md of the default run; rerun "

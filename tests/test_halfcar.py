@@ -17,8 +17,15 @@ from scipy.linalg import eigh
 from sloshride import GRAVITY as G
 from sloshride import lti
 from sloshride import simulate as sim
-from sloshride.halfcar import (LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, LiquidParameters, VehicleParameters,
-                               build_system, static_deflection)
+from sloshride.halfcar import (
+    LINEAR_OUTPUTS,
+    OUTPUTS,
+    STATE_NAMES,
+    LiquidParameters,
+    VehicleParameters,
+    build_system,
+    static_deflection,
+)
 from sloshride.tank import Tank
 
 TANK = Tank(0.3, 1.0, 1000.0)

@@ -232,7 +232,8 @@ def direct_lag(t, ref, sig, max_lag):
     """Lag by the plain sum c_k = sum_m r_m s_(m+k), |k| <= K, and a parabola through the maximum."""
     dt, n = t[1] - t[0], t.size
     k_max = int(np.floor(max_lag / dt + 1e-9))
-    c = np.array([np.dot(ref[max(0, -k):n - max(0, k)], sig[max(0, k):n - max(0, -k)]) for k in range(-k_max, k_max + 1)])
+    c = np.array([np.dot(ref[max(0, -k):n - max(0, k)], sig[max(0, k):n - max(0, -k)])
+                  for k in range(-k_max, k_max + 1)])
     i = int(np.argmax(c))
     if i in (0, 2 * k_max):
         return np.nan

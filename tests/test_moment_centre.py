@@ -87,7 +87,8 @@ def test_transfer_without_forces_is_an_error(tmp_path):
                                    moment_sign=1.0, attrs={}, moment_about="axis", radius=R)
     fluent = tmp_path / "m.out"
     fluent.write_text('"m"\n("Time Step" "moment-1" "flow-time")\n' + "".join(f"{k} 1 {a}\n" for k, a in enumerate(t)))
-    with pytest.raises(io.InputError, match=r"m.out, line 2: moment_about = \[0.1, 0.2\]: .*`force_columns: \[F_y, F_z\]`"):
+    with pytest.raises(io.InputError,
+                       match=r"m.out, line 2: moment_about = \[0.1, 0.2\]: .*`force_columns: \[F_y, F_z\]`"):
         extraction.collect_moments([str(fluent)], [0.5], fmt="auto", time_column=None, moment_column=None,
                                    moment_sign=1.0, attrs={}, moment_about=[0.1, 0.2], radius=R)
 

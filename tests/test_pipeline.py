@@ -2,9 +2,9 @@
 
 import json
 import shutil
+
 import pytest
 import xarray as xr
-
 from conftest import ROOT, run_snakemake
 
 
@@ -69,7 +69,8 @@ def test_missing_raw_file_names_the_expected_file(tmp_path):
     text = (ROOT / "tests/config/test.yaml").read_text()
     text = text.replace("    synthetic: {table: data/paper/table3_coefficients.csv, dt: 0.01, end_time: 3.0, "
                         "noise_fraction: 0.02, seed: 1}\n", "")
-    text = text.replace("results/synthetic/paper/{excitation}/fill_{fill}.out", "data/raw/mine/{excitation}/fill_{fill}.out")
+    text = text.replace("results/synthetic/paper/{excitation}/fill_{fill}.out",
+                        "data/raw/mine/{excitation}/fill_{fill}.out")
     (tmp_path / "config.yaml").write_text(text)
     proc = run_snakemake(tmp_path, "-n")
     assert proc.returncode != 0

@@ -55,7 +55,7 @@ def stage():
 
 
 def test_dims_units_and_symmetry(stage):
-    h, m = stage
+    h, _m = stage
     assert h.body_acceleration.dims == ("fill", "road", "slosh", "time")
     assert h.time.attrs["units"] == "s" and h.roll_angle.attrs["units"] == "rad"
     # identical left and right tracks: no roll, no slosh, LTR = 0

@@ -91,7 +91,7 @@ def test_welch_psd_matches_target_over_resolved_band():
     # bias negligible) and <= fs/20, where aliasing adds sum_k G(f + k fs) / G(f)
     # <= 0.83 % (the sampled AR(1) has the aliased PSD).
     edges = np.geomspace(0.03, 0.5, 5)
-    for lo, hi in zip(edges[:-1], edges[1:]):
+    for lo, hi in itertools.pairwise(edges):
         band = (f >= lo) & (f < hi)
         m = band.sum()
         # Each Hann periodogram bin is chi^2_2 / 2 (relative variance 1), averaged over
@@ -158,7 +158,9 @@ def test_isotropic_surface_has_the_track_psd_and_the_bessel_coherence(n):
 @pytest.mark.parametrize("r", [0.0, 0.75, 5.0, 40.0])
 def test_isotropic_covariance_is_the_hankel_transform_of_the_surface_psd(r):
     # R(r) = 2 pi integral_0^inf S(kappa) J0(2 pi kappa r) kappa dkappa (doc Eq. R4)
-    f = lambda k: 2 * np.pi * isotropic_surface_psd(k) * j0(2 * np.pi * k * r) * k
+    def f(k):
+        return 2 * np.pi * isotropic_surface_psd(k) * j0(2 * np.pi * k * r) * k
+
     breaks = [0.0] + ([] if r == 0 else list(np.arange(1, int(200 * r) + 1) / (2 * r)))  # J0 half-periods
     pieces = [quad(f, a, b, epsabs=0, epsrel=1e-10)[0] for a, b in zip(breaks, breaks[1:] or [np.inf])]
     tail = quad(f, breaks[-1], np.inf, limit=500)[0] if r else 0.0
@@ -168,7 +170,9 @@ def test_isotropic_covariance_is_the_hankel_transform_of_the_surface_psd(r):
 @pytest.mark.parametrize("b", [0.3, 0.75, 2.0])
 def test_cross_level_variance_closed_form_matches_quadrature(b):
     # Var(z_L - z_R) = 2 integral_0^inf G(n) (1 - gamma(n)) dn, G the spatial track PSD
-    g = lambda n: road.iso8608_gd0("E") * 0.1**2 / (n**2 + N00**2)
+    def g(n):
+        return road.iso8608_gd0("E") * 0.1**2 / (n**2 + N00**2)
+
     iso = 2 * quad(lambda n: g(n) * (1 - gamma_closed_form(n, b)), 0, np.inf, epsabs=0, epsrel=1e-10, limit=200)[0]
     assert road.cross_level_variance("E", b) == pytest.approx(iso, rel=1e-8)
     independent = 2 * quad(g, 0, np.inf)[0]

@@ -151,7 +151,7 @@ def test_sweep_benchmark_splits_the_batch_time():
     t = bench.time_sweep_batch(spec, batch=1)
     assert t["scenarios"] == 6 * 2 * 2  # 6 of the 12 road cases x 2 fills x slosh off/on
     for kind in ("wall", "cpu"):
-        assert 0 < t[f"sim_{kind}"] and 0 < t[f"metrics_{kind}"]
+        assert t[f"sim_{kind}"] > 0 and t[f"metrics_{kind}"] > 0
         assert t[f"sim_{kind}"] + t[f"metrics_{kind}"] <= t[kind]
     assert sweep.ride.indicators is ride.indicators and "timed" not in ride.indicators.__qualname__  # unwrapped
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from conftest import ROOT, run_snakemake
+
 from sloshride import GRAVITY, bench_traces, theory, validation
 from sloshride.io import InputError
 from sloshride.tank import Tank

@@ -35,19 +35,19 @@ import os
 # shared cores; both methods are timed single-threaded. Must precede numpy.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import argparse  # noqa: E402
-import platform  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import argparse
+import platform
+import time
+from pathlib import Path
 
-import numpy as np  # noqa: E402
-from scipy.integrate import solve_ivp  # noqa: E402
+import numpy as np
+from scipy.integrate import solve_ivp
 
-from . import GRAVITY, extraction, ride, sweep  # noqa: E402
+from . import GRAVITY, extraction, ride, sweep
 from . import simulate as simulate_module
-from .halfcar import HalfCarSystem, LiquidParameters, VehicleParameters, build_system  # noqa: E402
-from .simulate import equilibrium_state, simulate  # noqa: E402
-from .tank import Tank  # noqa: E402
+from .halfcar import HalfCarSystem, LiquidParameters, VehicleParameters, build_system
+from .simulate import equilibrium_state, simulate
+from .tank import Tank
 
 FILLS = (0.1, 0.5, 0.9)
 OMEGA1 = (5.75, 6.11, 6.62)
@@ -114,7 +114,7 @@ def run_solve_ivp(systems: list[HalfCarSystem], roads: list, time_grid: np.ndarr
         b_amp = (system.b[:, :, None] * amp[None]).reshape(a.shape[0], -1)
         w, ph = w.ravel(), ph.ravel()
 
-        def rhs(t: float, x: np.ndarray) -> np.ndarray:
+        def rhs(t: float, x: np.ndarray, a=a, b_amp=b_amp, w=w, ph=ph) -> np.ndarray:  # this road's terms
             return a @ x + b_amp @ np.sin(w * t + ph)
 
         sol = solve_ivp(rhs, (time_grid[0], time_grid[-1]), x0[i], method=method, t_eval=time_grid,
@@ -155,7 +155,8 @@ def main() -> float:
     timings, cpu, errors = {}, {}, {}
     reference = run_solve_ivp(systems, roads, grid, method="DOP853", rtol=1e-12, atol=1e-15)
     for hold in ("foh", "cubic"):
-        timings[hold], cpu[hold], result = _timed(lambda: run_batched(systems, samples, DT, hold=hold), repeats=15)
+        timings[hold], cpu[hold], result = _timed(lambda hold=hold: run_batched(systems, samples, DT, hold=hold),
+                                                      repeats=15)
         errors[hold] = relative_error(result, reference)
     # RK45 atol: 1e-9 m (or m/s) is 1e-6 of the mm-to-cm state amplitudes, matching rtol
     timings["rk45"], cpu["rk45"], rk45 = _timed(lambda: run_solve_ivp(systems, roads, grid, method="RK45", rtol=1e-6,
@@ -252,7 +253,8 @@ def main_sweep(repeats: int = 3) -> float:
                                                                            ("total", best["wall"], best["cpu"])]
     for name, w, c in rows:
         print(f"{name:<12}{w:>10.3f}{c:>10.3f}{w / best['wall']:>8.2f}")
-    print(f"scenarios per second: {best['scenarios'] / best['wall']:.0f} wall, {best['scenarios'] / best['cpu']:.0f} cpu")
+    print(f"scenarios per second: {best['scenarios'] / best['wall']:.0f} wall, "
+          f"{best['scenarios'] / best['cpu']:.0f} cpu")
     fraction = best["sim_wall"] / best["wall"]
     print(f"sim_fraction={fraction:.2f}")
     return fraction

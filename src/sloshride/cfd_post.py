@@ -26,8 +26,13 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import curve_fit
 
-from sloshride.cfd_case import (CaseSpec, harmonic_acceleration, openfoam_spline, step_acceleration,
-                                 surface_line_positions)
+from sloshride.cfd_case import (
+    CaseSpec,
+    harmonic_acceleration,
+    openfoam_spline,
+    step_acceleration,
+    surface_line_positions,
+)
 
 #: Column and sign of the tipping moment in ``fill_<F>.dat`` (sloshride M = sign x column).
 MOMENT_COLUMN = "total_x"
@@ -221,7 +226,7 @@ def free_decay_fit(t: np.ndarray, moment: np.ndarray, *, t_start: float
             best = (cost, p)
     if best is None:
         raise ValueError("free_decay_fit: the damped-cosine fit did not converge")
-    c, a, sigma, omega, phi = best[1]
+    _c, a, sigma, omega, _phi = best[1]
     return float(abs(omega)), float(sigma), float(abs(a))
 
 

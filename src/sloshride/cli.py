@@ -111,7 +111,8 @@ def inspect_one(path: Path, *, name: str, series: str | None = None, run: str | 
         out.append(f"    resample_dt: {grid:g}         # steps not uniform: a grid step that divides the step "
                    "excitation's duration")
     word = next((p for p in path.as_posix().split("/") if p in EXCITATION_WORDS), "step")
-    out.append(f"    excitations: [{word}]       # the excitations you have files for; [free_decay] for a free decay only")
+    out.append(f"    excitations: [{word}]       # the excitations you have files for; "
+               "[free_decay] for a free decay only")
     return "\n".join(out)
 
 

@@ -106,7 +106,8 @@ def _validation_checks(config: Mapping, source: str, schema: Mapping) -> list[st
     """Excitations and parameter sources named by `validation:` exist."""
     settings, problems = validation_settings(config, schema), []
     named = [("validation.bench.excitation", settings["bench"]["excitation"])]
-    named += [(f"validation.equivalent.excitations[{i}]", e) for i, e in enumerate(settings["equivalent"]["excitations"])]
+    named += [(f"validation.equivalent.excitations[{i}]", e)
+              for i, e in enumerate(settings["equivalent"]["excitations"])]
     for key, name in named:
         if name not in config["excitations"]:
             problems.append(f"{source}: {key} = {name!r} is not a key of excitations; "

@@ -446,7 +446,8 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     Update ``Q_(k+1) = Q_k + w_k r_k`` with ``w_k = relaxation`` (``constant``)
     or Aitken's dynamic factor ``w_k = -w_(k-1) r_(k-1).(r_k - r_(k-1)) /
     |r_k - r_(k-1)|^2`` (``aitken``, first ``w_1 = relaxation``; force and moment
-    columns scaled by the liquid's weight ``m g`` and ``m g B / 2``). `initial` is ``Q_1`` (default 0: the frozen liquid).
+    columns scaled by the liquid's weight ``m g`` and ``m g B / 2``). `initial` is ``Q_1`` (default 0: the
+    frozen liquid).
 
     Raises :class:`CouplingError` naming `case` when ``max_iterations`` pass
     without convergence or a history turns non-finite, with the history.

@@ -277,7 +277,8 @@ def interpolate(params: xr.Dataset, method: str, fills: np.ndarray, liquid_mass:
     outside the identified range is an error; so is a method not in the file.
     """
     if method not in params.identification.values:
-        raise ValueError(f"method {method!r} is not in the parameters file; available: {[str(m) for m in params.identification.values]}")
+        raise ValueError(f"method {method!r} is not in the parameters file; "
+                         f"available: {[str(m) for m in params.identification.values]}")
     p = params.sel({"identification": method})
     known = p.fill.values
     fills = np.asarray(fills, dtype=float)
@@ -303,6 +304,7 @@ def interpolate(params: xr.Dataset, method: str, fills: np.ndarray, liquid_mass:
         out[name] = ("fill", value, {"units": PARAMETERS[name][0], "long_name": PARAMETERS[name][1]})
     is_known = np.array([np.isclose(known, f, atol=1e-9).any() for f in fills])
     out["interpolated"] = ("fill", (~is_known).astype(np.int8),
-                           {"units": "1", "long_name": "1 where the parameters are interpolated (PCHIP) between identified fills"})
+                           {"units": "1",
+                            "long_name": "1 where the parameters are interpolated (PCHIP) between identified fills"})
     out.attrs["parameter_method"] = method
     return out

@@ -258,7 +258,8 @@ def assemble_parameters(results: Mapping[str, Sequence[tuple[Mapping, Mapping, S
         ds[f"{k}_stderr"] = (("identification", "fill"), [[r[1].get(k, np.nan) for r in results[m]] for m in methods],
                              {"units": unit, "long_name": f"standard error of {k}"})
     flags = np.array([["; ".join(r[2]) for r in results[m]] for m in methods], dtype=object)
-    ds["flags"] = (("identification", "fill"), flags, {"long_name": "reasons not to use these parameters (empty = none)"})
+    ds["flags"] = (("identification", "fill"), flags,
+                   {"long_name": "reasons not to use these parameters (empty = none)"})
     usable = [[not any(_blocking(f) for f in r[2]) for r in results[m]] for m in methods]
     ds["usable"] = (("identification", "fill"), np.array(usable, dtype=np.int8),
                     {"units": "1", "long_name": "1 if physically admissible and well fitted",
@@ -278,7 +279,8 @@ def table4_parameters(table4: pd.DataFrame, *, tank: Tank, attrs: Mapping) -> xr
     """
     rows = []
     for _, r in table4.iterrows():
-        p = {"natural_frequency": float(np.sqrt(r.k1 / r.m1)), "damping_ratio": float(r.c1 / (2 * np.sqrt(r.k1 * r.m1))),
+        p = {"natural_frequency": float(np.sqrt(r.k1 / r.m1)),
+             "damping_ratio": float(r.c1 / (2 * np.sqrt(r.k1 * r.m1))),
              "sloshing_mass": float(r.m1), "sloshing_height": float(r.h1), "stiffness": float(r.k1),
              "damping": float(r.c1), "fixed_mass": float(r.m0), "fixed_height": float(r.h0)}
         mass = float(tank.liquid_mass(r.fill))

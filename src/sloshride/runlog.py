@@ -16,7 +16,7 @@ def configure(log_path: str | Path | None, *, level: int = logging.INFO) -> None
     logging.basicConfig(level=level, handlers=handlers, force=True,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
 
-    def hook(exc_type, exc, tb):  # noqa: ANN001 - sys.excepthook signature
+    def hook(exc_type, exc, tb):
         logging.getLogger("sloshride").error("job failed", exc_info=(exc_type, exc, tb))
 
     sys.excepthook = hook

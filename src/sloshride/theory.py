@@ -33,18 +33,31 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
-from sloshride import GRAVITY, tank as tank_geometry
+from sloshride import GRAVITY
+from sloshride import tank as tank_geometry
 from sloshride.equivalent import PARAMETERS
 from sloshride.results import FILL_ATTRS
 from sloshride.tank import Tank
 from sloshride.theory_fem import (
-    DEFAULT_RESOLUTION, SYMMETRIES, TRUNCATION, SloshModes, impulsive_mass_ratio, solve_modes,
+    DEFAULT_RESOLUTION,
+    SYMMETRIES,
+    TRUNCATION,
+    SloshModes,
+    impulsive_mass_ratio,
+    solve_modes,
 )
 
 __all__ = [
-    "DEFAULT_RESOLUTION", "WATER_VISCOSITY", "SloshModes", "sloshing_modes", "fixed_mass_ratio",
-    "stokes_damping_ratio", "pressure_spring_height", "spring_mass_parameters", "theory_dataset",
+    "DEFAULT_RESOLUTION",
+    "WATER_VISCOSITY",
+    "SloshModes",
     "first_mode_parameters",
+    "fixed_mass_ratio",
+    "pressure_spring_height",
+    "sloshing_modes",
+    "spring_mass_parameters",
+    "stokes_damping_ratio",
+    "theory_dataset",
 ]
 
 #: Kinematic viscosity of water near 20 degC, m^2/s.

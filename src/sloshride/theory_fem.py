@@ -299,7 +299,7 @@ def impulsive_mass_ratio(fill: float, *, resolution: int) -> float:
     the surface (and, by antisymmetry, on ``y = 0``), so
     ``m0 / m = int grad(y).grad(Phi) dA / A``.
     """
-    beta, volume, surface, _ = _bases(fill, resolution)
+    beta, volume, _surface, _ = _bases(fill, resolution)
     stiffness = asm(_dirichlet, volume)
     load = asm(_lateral_velocity, volume, beta=beta)
     fixed = np.union1d(volume.get_dofs("surface").all(), volume.get_dofs("axis").all())

@@ -28,7 +28,9 @@ def fill_label(fill):
 
 def dataset_config(name):
     if name not in config["datasets"]:
-        raise WorkflowError(f"dataset {name!r} is not in config.yaml datasets; allowed: {', '.join(config['datasets'])}")
+        raise WorkflowError(
+            f"dataset {name!r} is not in config.yaml datasets; allowed: {', '.join(config['datasets'])}"
+        )
     return config["datasets"][name]
 
 
@@ -66,7 +68,8 @@ def get_moment_files(wildcards):
                 f"dataset {wildcards.dataset!r}: no raw moment file for fill(s) "
                 f"{', '.join(missing)}. Each fill of the dataset (datasets.{wildcards.dataset}.fills, default "
                 f"config.yaml `fills`) needs a file named by the dataset's `moments` pattern {ds['moments']!r}; "
-                "add the file, remove the fill, or set the dataset's `fills: auto`.")
+                "add the file, remove the fill, or set the dataset's `fills: auto`."
+            )
     return paths
 
 
@@ -93,15 +96,22 @@ def theory_fills():
 
 
 def get_theory_outputs():
-    return ["results/theory/modes.nc", "results/parameters/theory.nc", "results/theory/frequency_vs_fill.png",
-            "results/theory/mass_vs_fill.png", "results/theory/surface_shapes.png"]
+    return [
+        "results/theory/modes.nc",
+        "results/parameters/theory.nc",
+        "results/theory/frequency_vs_fill.png",
+        "results/theory/mass_vs_fill.png",
+        "results/theory/surface_shapes.png",
+    ]
 
 
 def get_halfcar_outputs():
     out = []
     for source in config["halfcar"]["sources"]:
         out += [f"results/halfcar/{source}.nc", f"results/halfcar/{source}_metrics.nc"]
-        out += [f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")]
+        out += [
+            f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")
+        ]
     return out
 
 
@@ -111,20 +121,26 @@ def get_drain_outputs():
 
 def get_final_outputs():
     name = config["dataset"]
-    return get_theory_outputs() + get_halfcar_outputs() + get_drain_outputs() + [
-        f"results/moments/{name}.nc",
-        f"results/fit/{name}.nc",
-        f"results/fit/{name}_overlays.png",
-        f"results/parameters/{name}.nc",
-        f"results/parameters/{name}_audit.csv",
-        f"results/parameters/{name}_parameters.png",
-    ]
+    return (
+        get_theory_outputs()
+        + get_halfcar_outputs()
+        + get_drain_outputs()
+        + [
+            f"results/moments/{name}.nc",
+            f"results/fit/{name}.nc",
+            f"results/fit/{name}_overlays.png",
+            f"results/parameters/{name}.nc",
+            f"results/parameters/{name}_audit.csv",
+            f"results/parameters/{name}_parameters.png",
+        ]
+    )
 
 
 # --- ride sweeps (workflow/rules/sweep.smk) ---
 import math
 
 from sloshride import sweep as sloshride_sweep
+from sloshride.plotting import sweep as sweep_plots
 from sloshride.road import time_grid
 
 #: Resource model of a sweep batch job, from the 1,000-scenario sweep of config.yaml on the 2-core development
@@ -147,9 +163,18 @@ def sweep_config(name):
 def get_sweep_outputs(wildcards):
     """Every configured sweep's NetCDF (an input function, so the error only concerns runs that ask for it)."""
     if not config.get("sweep"):
-        raise WorkflowError("config.yaml has no `sweep` block, so the sweep target has nothing to run; add one "
-                            "(keys: workflow/schemas/config.schema.yaml, property `sweep`)")
+        raise WorkflowError(
+            "config.yaml has no `sweep` block, so the sweep target has nothing to run; add one "
+            "(keys: workflow/schemas/config.schema.yaml, property `sweep`)"
+        )
     return [f"results/sweep/{name}.nc" for name in config["sweep"]]
+
+
+def get_sweep_maps(wildcards):
+    """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
+    return [
+        f"results/sweep/{name}/map_{stem}.png" for name in config.get("sweep", {}) for stem in sweep_plots.map_names()
+    ]
 
 
 def get_sweep_batches(wildcards):
@@ -168,8 +193,11 @@ def _sweep_sizes(wildcards):
     n_cases = len(sloshride_sweep.road_cases(spec))
     samples = time_grid(spec["duration"], spec["dt"]).size
     n_designs = len(sloshride_sweep.design_points(spec))
-    return (math.ceil(n_cases / spec["batches"]) * per_case,
-            sloshride_sweep.cases_per_chunk(len(spec["fills"]), n_designs) * per_case, samples)
+    return (
+        math.ceil(n_cases / spec["batches"]) * per_case,
+        sloshride_sweep.cases_per_chunk(len(spec["fills"]), n_designs) * per_case,
+        samples,
+    )
 
 
 def sweep_batch_runtime(wildcards, attempt):
@@ -190,10 +218,10 @@ VALIDATION = sloshride_config.validation_settings(config, _SCHEMA)
 
 def validation_thresholds():
     """The pass/fail thresholds (`min_*`, `max_*` keys) of validation.bench and validation.equivalent."""
-    return {part: {k: v for k, v in VALIDATION[part].items() if k.startswith(("min_", "max_"))}
-            for part in ("bench", "equivalent")}
-
-
+    return {
+        part: {k: v for k, v in VALIDATION[part].items() if k.startswith(("min_", "max_"))}
+        for part in ("bench", "equivalent")
+    }
 
 
 def has_surface_check(name):
@@ -205,9 +233,11 @@ def has_surface_check(name):
 def _existing(name, key, paths):
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
-        raise WorkflowError(f"dataset {name!r}: {', '.join(missing)} not found; the dataset's `{key}` pattern "
-                            f"{dataset_config(name)[key]!r} names one file per fill (or one file without "
-                            "{fill}); add the file or remove the key")
+        raise WorkflowError(
+            f"dataset {name!r}: {', '.join(missing)} not found; the dataset's `{key}` pattern "
+            f"{dataset_config(name)[key]!r} names one file per fill (or one file without "
+            "{fill}); add the file or remove the key"
+        )
     return paths
 
 
@@ -215,22 +245,28 @@ def get_surface_inputs(wildcards):
     """Free-surface files of a dataset (`surfaces`, `bench`) and the paper's Table 6."""
     name = wildcards.dataset
     if not has_surface_check(name):
-        raise WorkflowError(f"dataset {name!r} has neither `surfaces` nor `bench` in config.yaml: no free-surface "
-                            "check (results/validation/bench_<dataset>.nc) for it")
+        raise WorkflowError(
+            f"dataset {name!r} has neither `surfaces` nor `bench` in config.yaml: no free-surface "
+            "check (results/validation/bench_<dataset>.nc) for it"
+        )
     ds, exc = dataset_config(name), VALIDATION["bench"]["excitation"]
     out = {"table6": "data/paper/table6_correlation.csv"}
     for key in ("surfaces", "bench"):
         if key in ds:
-            out[key] = _existing(name, key, sorted({ds[key].format(excitation=exc, fill=f)
-                                                    for f in dataset_fill_labels(name)}))
+            out[key] = _existing(
+                name, key, sorted({ds[key].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)})
+            )
     return out
 
 
 def equivalent_moment_files(name):
     """Excitation -> raw moment files (one per fill), for the validated excitations the dataset has."""
     ds = dataset_config(name)
-    files = {exc: [ds["moments"].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)]
-             for exc in VALIDATION["equivalent"]["excitations"] if exc in ds["excitations"]}
+    files = {
+        exc: [ds["moments"].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)]
+        for exc in VALIDATION["equivalent"]["excitations"]
+        if exc in ds["excitations"]
+    }
     if "synthetic" not in ds:
         for paths in files.values():
             _existing(name, "moments", paths)
@@ -243,15 +279,14 @@ def get_validation_outputs():
     out = [f"results/validation/equivalent_{name}.nc", f"results/validation/summary_{name}.md"]
     out += [f"results/validation/{name}/equivalent_{exc}.png" for exc in VALIDATION["equivalent"]["excitations"]]
     if has_surface_check(name):
-        out += [f"results/validation/bench_{name}.nc", f"results/validation/{name}/bench_correlation.png",
-                f"results/validation/{name}/bench_curves.png"]
+        out += [
+            f"results/validation/bench_{name}.nc",
+            f"results/validation/{name}/bench_correlation.png",
+            f"results/validation/{name}/bench_curves.png",
+        ]
     return out
 
 
 def findings_method():
     """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
-    return (
-        config["halfcar"]["sources"]
-        .get(config["dataset"], {})
-        .get("method", "constrained")
-    )
+    return config["halfcar"]["sources"].get(config["dataset"], {}).get("method", "constrained")

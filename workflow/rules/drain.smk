@@ -12,6 +12,13 @@ rule simulate_drain:
             category="Drain",
             subcategory="{scenario}",
         ),
+    log:
+        "logs/simulate_drain/{scenario}.log",
+    benchmark:
+        "benchmarks/simulate_drain/{scenario}.tsv"
+    resources:
+        runtime=10,
+        mem_mb=3000,
     params:
         scenario=lambda w: config["drain"]["scenarios"][w.scenario],
         road=lambda w: config["roads"][config["drain"]["scenarios"][w.scenario]["road"]],
@@ -26,12 +33,5 @@ rule simulate_drain:
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
         tyre_contact=config["halfcar"]["tyre_contact"],
         tank=config["tank"],
-    log:
-        "logs/simulate_drain/{scenario}.log",
-    benchmark:
-        "benchmarks/simulate_drain/{scenario}.tsv"
-    resources:
-        runtime=10,
-        mem_mb=3000,
     script:
         "../scripts/simulate_drain.py"

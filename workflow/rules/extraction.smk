@@ -6,16 +6,16 @@ rule synthesize_moments:
         table=lambda w: synthetic_config(w)["table"],
     output:
         "results/synthetic/{dataset}/{excitation}/fill_{fill}.out",
-    params:
-        fill=lambda w: float(w.fill),
-        spec=lambda w: config["excitations"][w.excitation],
-        synthetic=synthetic_config,
-        description=lambda w: dataset_config(w.dataset)["description"],
     log:
         "logs/synthesize_moments/{dataset}/{excitation}/fill_{fill}.log",
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        fill=lambda w: float(w.fill),
+        spec=lambda w: config["excitations"][w.excitation],
+        synthetic=synthetic_config,
+        description=lambda w: dataset_config(w.dataset)["description"],
     script:
         "../scripts/synthesize_moments.py"
 
@@ -25,16 +25,16 @@ rule collect_moments:
         get_moment_files,
     output:
         "results/moments/{dataset}.nc",
-    params:
-        fills=lambda w: dataset_fills(w.dataset),
-        dataset=lambda w: dataset_config(w.dataset),
-        excitation=lambda w: dataset_excitation(w.dataset),
-        radius=config["tank"]["radius"],
     log:
         "logs/collect_moments/{dataset}.log",
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        fills=lambda w: dataset_fills(w.dataset),
+        dataset=lambda w: dataset_config(w.dataset),
+        excitation=lambda w: dataset_excitation(w.dataset),
+        radius=config["tank"]["radius"],
     script:
         "../scripts/collect_moments.py"
 
@@ -49,6 +49,13 @@ rule fit_moments:
             caption="../report/fit_overlays.rst",
             category="Fit and parameters",
         ),
+    log:
+        "logs/fit_moments/{dataset}.log",
+    benchmark:
+        "benchmarks/fit_moments/{dataset}.tsv"
+    resources:
+        runtime=10,
+        mem_mb=1000,
     params:
         spec=config["excitations"][config["fit"]["excitation"]],
         method=config["fit"]["method"],
@@ -57,20 +64,11 @@ rule fit_moments:
         xtol=config["fit"]["xtol"],
         max_nfev=config["fit"]["max_nfev"],
         min_r2=config["fit"]["min_r2"],
-    log:
-        "logs/fit_moments/{dataset}.log",
-    benchmark:
-        "benchmarks/fit_moments/{dataset}.tsv"
-    resources:
-        runtime=10,
-        mem_mb=1000,
     script:
         "../scripts/fit_moments.py"
 
 
 rule extract_parameters:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         moments=rules.collect_moments.output[0],
         fit=rules.fit_moments.output.fit,
@@ -88,6 +86,16 @@ rule extract_parameters:
             caption="../report/parameters.rst",
             category="Fit and parameters",
         ),
+    log:
+        "logs/extract_parameters/{dataset}.log",
+    benchmark:
+        "benchmarks/extract_parameters/{dataset}.tsv"
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1000,
     params:
         tank=config["tank"],
         spec=config["excitations"][config["fit"]["excitation"]],
@@ -97,13 +105,5 @@ rule extract_parameters:
         max_dt=config["equivalent"]["max_dt"],
         heights=config["equivalent"]["heights"],
         min_r2=config["fit"]["min_r2"],
-    log:
-        "logs/extract_parameters/{dataset}.log",
-    benchmark:
-        "benchmarks/extract_parameters/{dataset}.tsv"
-    threads: 1
-    resources:
-        runtime=10,
-        mem_mb=1000,
     script:
         "../scripts/extract_parameters.py"

@@ -4,20 +4,12 @@
 
 rule findings:
     input:
-        halfcar=expand(
-            "results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]
-        ),
+        halfcar=expand("results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]),
         parameters=f"results/parameters/{config['dataset']}.nc",
         theory="results/parameters/theory.nc",
         equivalent=f"results/validation/equivalent_{config['dataset']}.nc",
-        bench=(
-            [f"results/validation/bench_{config['dataset']}.nc"]
-            if has_surface_check(config["dataset"])
-            else []
-        ),
-        drains=expand(
-            "results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]
-        ),
+        bench=([f"results/validation/bench_{config['dataset']}.nc"] if has_surface_check(config["dataset"]) else []),
+        drains=expand("results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]),
         moments=f"results/moments/{config['dataset']}.nc",
         table3="data/paper/table3_coefficients.csv",
         table4="results/parameters/paper_table4.nc",

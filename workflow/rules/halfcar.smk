@@ -6,13 +6,13 @@ rule table4_parameters:
         table4="data/paper/table4_equivalent.csv",
     output:
         "results/parameters/paper_table4.nc",
-    params:
-        tank=config["tank"],
     log:
         "logs/table4_parameters/paper_table4.log",
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        tank=config["tank"],
     script:
         "../scripts/table4_parameters.py"
 
@@ -29,6 +29,13 @@ rule simulate_halfcar:
             category="Half-car",
             subcategory="{source}",
         ),
+    log:
+        "logs/simulate_halfcar/{source}.log",
+    benchmark:
+        "benchmarks/simulate_halfcar/{source}.tsv"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         source=lambda w: halfcar_source(w.source),
         fills=config["halfcar"]["fills"],
@@ -41,13 +48,6 @@ rule simulate_halfcar:
         vehicle=config["halfcar"]["vehicle"],
         roads=config["roads"],
         tank=config["tank"],
-    log:
-        "logs/simulate_halfcar/{source}.log",
-    benchmark:
-        "benchmarks/simulate_halfcar/{source}.tsv"
-    resources:
-        runtime=10,
-        mem_mb=2000,
     script:
         "../scripts/simulate_halfcar.py"
 
@@ -68,12 +68,12 @@ rule plot_halfcar_road:
             category="Half-car",
             subcategory="{source}",
         ),
-    params:
-        figure_fill=config["halfcar"]["figure_fill"],
     log:
         "logs/plot_halfcar_road/{source}/{road}.log",
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        figure_fill=config["halfcar"]["figure_fill"],
     script:
         "../scripts/plot_halfcar_road.py"

@@ -3,16 +3,6 @@
 # contiguous slice of its road cases, gathered into results/sweep/<name>.nc. Not part of `all`.
 # `snakemake -j2 sweep` also draws design maps per sweep (results/sweep/<name>/map_<indicator>.png, report
 # category "Sweep"). Input functions and resource models: common.smk.
-from sloshride.plotting import sweep as sweep_plots
-
-
-def get_sweep_maps(wildcards):
-    """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
-    return [
-        f"results/sweep/{name}/map_{stem}.png"
-        for name in config.get("sweep", {})
-        for stem in sweep_plots.map_names()
-    ]
 
 
 rule sweep:

@@ -4,12 +4,6 @@
 rule theory_modes:
     output:
         "results/theory/modes.nc",
-    params:
-        fills=theory_fills(),
-        n_modes=config["theory"]["n_modes"],
-        resolution=config["theory"]["resolution"],
-        viscosity=config["theory"]["viscosity"],
-        tank=config["tank"],
     log:
         "logs/theory_modes/modes.log",
     benchmark:
@@ -17,6 +11,12 @@ rule theory_modes:
     resources:
         runtime=10,
         mem_mb=1000,
+    params:
+        fills=theory_fills(),
+        n_modes=config["theory"]["n_modes"],
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
+        tank=config["tank"],
     script:
         "../scripts/theory_modes.py"
 
@@ -24,16 +24,16 @@ rule theory_modes:
 rule theory_parameters:
     output:
         "results/parameters/theory.nc",
-    params:
-        fills=theory_fills(),
-        resolution=config["theory"]["resolution"],
-        viscosity=config["theory"]["viscosity"],
-        tank=config["tank"],
     log:
         "logs/theory_parameters/theory.log",
     resources:
         runtime=10,
         mem_mb=1000,
+    params:
+        fills=theory_fills(),
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
+        tank=config["tank"],
     script:
         "../scripts/theory_parameters.py"
 
@@ -48,9 +48,7 @@ rule plot_theory:
             "results/theory/frequency_vs_fill.png", caption="../report/theory_frequency.rst", category="Theory"
         ),
         mass=report("results/theory/mass_vs_fill.png", caption="../report/theory_mass.rst", category="Theory"),
-        shapes=report(
-            "results/theory/surface_shapes.png", caption="../report/theory_shapes.rst", category="Theory"
-        ),
+        shapes=report("results/theory/surface_shapes.png", caption="../report/theory_shapes.rst", category="Theory"),
     log:
         "logs/plot_theory/theory.log",
     resources:

@@ -8,8 +8,6 @@
 
 
 rule validation_bench:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         unpack(get_surface_inputs),
     output:
@@ -26,6 +24,15 @@ rule validation_bench:
             category="Validation",
             subcategory="{dataset}",
         ),
+    log:
+        "logs/validation_bench/{dataset}.log",
+    benchmark:
+        "benchmarks/validation_bench/{dataset}.tsv"
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+    resources:
+        runtime=10,
+        mem_mb=1000,
     params:
         dataset=lambda w: dataset_config(w.dataset),
         fills=lambda w: dataset_fills(w.dataset),
@@ -40,26 +47,26 @@ rule validation_bench:
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
         tank=config["tank"],
-    log:
-        "logs/validation_bench/{dataset}.log",
-    benchmark:
-        "benchmarks/validation_bench/{dataset}.tsv"
-    resources:
-        runtime=10,
-        mem_mb=1000,
     script:
         "../scripts/validation_bench.py"
 
 
 rule validation_equivalent:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         parameters="results/parameters/{dataset}.nc",
         sources=[f"results/parameters/{s}.nc" for s in VALIDATION["equivalent"]["sources"]],
         moments=lambda w: [p for paths in equivalent_moment_files(w.dataset).values() for p in paths],
     output:
         "results/validation/equivalent_{dataset}.nc",
+    log:
+        "logs/validation_equivalent/{dataset}.log",
+    benchmark:
+        "benchmarks/validation_equivalent/{dataset}.tsv"
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         source_names=VALIDATION["equivalent"]["sources"],
         moment_files=lambda w: equivalent_moment_files(w.dataset),
@@ -69,21 +76,11 @@ rule validation_equivalent:
         dt=VALIDATION["equivalent"]["dt"],
         end_time=VALIDATION["equivalent"]["end_time"],
         tank=config["tank"],
-    log:
-        "logs/validation_equivalent/{dataset}.log",
-    benchmark:
-        "benchmarks/validation_equivalent/{dataset}.tsv"
-    resources:
-        runtime=10,
-        mem_mb=2000,
     script:
         "../scripts/validation_equivalent.py"
 
 
 rule validation_equivalent_figure:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
-        excitation="|".join(VALIDATION["equivalent"]["excitations"]),
     input:
         rules.validation_equivalent.output[0],
     output:
@@ -95,6 +92,9 @@ rule validation_equivalent_figure:
         ),
     log:
         "logs/validation_equivalent_figure/{dataset}/{excitation}.log",
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+        excitation="|".join(VALIDATION["equivalent"]["excitations"]),
     resources:
         runtime=5,
         mem_mb=1000,
@@ -103,8 +103,6 @@ rule validation_equivalent_figure:
 
 
 rule validation_summary:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         equivalent=rules.validation_equivalent.output[0],
         bench=lambda w: [f"results/validation/bench_{w.dataset}.nc"] if has_surface_check(w.dataset) else [],
@@ -115,14 +113,16 @@ rule validation_summary:
             category="Validation",
             subcategory="{dataset}",
         ),
+    log:
+        "logs/validation_summary/{dataset}.log",
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+    resources:
+        runtime=5,
+        mem_mb=500,
     params:
         dataset=lambda w: dataset_config(w.dataset),
         thresholds=validation_thresholds(),
         specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
-    log:
-        "logs/validation_summary/{dataset}.log",
-    resources:
-        runtime=5,
-        mem_mb=500,
     script:
         "../scripts/validation_summary.py"

@@ -18,7 +18,7 @@ logger = logging.getLogger(__name__)
 def main(*, checks: list[str], output: str, tank: dict, excitations: dict, settings: dict) -> None:
     """Collect the case summaries and write the provenance file."""
     cases = [json.loads(Path(p).read_text()) for p in checks]
-    date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     write_provenance(output, cases, settings=dict(settings), tank=dict(tank),
                      excitations={k: dict(v) for k, v in excitations.items()}, date=date)
     logger.info("wrote %s for %d cases", output, len(cases))

@@ -17,7 +17,8 @@ def main(moments: str, fit: str, table4: str, table3: str, out: str, audit: str,
         ds, fits, tank=Tank(**tank), spec=None if extraction.is_free_decay(ds) else spec, methods=equivalent["methods"],
         options={"loss": equivalent["loss"], "max_nfev": equivalent["max_nfev"]}, min_r2=min_r2,
         max_dt=equivalent["max_dt"], heights=equivalent["heights"])
-    params.attrs.update(stage="parameters", settings=results.json_attr({"tank": tank, "equivalent": equivalent, "min_r2": min_r2}))
+    params.attrs.update(stage="parameters",
+                        settings=results.json_attr({"tank": tank, "equivalent": equivalent, "min_r2": min_r2}))
     results.write_netcdf(params, out)
     t4 = extraction.paper_table(table4)
     extraction.audit_table(params, t4).to_csv(audit, index=False, float_format="%.6g")

@@ -7,7 +7,6 @@ from sloshride import drain, halfcar, results, ride, runlog
 from sloshride.plotting import drain as plots
 from sloshride.tank import Tank
 
-
 #: The drain and halfcar config keys this stage reads (rule simulate_drain passes each as its own param).
 DRAIN_SETTINGS = ("window", "segment", "output_dt")
 HALFCAR_SETTINGS = ("vehicle", "dt", "hold", "gravity_roll_stiffness", "tyre_contact")
@@ -20,7 +19,8 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
     known = params.fill.values
     final = scenario.get("final_fill", known.min())
     covered = known[(known >= final - 1e-9) & (known <= scenario["initial_fill"] + 1e-9)]
-    ride.select_parameters(params, method=source["method"], fills=np.unique([final, *covered, scenario["initial_fill"]]),
+    ride.select_parameters(params, method=source["method"],
+                           fills=np.unique([final, *covered, scenario["initial_fill"]]),
                            tank=tank_, allow_flagged=source["allow_flagged"], source=source_name)
     out = drain.run_scenario(
         params, method=source["method"], scenario=scenario, road_spec=road, road_name=scenario["road"], tank=tank_,
