@@ -1,4 +1,4 @@
-"""The README's numbers are the generated findings: blocks quoted verbatim, the sync command, the tables."""
+"""The documented numbers are the generated findings: blocks quoted verbatim, the sync command, the tables."""
 
 import numpy as np
 import pytest
@@ -7,9 +7,13 @@ from conftest import ROOT
 
 from sloshride import findings
 
-#: Blocks the README quotes (a block dropped from the README or from the generator fails here).
-README_BLOCKS = {"halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
-                 "paper-method", "validation", "frequencies", "paper-tables"}
+#: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
+QUOTED_BLOCKS = {
+    "README.md": {"halfcar-openfoam", "halfcar-agreement"},
+    "docs/results.md": {"halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
+                        "paper-method", "validation", "frequencies", "paper-tables"},
+}
+SYNC = "python -m sloshride.findings --sync README.md docs/results.md docs/findings.md results/summary/findings.md"
 
 
 @pytest.fixture(scope="module")
@@ -18,14 +22,14 @@ def generated(default_workdir):
 
 
 @pytest.mark.slow
-def test_readme_quotes_the_generated_blocks(generated):
-    quoted, made = findings.blocks((ROOT / "README.md").read_text()), findings.blocks(generated)
-    assert set(quoted) == README_BLOCKS
-    assert set(made) >= README_BLOCKS
+@pytest.mark.parametrize("page", sorted(QUOTED_BLOCKS))
+def test_pages_quote_the_generated_blocks(generated, page):
+    quoted, made = findings.blocks((ROOT / page).read_text()), findings.blocks(generated)
+    assert set(quoted) == QUOTED_BLOCKS[page]
+    assert set(made) >= QUOTED_BLOCKS[page]
     for name in sorted(quoted):
         assert quoted[name] == made[name], (
-            f"README block {name!r} differs from results/summary/findings.md of the default run; rerun "
-            "`python -m sloshride.findings --sync README.md docs/findings.md results/summary/findings.md`")
+            f"{page} block {name!r} differs from results/summary/findings.md of the default run; rerun `{SYNC}`")
 
 
 @pytest.mark.slow

@@ -6,11 +6,11 @@ Each table is a named block::
     ...
     <!-- /findings:NAME -->
 
-``results/summary/findings.md`` (rule ``findings``) holds every block; README.md and docs/findings.md quote
-blocks by name, and ``tests/test_findings.py`` fails when a quoted block differs from the generated one.
-After a change that moves the numbers, rewrite the quotes from a fresh run::
+``results/summary/findings.md`` (rule ``findings``) holds every block; README.md, docs/results.md and
+docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a quoted block differs from
+the generated one. After a change that moves the numbers, rewrite the quotes from a fresh run::
 
-    python -m sloshride.findings --sync README.md docs/findings.md results/summary/findings.md
+    python -m sloshride.findings --sync README.md docs/results.md docs/findings.md results/summary/findings.md
 
 (every argument but the last is rewritten; the last is the generated file). A target that starts with the
 generated header (docs/findings.md) becomes a copy of the whole generated file.

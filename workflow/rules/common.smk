@@ -57,9 +57,10 @@ def dataset_fill_labels(name):
 
 
 def get_moment_files(wildcards):
-    """Raw moment files (or postProcessing directories) of one dataset and the fit excitation, one per fill."""
+    """Raw moment files (or postProcessing directories) of one dataset, one per fill: of the `excitation` wildcard
+    (rule collect_excitation_moments), else of the fit excitation (rule collect_moments)."""
     ds = dataset_config(wildcards.dataset)
-    exc = dataset_excitation(wildcards.dataset)
+    exc = wildcards.get("excitation") or dataset_excitation(wildcards.dataset)
     paths = [ds["moments"].format(excitation=exc, fill=label) for label in dataset_fill_labels(wildcards.dataset)]
     if "synthetic" not in ds:
         missing = [p for p in paths if not Path(p).exists()]
@@ -259,18 +260,16 @@ def get_surface_inputs(wildcards):
     return out
 
 
-def equivalent_moment_files(name):
-    """Excitation -> raw moment files (one per fill), for the validated excitations the dataset has."""
-    ds = dataset_config(name)
-    files = {
-        exc: [ds["moments"].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)]
+def equivalent_moments(wildcards):
+    """Excitation -> collected moments (results/moments) for the validated excitations the dataset has: the fit's
+    own file for the fit excitation, results/moments/<dataset>/<excitation>.nc for the others (same reader, grid)."""
+    name = wildcards.dataset
+    fit_excitation = dataset_excitation(name)
+    return {
+        exc: f"results/moments/{name}.nc" if exc == fit_excitation else f"results/moments/{name}/{exc}.nc"
         for exc in VALIDATION["equivalent"]["excitations"]
-        if exc in ds["excitations"]
+        if exc in dataset_config(name)["excitations"]
     }
-    if "synthetic" not in ds:
-        for paths in files.values():
-            _existing(name, "moments", paths)
-    return files
 
 
 def get_validation_outputs():

@@ -39,6 +39,27 @@ rule collect_moments:
         "../scripts/collect_moments.py"
 
 
+# The moments of a validated excitation other than the fit's (validation_equivalent reads them): the same
+# reader and time grid as results/moments/<dataset>.nc.
+rule collect_excitation_moments:
+    input:
+        get_moment_files,
+    output:
+        "results/moments/{dataset}/{excitation}.nc",
+    log:
+        "logs/collect_moments/{dataset}/{excitation}.log",
+    resources:
+        runtime=5,
+        mem_mb=500,
+    params:
+        fills=lambda w: dataset_fills(w.dataset),
+        dataset=lambda w: dataset_config(w.dataset),
+        excitation=lambda w: w.excitation,
+        radius=config["tank"]["radius"],
+    script:
+        "../scripts/collect_moments.py"
+
+
 rule fit_moments:
     input:
         moments=rules.collect_moments.output[0],

@@ -55,7 +55,7 @@ rule validation_equivalent:
     input:
         parameters="results/parameters/{dataset}.nc",
         sources=[f"results/parameters/{s}.nc" for s in VALIDATION["equivalent"]["sources"]],
-        moments=lambda w: [p for paths in equivalent_moment_files(w.dataset).values() for p in paths],
+        moments=lambda w: list(equivalent_moments(w).values()),
     output:
         "results/validation/equivalent_{dataset}.nc",
     log:
@@ -69,7 +69,7 @@ rule validation_equivalent:
         mem_mb=2000,
     params:
         source_names=VALIDATION["equivalent"]["sources"],
-        moment_files=lambda w: equivalent_moment_files(w.dataset),
+        moment_files=equivalent_moments,
         dataset=lambda w: dataset_config(w.dataset),
         fills=lambda w: dataset_fills(w.dataset),
         specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},

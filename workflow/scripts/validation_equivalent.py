@@ -2,7 +2,7 @@
 
 import xarray as xr
 
-from sloshride import extraction, results, runlog, validation
+from sloshride import results, runlog, validation
 from sloshride.tank import Tank
 
 
@@ -11,12 +11,8 @@ def main(parameters: str, sources: list[str], output: str, *, name: str, source_
     files = {parameters: xr.open_dataset(parameters)}
     files.update({p: xr.open_dataset(p) for s, p in zip(source_names, sources) if s != name})
     sets = validation.parameter_sets(files, fills, Tank(**tank))
-    data = {}
-    for exc in specs:
-        options = extraction.reading_options(dataset, excitation=exc, fills=fills, radius=tank["radius"])
-        # the reader and time grid of results/moments (rule collect_moments): the fit's data, resampled alike
-        data[exc] = None if exc not in moment_files else extraction.collect_moments(
-            moment_files[exc], fills, attrs={}, resample_dt=dataset["resample_dt"], **options)
+    # results/moments files (rules collect_moments, collect_excitation_moments): the fit's reader and time grid
+    data = {exc: xr.open_dataset(moment_files[exc]) if exc in moment_files else None for exc in specs}
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (equivalent model)",
                                settings={"equivalent": settings, "sources": [name, *source_names]})
     ds = validation.equivalent_dataset(sets, data, specs, fills, dt=settings["dt"], end_time=settings["end_time"],
