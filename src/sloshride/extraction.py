@@ -193,7 +193,7 @@ THEORY_MASS_NOTE = "m1, h1 from linear theory (first mode), omega, xi from the f
 def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spec: Mapping | None,
                        methods: Sequence[str], options: Mapping, min_r2: float, max_dt: float,
                        heights: str = "circular") -> xr.Dataset:
-    """Equivalent-model parameters over (method, fill), with stderr and flags (`heights`: constrained method).
+    """Equivalent-model parameters over (identification, fill), with stderr and flags (`heights`: constrained method).
 
     `spec` None means a free decay without a recorded excitation: the methods that need the excitation
     (``paper``: the step's end state; ``constrained``: the forcing) are skipped with a flag, and the method
@@ -248,7 +248,7 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
 
 def assemble_parameters(results: Mapping[str, Sequence[tuple[Mapping, Mapping, Sequence[str]]]],
                         fills: Sequence[float], *, tank: Tank, attrs: Mapping) -> xr.Dataset:
-    """Parameter Dataset over (method, fill) from ``results[method][i] = (values, stderr, flags)``."""
+    """Parameter Dataset over (identification, fill) from ``results[method][i] = (values, stderr, flags)``."""
     methods = list(results)
     ds = xr.Dataset(coords={"identification": ("identification", methods, {"long_name": "identification method"}),
                             "fill": fill_coord(fills)}, attrs=dict(attrs))
