@@ -357,7 +357,7 @@ def parameter_sets(parameter_files: Mapping[str, xr.Dataset], fills: Sequence[fl
 def equivalent_dataset(sets: Sequence[ParameterSet], data: Mapping[str, xr.Dataset | None],
                        specs: Mapping[str, Mapping], fills: Sequence[float], *, dt: float, end_time: float,
                        attrs: Mapping) -> xr.Dataset:
-    """Equivalent model vs data over (excitation, method, fill), with the histories for Figs. 11-12.
+    """Equivalent model vs data over (excitation, identification, fill), with the histories for Figs. 11-12.
 
     Parameters
     ----------
