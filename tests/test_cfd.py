@@ -116,7 +116,7 @@ def test_step_table_is_exact_at_solver_sample_times():
     ringing = (samples > 0.1 - h) & (samples < 0.1 + 2 * h) & (samples != 0.1)
     got = openfoam_spline(samples[~ringing], t, a)
     # Exact (not approximate): the spline through constant nodes is the constant.
-    np.testing.assert_array_equal(got, step_acceleration(samples[~ringing], **STEP))
+    np.testing.assert_array_equal(got, step_acceleration(samples[~ringing], **STEP, include_end=True))
     assert openfoam_spline([0.1], t, a)[0] == 5.0  # the step's last sample keeps the step value
 
 
@@ -375,7 +375,8 @@ def test_committed_surface_conserves_liquid_area():
                     reason="interFoam (OpenFOAM) is not on PATH; the similarity run needs it")
 def test_similarity_two_scales_openfoam(tmp_path):
     from sloshride.cfd.case import run_case
-    from sloshride.cfd.post import read_forces_dat as read, to_physical_forces
+    from sloshride.cfd.post import read_forces_dat as read
+    from sloshride.cfd.post import to_physical_forces
 
     histories = []
     for s in (20.0, 40.0):
@@ -401,7 +402,8 @@ def test_similarity_two_scales_openfoam(tmp_path):
                     reason="interFoam (OpenFOAM) or mpirun (OpenMPI) is not on PATH")
 def test_parallel_run_matches_serial_openfoam(tmp_path):
     from sloshride.cfd.case import run_case
-    from sloshride.cfd.post import read_forces_dat as read, surface_elevation, to_physical_forces
+    from sloshride.cfd.post import read_forces_dat as read
+    from sloshride.cfd.post import surface_elevation, to_physical_forces
 
     spec = _spec(cell_size=0.015, end_time=0.5, monitoring_times=(0.3,))
     histories, surfaces = [], []

@@ -71,3 +71,45 @@ def test_negative_track_width_names_the_key():
     cfg["halfcar"]["vehicle"]["track_width"] = -0.75
     with pytest.raises(config.ConfigError, match=r"halfcar.vehicle.track_width = -0.75"):
         config.validate(cfg, SCHEMA)
+
+
+def _object_schemas(node):
+    if isinstance(node, dict):
+        if "properties" in node:
+            yield node
+        for value in node.values():
+            yield from _object_schemas(value)
+    elif isinstance(node, list):
+        for value in node:
+            yield from _object_schemas(value)
+
+
+def test_no_key_is_both_required_and_defaulted():
+    # a default of a required key never applies: defaults live in the schema, and a key with one is optional
+    raw = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    both = [(key, sorted(node["properties"])[:3]) for node in _object_schemas(raw) for key in node.get("required", [])
+            if "default" in node["properties"].get(key, {})]
+    assert both == []
+
+
+def test_vehicle_defaults_come_from_the_schema():
+    cfg = copy.deepcopy(SHIPPED)
+    cfg["halfcar"]["vehicle"] = {}
+    config.validate(cfg, SCHEMA)
+    vehicle = config.with_defaults(cfg, SCHEMA)["halfcar"]["vehicle"]
+    assert vehicle == SHIPPED["halfcar"]["vehicle"]  # the shipped config states the schema's Table 7 values
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda c: c.setdefault("validation", {}).setdefault("bench", {}).update(excitation="sine"),
+     "validation.bench.excitation = 'sine' is not a key of excitations"),
+    (lambda c: c["sweep"]["field"].update(batches=10_000), "sweep.field.batches:"),
+    (lambda c: c["sweep"]["field"].update(vehicle={"track_width": [0.7, 0.8]}),
+     "sweep.field.vehicle.track_width is varied"),
+])
+def test_cross_checks_live_in_config_validate(edit, message):
+    # every config check is in sloshride.config.validate (common.smk only calls it)
+    cfg = copy.deepcopy(SHIPPED)
+    edit(cfg)
+    with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("(", r"\(")):
+        config.validate(cfg, SCHEMA)

@@ -71,7 +71,8 @@ def test_free_decay_dataset_runs_to_parameters(tmp_path):
                 d = root / f"{t[0] - 0.01:g}"
                 d.mkdir(parents=True, exist_ok=True)
                 (d / f"{kind}.dat").write_text(ESI.replace("# Moment", f"# {kind.title()}") + "".join(
-                    f"{a!r}\t{b!r}\t{c!r}\t{e!r}\t{b!r}\t{c!r}\t{e!r}\t0\t0\t0\n" for a, b, c, e in zip(t.tolist(), x.tolist(), y.tolist(), z.tolist())))
+                    f"{a!r}\t{b!r}\t{c!r}\t{e!r}\t{b!r}\t{c!r}\t{e!r}\t0\t0\t0\n"
+                    for a, b, c, e in zip(t.tolist(), x.tolist(), y.tolist(), z.tolist())))
     dataset = {"description": "test free decay (synthetic)", "provenance": "synthetic", "fills": "auto",
                "moments": "data/raw/mine/{excitation}/fill_{fill}/postProcessing/forces", "format": "openfoam",
                "moment_column": "total_x", "moment_sign": -1.0, "moment_about": "axis",
@@ -84,6 +85,6 @@ def test_free_decay_dataset_runs_to_parameters(tmp_path):
     assert any("join" in n and "replaces 60 row(s)" in n for n in decisions[0]["notes"])
     assert any("moved from 'axis'" in n for n in decisions[0]["notes"])
     params = xr.open_dataset(tmp_path / "results/parameters/mine.nc")
-    p = params.sel({"method": "decay_theory_mass"})
+    p = params.sel({"identification": "decay_theory_mass"})
     np.testing.assert_allclose(p.natural_frequency, omega, rtol=1e-3)
-    assert params.sel({"method": "constrained"}).flags.values[0].startswith("skipped")
+    assert params.sel({"identification": "constrained"}).flags.values[0].startswith("skipped")

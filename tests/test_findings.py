@@ -1,4 +1,4 @@
-"""The README's numbers are the generated findings: blocks quoted verbatim, the sync command, the tables."""
+"""The documented numbers are the generated findings: blocks quoted verbatim, the sync command, the tables."""
 
 import numpy as np
 import pytest
@@ -7,9 +7,14 @@ from conftest import ROOT
 
 from sloshride.stages import findings
 
-#: Blocks the README quotes (a block dropped from the README or from the generator fails here).
-README_BLOCKS = {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain", "identification",
-                 "paper-method", "validation", "frequencies", "paper-tables"}
+#: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
+QUOTED_BLOCKS = {
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement"},
+    "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
+                        "identification", "paper-method", "validation", "frequencies", "paper-tables"},
+}
+SYNC = ("python -m sloshride.stages.findings --sync README.md docs/results.md docs/findings.md "
+        "results/summary/findings.md")
 
 
 @pytest.fixture(scope="module")
@@ -18,14 +23,14 @@ def generated(default_workdir):
 
 
 @pytest.mark.slow
-def test_readme_quotes_the_generated_blocks(generated):
-    quoted, made = findings.blocks((ROOT / "README.md").read_text()), findings.blocks(generated)
-    assert set(quoted) == README_BLOCKS
-    assert README_BLOCKS <= set(made)
+@pytest.mark.parametrize("page", sorted(QUOTED_BLOCKS))
+def test_pages_quote_the_generated_blocks(generated, page):
+    quoted, made = findings.blocks((ROOT / page).read_text()), findings.blocks(generated)
+    assert set(quoted) == QUOTED_BLOCKS[page]
+    assert set(made) >= QUOTED_BLOCKS[page]
     for name in sorted(quoted):
         assert quoted[name] == made[name], (
-            f"README block {name!r} differs from results/summary/findings.md of the default run; rerun "
-            "`python -m sloshride.stages.findings --sync README.md docs/findings.md results/summary/findings.md`")
+            f"{page} block {name!r} differs from results/summary/findings.md of the default run; rerun `{SYNC}`")
 
 
 @pytest.mark.slow
@@ -93,8 +98,8 @@ def test_frequency_table_of_a_pure_oscillation():
     # a cosine at exactly the theory frequency after 1 s, preceded by a slower transient (the step's forced
     # part) that the zero crossings must ignore: the data column equals theory, difference 0
     t = np.arange(0, 5, 0.001)
-    theory = xr.Dataset({"natural_frequency": (("method", "fill"), [[6.5]])},
-                        coords={"method": ["theory"], "fill": [0.5]})
+    theory = xr.Dataset({"natural_frequency": (("identification", "fill"), [[6.5]])},
+                        coords={"identification": ["theory"], "fill": [0.5]})
     y = np.where(t < 1.0, np.sin(2.0 * t), np.cos(6.5 * t + 0.3))
     moments = xr.Dataset({"moment": (("fill", "time"), [y])}, coords={"fill": [0.5], "time": t})
     row = findings.frequency_table(moments, theory).splitlines()[2]

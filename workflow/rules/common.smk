@@ -28,7 +28,9 @@ def fill_label(fill):
 
 def dataset_config(name):
     if name not in config["datasets"]:
-        raise WorkflowError(f"dataset {name!r} is not in config.yaml datasets; allowed: {', '.join(config['datasets'])}")
+        raise WorkflowError(
+            f"dataset {name!r} is not in config.yaml datasets; allowed: {', '.join(config['datasets'])}"
+        )
     return config["datasets"][name]
 
 
@@ -55,9 +57,10 @@ def dataset_fill_labels(name):
 
 
 def get_moment_files(wildcards):
-    """Raw moment files (or postProcessing directories) of one dataset and the fit excitation, one per fill."""
+    """Raw moment files (or postProcessing directories) of one dataset, one per fill: of the `excitation` wildcard
+    (rule collect_excitation_moments), else of the fit excitation (rule collect_moments)."""
     ds = dataset_config(wildcards.dataset)
-    exc = dataset_excitation(wildcards.dataset)
+    exc = wildcards.get("excitation") or dataset_excitation(wildcards.dataset)
     paths = [ds["moments"].format(excitation=exc, fill=label) for label in dataset_fill_labels(wildcards.dataset)]
     if "synthetic" not in ds:
         missing = [p for p in paths if not Path(p).exists()]
@@ -66,7 +69,8 @@ def get_moment_files(wildcards):
                 f"dataset {wildcards.dataset!r}: no raw moment file for fill(s) "
                 f"{', '.join(missing)}. Each fill of the dataset (datasets.{wildcards.dataset}.fills, default "
                 f"config.yaml `fills`) needs a file named by the dataset's `moments` pattern {ds['moments']!r}; "
-                "add the file, remove the fill, or set the dataset's `fills: auto`.")
+                "add the file, remove the fill, or set the dataset's `fills: auto`."
+            )
     return paths
 
 
@@ -93,15 +97,22 @@ def theory_fills():
 
 
 def get_theory_outputs():
-    return ["results/theory/modes.nc", "results/parameters/theory.nc", "results/theory/frequency_vs_fill.png",
-            "results/theory/mass_vs_fill.png", "results/theory/surface_shapes.png"]
+    return [
+        "results/theory/modes.nc",
+        "results/parameters/theory.nc",
+        "results/theory/frequency_vs_fill.png",
+        "results/theory/mass_vs_fill.png",
+        "results/theory/surface_shapes.png",
+    ]
 
 
 def get_halfcar_outputs():
     out = []
     for source in config["halfcar"]["sources"]:
         out += [f"results/halfcar/{source}.nc", f"results/halfcar/{source}_metrics.nc"]
-        out += [f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")]
+        out += [
+            f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")
+        ]
     return out
 
 
@@ -111,19 +122,25 @@ def get_drain_outputs():
 
 def get_final_outputs():
     name = config["dataset"]
-    return get_theory_outputs() + get_halfcar_outputs() + get_drain_outputs() + [
-        f"results/moments/{name}.nc",
-        f"results/fit/{name}.nc",
-        f"results/fit/{name}_overlays.png",
-        f"results/parameters/{name}.nc",
-        f"results/parameters/{name}_audit.csv",
-        f"results/parameters/{name}_parameters.png",
-    ]
+    return (
+        get_theory_outputs()
+        + get_halfcar_outputs()
+        + get_drain_outputs()
+        + [
+            f"results/moments/{name}.nc",
+            f"results/fit/{name}.nc",
+            f"results/fit/{name}_overlays.png",
+            f"results/parameters/{name}.nc",
+            f"results/parameters/{name}_audit.csv",
+            f"results/parameters/{name}_parameters.png",
+        ]
+    )
 
 
 # --- ride sweeps (workflow/rules/sweep.smk) ---
 import math
 
+from sloshride.plotting import sweep as sweep_plots
 from sloshride.stages import sweep as sloshride_sweep
 from sloshride.vehicle.road import time_grid
 
@@ -144,28 +161,21 @@ def sweep_config(name):
     return sweeps[name]
 
 
-def _check_sweeps():
-    """Stop the run at parse time on a sweep whose batch count or vehicle design points cannot work."""
-    for name, spec in config.get("sweep", {}).items():
-        try:
-            sloshride_sweep.batch_slices(len(sloshride_sweep.road_cases(spec)), spec["batches"])
-        except ValueError as err:
-            raise WorkflowError(f"config.yaml: sweep.{name}.batches: {err}") from None
-        try:
-            sloshride_sweep.check_design(spec, name=name)
-        except ValueError as err:
-            raise WorkflowError(f"config.yaml: {err}") from None
-
-
-_check_sweeps()
-
-
 def get_sweep_outputs(wildcards):
     """Every configured sweep's NetCDF (an input function, so the error only concerns runs that ask for it)."""
     if not config.get("sweep"):
-        raise WorkflowError("config.yaml has no `sweep` block, so the sweep target has nothing to run; add one "
-                            "(keys: workflow/schemas/config.schema.yaml, property `sweep`)")
+        raise WorkflowError(
+            "config.yaml has no `sweep` block, so the sweep target has nothing to run; add one "
+            "(keys: workflow/schemas/config.schema.yaml, property `sweep`)"
+        )
     return [f"results/sweep/{name}.nc" for name in config["sweep"]]
+
+
+def get_sweep_maps(wildcards):
+    """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
+    return [
+        f"results/sweep/{name}/map_{stem}.png" for name in config.get("sweep", {}) for stem in sweep_plots.map_names()
+    ]
 
 
 def get_sweep_batches(wildcards):
@@ -184,8 +194,11 @@ def _sweep_sizes(wildcards):
     n_cases = len(sloshride_sweep.road_cases(spec))
     samples = time_grid(spec["duration"], spec["dt"]).size
     n_designs = len(sloshride_sweep.design_points(spec))
-    return (math.ceil(n_cases / spec["batches"]) * per_case,
-            sloshride_sweep.cases_per_chunk(len(spec["fills"]), n_designs) * per_case, samples)
+    return (
+        math.ceil(n_cases / spec["batches"]) * per_case,
+        sloshride_sweep.cases_per_chunk(len(spec["fills"]), n_designs) * per_case,
+        samples,
+    )
 
 
 def sweep_batch_runtime(wildcards, attempt):
@@ -201,33 +214,15 @@ def sweep_batch_mem_mb(wildcards, attempt):
 
 
 # --- validation (workflow/rules/validation.smk) ---
-def validation_settings():
-    """config.yaml `validation:` with every schema default filled in; the block and its parts may be absent."""
-    given = config.get("validation", {})
-    seeded = {**given, "bench": dict(given.get("bench", {})), "equivalent": dict(given.get("equivalent", {}))}
-    return sloshride_config.with_defaults(seeded, _SCHEMA["properties"]["validation"])
+VALIDATION = sloshride_config.validation_settings(config, _SCHEMA)
 
 
-VALIDATION = validation_settings()
-
-
-def _check_validation_settings():
-    excitations = config["excitations"]
-    named = [("validation.bench.excitation", VALIDATION["bench"]["excitation"])]
-    named += [(f"validation.equivalent.excitations[{i}]", e)
-              for i, e in enumerate(VALIDATION["equivalent"]["excitations"])]
-    for key, name in named:
-        if name not in excitations:
-            raise WorkflowError(f"config.yaml: {key} = {name!r} is not a key of excitations; "
-                                f"allowed: {', '.join(excitations)}")
-    known = [*sloshride_config.RESERVED_SOURCES, *config["datasets"]]
-    for i, name in enumerate(VALIDATION["equivalent"]["sources"]):
-        if name not in known:
-            raise WorkflowError(f"config.yaml: validation.equivalent.sources[{i}] = {name!r} is not a parameter "
-                                f"source; allowed: {', '.join(known)}")
-
-
-_check_validation_settings()
+def validation_thresholds():
+    """The pass/fail thresholds (`min_*`, `max_*` keys) of validation.bench and validation.equivalent."""
+    return {
+        part: {k: v for k, v in VALIDATION[part].items() if k.startswith(("min_", "max_"))}
+        for part in ("bench", "equivalent")
+    }
 
 
 def has_surface_check(name):
@@ -239,9 +234,11 @@ def has_surface_check(name):
 def _existing(name, key, paths):
     missing = [p for p in paths if not Path(p).exists()]
     if missing:
-        raise WorkflowError(f"dataset {name!r}: {', '.join(missing)} not found; the dataset's `{key}` pattern "
-                            f"{dataset_config(name)[key]!r} names one file per fill (or one file without "
-                            "{fill}); add the file or remove the key")
+        raise WorkflowError(
+            f"dataset {name!r}: {', '.join(missing)} not found; the dataset's `{key}` pattern "
+            f"{dataset_config(name)[key]!r} names one file per fill (or one file without "
+            "{fill}); add the file or remove the key"
+        )
     return paths
 
 
@@ -249,26 +246,30 @@ def get_surface_inputs(wildcards):
     """Free-surface files of a dataset (`surfaces`, `bench`) and the paper's Table 6."""
     name = wildcards.dataset
     if not has_surface_check(name):
-        raise WorkflowError(f"dataset {name!r} has neither `surfaces` nor `bench` in config.yaml: no free-surface "
-                            "check (results/validation/bench_<dataset>.nc) for it")
+        raise WorkflowError(
+            f"dataset {name!r} has neither `surfaces` nor `bench` in config.yaml: no free-surface "
+            "check (results/validation/bench_<dataset>.nc) for it"
+        )
     ds, exc = dataset_config(name), VALIDATION["bench"]["excitation"]
     out = {"table6": "data/paper/table6_correlation.csv"}
     for key in ("surfaces", "bench"):
         if key in ds:
-            out[key] = _existing(name, key, sorted({ds[key].format(excitation=exc, fill=f)
-                                                    for f in dataset_fill_labels(name)}))
+            out[key] = _existing(
+                name, key, sorted({ds[key].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)})
+            )
     return out
 
 
-def equivalent_moment_files(name):
-    """Excitation -> raw moment files (one per fill), for the validated excitations the dataset has."""
-    ds = dataset_config(name)
-    files = {exc: [ds["moments"].format(excitation=exc, fill=f) for f in dataset_fill_labels(name)]
-             for exc in VALIDATION["equivalent"]["excitations"] if exc in ds["excitations"]}
-    if "synthetic" not in ds:
-        for paths in files.values():
-            _existing(name, "moments", paths)
-    return files
+def equivalent_moments(wildcards):
+    """Excitation -> collected moments (results/moments) for the validated excitations the dataset has: the fit's
+    own file for the fit excitation, results/moments/<dataset>/<excitation>.nc for the others (same reader, grid)."""
+    name = wildcards.dataset
+    fit_excitation = dataset_excitation(name)
+    return {
+        exc: f"results/moments/{name}.nc" if exc == fit_excitation else f"results/moments/{name}/{exc}.nc"
+        for exc in VALIDATION["equivalent"]["excitations"]
+        if exc in dataset_config(name)["excitations"]
+    }
 
 
 def get_validation_outputs():
@@ -277,8 +278,11 @@ def get_validation_outputs():
     out = [f"results/validation/equivalent_{name}.nc", f"results/validation/summary_{name}.md"]
     out += [f"results/validation/{name}/equivalent_{exc}.png" for exc in VALIDATION["equivalent"]["excitations"]]
     if has_surface_check(name):
-        out += [f"results/validation/bench_{name}.nc", f"results/validation/{name}/bench_correlation.png",
-                f"results/validation/{name}/bench_curves.png"]
+        out += [
+            f"results/validation/bench_{name}.nc",
+            f"results/validation/{name}/bench_correlation.png",
+            f"results/validation/{name}/bench_curves.png",
+        ]
     return out
 
 
@@ -290,8 +294,4 @@ def findings_road_source():
 
 def findings_method():
     """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
-    return (
-        config["halfcar"]["sources"]
-        .get(config["dataset"], {})
-        .get("method", "constrained")
-    )
+    return config["halfcar"]["sources"].get(config["dataset"], {}).get("method", "constrained")

@@ -12,14 +12,6 @@ rule simulate_drain:
             category="Drain",
             subcategory="{scenario}",
         ),
-    params:
-        scenario=lambda w: config["drain"]["scenarios"][w.scenario],
-        road=lambda w: config["roads"][config["drain"]["scenarios"][w.scenario]["road"]],
-        source_name=config["drain"]["source"],
-        source=lambda w: halfcar_source(config["drain"]["source"]),
-        drain=config["drain"],
-        halfcar=config["halfcar"],
-        tank=config["tank"],
     log:
         "logs/simulate_drain/{scenario}.log",
     benchmark:
@@ -27,5 +19,19 @@ rule simulate_drain:
     resources:
         runtime=10,
         mem_mb=3000,
+    params:
+        scenario=lambda w: config["drain"]["scenarios"][w.scenario],
+        road=lambda w: config["roads"][config["drain"]["scenarios"][w.scenario]["road"]],
+        source_name=config["drain"]["source"],
+        source=lambda w: halfcar_source(config["drain"]["source"]),
+        window=config["drain"]["window"],
+        segment=config["drain"]["segment"],
+        output_dt=config["drain"]["output_dt"],
+        vehicle=config["halfcar"]["vehicle"],
+        dt=config["halfcar"]["dt"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+        tank=config["tank"],
     script:
         "../scripts/simulate_drain.py"

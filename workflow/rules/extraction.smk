@@ -6,16 +6,16 @@ rule synthesize_moments:
         table=lambda w: synthetic_config(w)["table"],
     output:
         "results/synthetic/{dataset}/{excitation}/fill_{fill}.out",
-    params:
-        fill=lambda w: float(w.fill),
-        spec=lambda w: config["excitations"][w.excitation],
-        synthetic=synthetic_config,
-        description=lambda w: dataset_config(w.dataset)["description"],
     log:
         "logs/synthesize_moments/{dataset}/{excitation}/fill_{fill}.log",
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        fill=lambda w: float(w.fill),
+        spec=lambda w: config["excitations"][w.excitation],
+        synthetic=synthetic_config,
+        description=lambda w: dataset_config(w.dataset)["description"],
     script:
         "../scripts/synthesize_moments.py"
 
@@ -25,16 +25,37 @@ rule collect_moments:
         get_moment_files,
     output:
         "results/moments/{dataset}.nc",
-    params:
-        fills=lambda w: dataset_fills(w.dataset),
-        dataset=lambda w: dataset_config(w.dataset),
-        excitation=lambda w: dataset_excitation(w.dataset),
-        radius=config["tank"]["radius"],
     log:
         "logs/collect_moments/{dataset}.log",
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        fills=lambda w: dataset_fills(w.dataset),
+        dataset=lambda w: dataset_config(w.dataset),
+        excitation=lambda w: dataset_excitation(w.dataset),
+        radius=config["tank"]["radius"],
+    script:
+        "../scripts/collect_moments.py"
+
+
+# The moments of a validated excitation other than the fit's (validation_equivalent reads them): the same
+# reader and time grid as results/moments/<dataset>.nc.
+rule collect_excitation_moments:
+    input:
+        get_moment_files,
+    output:
+        "results/moments/{dataset}/{excitation}.nc",
+    log:
+        "logs/collect_moments/{dataset}/{excitation}.log",
+    resources:
+        runtime=5,
+        mem_mb=500,
+    params:
+        fills=lambda w: dataset_fills(w.dataset),
+        dataset=lambda w: dataset_config(w.dataset),
+        excitation=lambda w: w.excitation,
+        radius=config["tank"]["radius"],
     script:
         "../scripts/collect_moments.py"
 
@@ -49,9 +70,6 @@ rule fit_moments:
             caption="../report/fit_overlays.rst",
             category="Fit and parameters",
         ),
-    params:
-        spec=config["excitations"][config["fit"]["excitation"]],
-        fit=config["fit"],
     log:
         "logs/fit_moments/{dataset}.log",
     benchmark:
@@ -59,13 +77,19 @@ rule fit_moments:
     resources:
         runtime=10,
         mem_mb=1000,
+    params:
+        spec=config["excitations"][config["fit"]["excitation"]],
+        method=config["fit"]["method"],
+        loss=config["fit"]["loss"],
+        ftol=config["fit"]["ftol"],
+        xtol=config["fit"]["xtol"],
+        max_nfev=config["fit"]["max_nfev"],
+        min_r2=config["fit"]["min_r2"],
     script:
         "../scripts/fit_moments.py"
 
 
 rule extract_parameters:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         moments=rules.collect_moments.output[0],
         fit=rules.fit_moments.output.fit,
@@ -83,18 +107,24 @@ rule extract_parameters:
             caption="../report/parameters.rst",
             category="Fit and parameters",
         ),
-    params:
-        tank=config["tank"],
-        spec=config["excitations"][config["fit"]["excitation"]],
-        equivalent=config["equivalent"],
-        min_r2=config["fit"]["min_r2"],
     log:
         "logs/extract_parameters/{dataset}.log",
     benchmark:
         "benchmarks/extract_parameters/{dataset}.tsv"
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
     threads: 1
     resources:
         runtime=10,
         mem_mb=1000,
+    params:
+        tank=config["tank"],
+        spec=config["excitations"][config["fit"]["excitation"]],
+        methods=config["equivalent"]["methods"],
+        loss=config["equivalent"]["loss"],
+        max_nfev=config["equivalent"]["max_nfev"],
+        max_dt=config["equivalent"]["max_dt"],
+        heights=config["equivalent"]["heights"],
+        min_r2=config["fit"]["min_r2"],
     script:
         "../scripts/extract_parameters.py"

@@ -4,20 +4,12 @@
 
 rule findings:
     input:
-        halfcar=expand(
-            "results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]
-        ),
+        halfcar=expand("results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]),
         parameters=f"results/parameters/{config['dataset']}.nc",
         theory="results/parameters/theory.nc",
         equivalent=f"results/validation/equivalent_{config['dataset']}.nc",
-        bench=(
-            [f"results/validation/bench_{config['dataset']}.nc"]
-            if has_surface_check(config["dataset"])
-            else []
-        ),
-        drains=expand(
-            "results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]
-        ),
+        bench=([f"results/validation/bench_{config['dataset']}.nc"] if has_surface_check(config["dataset"]) else []),
+        drains=expand("results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]),
         moments=f"results/moments/{config['dataset']}.nc",
         road_histories=f"results/halfcar/{findings_road_source()}.nc",
         table3="data/paper/table3_coefficients.csv",
@@ -39,7 +31,7 @@ rule findings:
         sources=list(config["halfcar"]["sources"]),
         scenarios=list(config["drain"]["scenarios"]),
         method=findings_method(),
-        validation=VALIDATION,
+        thresholds=validation_thresholds(),
         road_source=findings_road_source(),
         roads=config["roads"],
         track_width=config["halfcar"]["vehicle"]["track_width"],

@@ -6,13 +6,13 @@ rule table4_parameters:
         table4="data/paper/table4_equivalent.csv",
     output:
         "results/parameters/paper_table4.nc",
-    params:
-        tank=config["tank"],
     log:
         "logs/table4_parameters/paper_table4.log",
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        tank=config["tank"],
     script:
         "../scripts/table4_parameters.py"
 
@@ -29,11 +29,6 @@ rule simulate_halfcar:
             category="Half-car",
             subcategory="{source}",
         ),
-    params:
-        source=lambda w: halfcar_source(w.source),
-        halfcar=config["halfcar"],
-        roads=config["roads"],
-        tank=config["tank"],
     log:
         "logs/simulate_halfcar/{source}.log",
     benchmark:
@@ -41,6 +36,18 @@ rule simulate_halfcar:
     resources:
         runtime=10,
         mem_mb=2000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        fills=config["halfcar"]["fills"],
+        duration=config["halfcar"]["duration"],
+        dt=config["halfcar"]["dt"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+        settle_band=config["halfcar"]["settle_band"],
+        vehicle=config["halfcar"]["vehicle"],
+        roads=config["roads"],
+        tank=config["tank"],
     script:
         "../scripts/simulate_halfcar.py"
 
@@ -61,12 +68,12 @@ rule plot_halfcar_road:
             category="Half-car",
             subcategory="{source}",
         ),
-    params:
-        figure_fill=config["halfcar"]["figure_fill"],
     log:
         "logs/plot_halfcar_road/{source}/{road}.log",
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        figure_fill=config["halfcar"]["figure_fill"],
     script:
         "../scripts/plot_halfcar_road.py"

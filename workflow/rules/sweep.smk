@@ -3,16 +3,6 @@
 # contiguous slice of its road cases, gathered into results/sweep/<name>.nc. Not part of `all`.
 # `snakemake -j2 sweep` also draws design maps per sweep (results/sweep/<name>/map_<indicator>.png, report
 # category "Sweep"). Input functions and resource models: common.smk.
-from sloshride.plotting import sweep as sweep_plots
-
-
-def get_sweep_maps(wildcards):
-    """Every configured sweep's design maps (the sweep target; the NetCDFs come from get_sweep_outputs)."""
-    return [
-        f"results/sweep/{name}/map_{stem}.png"
-        for name in config.get("sweep", {})
-        for stem in sweep_plots.map_names()
-    ]
 
 
 rule sweep:
@@ -40,7 +30,10 @@ rule sweep_batch:
     params:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
-        halfcar=config["halfcar"],
+        vehicle=config["halfcar"]["vehicle"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        settle_band=config["halfcar"]["settle_band"],
         tank=config["tank"],
     script:
         "../scripts/sweep_batch.py"
@@ -64,7 +57,10 @@ rule sweep_gather:
         spec=lambda w: sweep_config(w.name),
         source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
         tank=config["tank"],
-        halfcar=config["halfcar"],
+        vehicle=config["halfcar"]["vehicle"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        settle_band=config["halfcar"]["settle_band"],
     script:
         "../scripts/sweep_gather.py"
 

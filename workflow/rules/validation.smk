@@ -8,8 +8,6 @@
 
 
 rule validation_bench:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         unpack(get_surface_inputs),
     output:
@@ -26,58 +24,63 @@ rule validation_bench:
             category="Validation",
             subcategory="{dataset}",
         ),
+    log:
+        "logs/validation_bench/{dataset}.log",
+    benchmark:
+        "benchmarks/validation_bench/{dataset}.tsv"
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+    resources:
+        runtime=10,
+        mem_mb=1000,
     params:
         dataset=lambda w: dataset_config(w.dataset),
         fills=lambda w: dataset_fills(w.dataset),
         excitation=VALIDATION["bench"]["excitation"],
         spec=config["excitations"][VALIDATION["bench"]["excitation"]],
-        settings=VALIDATION["bench"],
+        grid_points=VALIDATION["bench"]["grid_points"],
+        min_coverage=VALIDATION["bench"]["min_coverage"],
+        min_correlation=VALIDATION["bench"]["min_correlation"],
+        figure_fills=VALIDATION["bench"]["figure_fills"],
         monitor_times=VALIDATION["monitoring_times"],
-        theory=config["theory"],
+        n_modes=config["theory"]["n_modes"],
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
         tank=config["tank"],
-    log:
-        "logs/validation_bench/{dataset}.log",
-    benchmark:
-        "benchmarks/validation_bench/{dataset}.tsv"
-    resources:
-        runtime=10,
-        mem_mb=1000,
     script:
         "../scripts/validation_bench.py"
 
 
 rule validation_equivalent:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         parameters="results/parameters/{dataset}.nc",
         sources=[f"results/parameters/{s}.nc" for s in VALIDATION["equivalent"]["sources"]],
-        moments=lambda w: [p for paths in equivalent_moment_files(w.dataset).values() for p in paths],
+        moments=lambda w: list(equivalent_moments(w).values()),
     output:
         "results/validation/equivalent_{dataset}.nc",
-    params:
-        source_names=VALIDATION["equivalent"]["sources"],
-        moment_files=lambda w: equivalent_moment_files(w.dataset),
-        dataset=lambda w: dataset_config(w.dataset),
-        fills=lambda w: dataset_fills(w.dataset),
-        specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
-        settings=VALIDATION["equivalent"],
-        tank=config["tank"],
     log:
         "logs/validation_equivalent/{dataset}.log",
     benchmark:
         "benchmarks/validation_equivalent/{dataset}.tsv"
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
     resources:
         runtime=10,
         mem_mb=2000,
+    params:
+        source_names=VALIDATION["equivalent"]["sources"],
+        moment_files=equivalent_moments,
+        dataset=lambda w: dataset_config(w.dataset),
+        fills=lambda w: dataset_fills(w.dataset),
+        specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
+        dt=VALIDATION["equivalent"]["dt"],
+        end_time=VALIDATION["equivalent"]["end_time"],
+        tank=config["tank"],
     script:
         "../scripts/validation_equivalent.py"
 
 
 rule validation_equivalent_figure:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
-        excitation="|".join(VALIDATION["equivalent"]["excitations"]),
     input:
         rules.validation_equivalent.output[0],
     output:
@@ -89,6 +92,9 @@ rule validation_equivalent_figure:
         ),
     log:
         "logs/validation_equivalent_figure/{dataset}/{excitation}.log",
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
+        excitation="|".join(VALIDATION["equivalent"]["excitations"]),
     resources:
         runtime=5,
         mem_mb=1000,
@@ -97,8 +103,6 @@ rule validation_equivalent_figure:
 
 
 rule validation_summary:
-    wildcard_constraints:
-        dataset="|".join(config["datasets"]),
     input:
         equivalent=rules.validation_equivalent.output[0],
         bench=lambda w: [f"results/validation/bench_{w.dataset}.nc"] if has_surface_check(w.dataset) else [],
@@ -109,14 +113,16 @@ rule validation_summary:
             category="Validation",
             subcategory="{dataset}",
         ),
-    params:
-        dataset=lambda w: dataset_config(w.dataset),
-        settings=VALIDATION,
-        specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
     log:
         "logs/validation_summary/{dataset}.log",
+    wildcard_constraints:
+        dataset="|".join(config["datasets"]),
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        dataset=lambda w: dataset_config(w.dataset),
+        thresholds=validation_thresholds(),
+        specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
     script:
         "../scripts/validation_summary.py"

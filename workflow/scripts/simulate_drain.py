@@ -9,6 +9,10 @@ from sloshride.stages import drain, ride
 from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
 
+#: The drain and halfcar config keys this stage reads (rule simulate_drain passes each as its own param).
+DRAIN_SETTINGS = ("window", "segment", "output_dt")
+HALFCAR_SETTINGS = ("vehicle", "dt", "hold", "gravity_roll_stiffness", "tyre_contact")
+
 
 def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict, road: dict, source: dict,
          source_name: str, settings: dict, halfcar_settings: dict, tank: dict) -> None:
@@ -17,7 +21,8 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
     known = params.fill.values
     final = scenario.get("final_fill", known.min())
     covered = known[(known >= final - 1e-9) & (known <= scenario["initial_fill"] + 1e-9)]
-    ride.select_parameters(params, method=source["method"], fills=np.unique([final, *covered, scenario["initial_fill"]]),
+    ride.select_parameters(params, method=source["method"],
+                           fills=np.unique([final, *covered, scenario["initial_fill"]]),
                            tank=tank_, allow_flagged=source["allow_flagged"], source=source_name)
     out = drain.run_scenario(
         params, method=source["method"], scenario=scenario, road_spec=road, road_name=scenario["road"], tank=tank_,
@@ -25,7 +30,8 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
         window=settings["window"], segment=settings["segment"], output_dt=settings["output_dt"],
         hold=halfcar_settings["hold"], gravity_roll_stiffness=halfcar_settings["gravity_roll_stiffness"],
         tyre_contact=halfcar_settings["tyre_contact"])
-    out.attrs.update(results.provenance(dataset=source_name, stage="drain", settings={"scenario": scenario, **settings},
+    out.attrs.update(results.provenance(dataset=source_name, stage="drain", settings={"scenario": scenario, **settings,
+                                                                                   **halfcar_settings},
                                         dataset_config={"provenance": params.attrs.get("data_provenance", "?"),
                                                         "description": params.attrs.get("data_description", "")}))
     out.attrs["scenario"] = name
@@ -44,5 +50,6 @@ if __name__ == "__main__":
     main(snakemake.input.parameters, snakemake.output.result, snakemake.output.figure,  # noqa: F821
          name=snakemake.wildcards.scenario, scenario=snakemake.params.scenario, road=snakemake.params.road,  # noqa: F821
          source=snakemake.params.source, source_name=snakemake.params.source_name,  # noqa: F821
-         settings=snakemake.params.drain, halfcar_settings=snakemake.params.halfcar,  # noqa: F821
+         settings={k: getattr(snakemake.params, k) for k in DRAIN_SETTINGS},  # noqa: F821
+         halfcar_settings={k: getattr(snakemake.params, k) for k in HALFCAR_SETTINGS},  # noqa: F821
          tank=snakemake.params.tank)  # noqa: F821

@@ -12,11 +12,8 @@ def main(parameters: str, sources: list[str], output: str, *, name: str, source_
     files = {parameters: xr.open_dataset(parameters)}
     files.update({p: xr.open_dataset(p) for s, p in zip(source_names, sources) if s != name})
     sets = validation.parameter_sets(files, fills, Tank(**tank))
-    data = {}
-    for exc in specs:
-        options = extraction.reading_options(dataset, excitation=exc, fills=fills, radius=tank["radius"])
-        data[exc] = None if exc not in moment_files else extraction.collect_moments(
-            moment_files[exc], fills, attrs={}, **options)
+    # results/moments files (rules collect_moments, collect_excitation_moments): the fit's reader and time grid
+    data = {exc: xr.open_dataset(moment_files[exc]) if exc in moment_files else None for exc in specs}
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (equivalent model)",
                                settings={"equivalent": settings, "sources": [name, *source_names]})
     ds = validation.equivalent_dataset(sets, data, specs, fills, dt=settings["dt"], end_time=settings["end_time"],
@@ -29,4 +26,4 @@ if __name__ == "__main__":
     p = snakemake.params  # noqa: F821
     main(snakemake.input.parameters, list(snakemake.input.sources), snakemake.output[0],  # noqa: F821
          name=snakemake.wildcards.dataset, source_names=p.source_names, moment_files=p.moment_files,  # noqa: F821
-         dataset=p.dataset, fills=p.fills, specs=p.specs, settings=p.settings, tank=p.tank)
+         dataset=p.dataset, fills=p.fills, specs=p.specs, settings={"dt": p.dt, "end_time": p.end_time}, tank=p.tank)

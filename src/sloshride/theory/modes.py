@@ -33,17 +33,31 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
-from sloshride import GRAVITY, tank as tank_geometry
+from sloshride import GRAVITY
+from sloshride import tank as tank_geometry
+from sloshride.results import FILL_ATTRS
 from sloshride.slosh.equivalent import PARAMETERS
 from sloshride.tank import Tank
 from sloshride.theory.fem import (
-    DEFAULT_RESOLUTION, SYMMETRIES, TRUNCATION, SloshModes, impulsive_mass_ratio, solve_modes,
+    DEFAULT_RESOLUTION,
+    SYMMETRIES,
+    TRUNCATION,
+    SloshModes,
+    impulsive_mass_ratio,
+    solve_modes,
 )
 
 __all__ = [
-    "DEFAULT_RESOLUTION", "WATER_VISCOSITY", "SloshModes", "sloshing_modes", "fixed_mass_ratio",
-    "stokes_damping_ratio", "pressure_spring_height", "spring_mass_parameters", "theory_dataset",
+    "DEFAULT_RESOLUTION",
+    "WATER_VISCOSITY",
+    "SloshModes",
     "first_mode_parameters",
+    "fixed_mass_ratio",
+    "pressure_spring_height",
+    "sloshing_modes",
+    "spring_mass_parameters",
+    "stokes_damping_ratio",
+    "theory_dataset",
 ]
 
 #: Kinematic viscosity of water near 20 degC, m^2/s.
@@ -54,8 +68,6 @@ ACCURACY = ("max relative error at resolution 8 over fills 0.05-0.98 (reference:
             "lambda_1 2.3e-7, lambda_2 6.4e-6, lambda_4 1.4e-4, symmetric lambda_1 1.6e-6, m_1/m 5.0e-7, "
             "fixed mass ratio 1.9e-6 (fill <= 0.7; 1.6e-5 at 0.9, 3.5e-4 at 0.98), "
             "Stokes wall integral 1.7e-6")
-
-FILL_ATTRS = {"units": "1", "long_name": "fill level (liquid depth / tank diameter)"}
 
 
 def _scalar_fill(fill: float) -> float:
