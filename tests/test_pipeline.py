@@ -3,6 +3,7 @@
 import json
 import shutil
 
+import numpy as np
 import pytest
 import xarray as xr
 from conftest import ROOT, run_snakemake
@@ -75,3 +76,15 @@ def test_missing_raw_file_names_the_expected_file(tmp_path):
     proc = run_snakemake(tmp_path, "-n")
     assert proc.returncode != 0
     assert "data/raw/mine/step/fill_0.100.out" in proc.stderr + proc.stdout
+
+
+def test_validation_compares_with_the_collected_moments(workdir):
+    # one reader, one grid: the data the equivalent model is validated on are results/moments/<dataset>.nc
+    eq = xr.open_dataset(workdir / "results/validation/equivalent_paper.nc")
+    moments = xr.open_dataset(workdir / "results/moments/paper.nc")
+    for fill in moments.fill.values:
+        seen = eq.data_moment.sel(excitation="step", fill=fill)
+        inside = np.isfinite(seen.values)
+        assert inside.sum() > 100
+        expected = np.interp(eq.time.values[inside], moments.time.values, moments.moment.sel(fill=fill).values)
+        np.testing.assert_allclose(seen.values[inside], expected, rtol=0, atol=1e-12 * float(abs(expected).max()))
