@@ -17,14 +17,32 @@ import pandas as pd
 import pytest
 
 from sloshride import GRAVITY
-from sloshride.cfd.case import (CaseSettings, CaseSpec, Similarity, acceleration_table,
-                                block_mesh_dict, clip_below, harmonic_acceleration,
-                                openfoam_spline, polygon_area, settings_from_config,
-                                solver_command, step_acceleration, surface_line_positions,
-                                write_case)
-from sloshride.cfd.post import (FORCE_HEADER, MOMENT_COLUMN, MOMENT_SIGN, free_decay_fit,
-                                read_forces_dat, tipping_moment, write_forces_dat,
-                                zero_crossing_frequency)
+from sloshride.cfd.case import (
+    CaseSettings,
+    CaseSpec,
+    Similarity,
+    acceleration_table,
+    block_mesh_dict,
+    clip_below,
+    harmonic_acceleration,
+    openfoam_spline,
+    polygon_area,
+    settings_from_config,
+    solver_command,
+    step_acceleration,
+    surface_line_positions,
+    write_case,
+)
+from sloshride.cfd.post import (
+    FORCE_HEADER,
+    MOMENT_COLUMN,
+    MOMENT_SIGN,
+    free_decay_fit,
+    read_forces_dat,
+    tipping_moment,
+    write_forces_dat,
+    zero_crossing_frequency,
+)
 from sloshride.tank import Tank, segment_area
 
 RAW = Path(__file__).resolve().parents[1] / "data" / "raw" / "openfoam"

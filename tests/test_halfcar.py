@@ -18,8 +18,15 @@ from sloshride import GRAVITY as G
 from sloshride import lti
 from sloshride.tank import Tank
 from sloshride.vehicle import simulate as sim
-from sloshride.vehicle.halfcar import (LINEAR_OUTPUTS, OUTPUTS, STATE_NAMES, LiquidParameters, VehicleParameters,
-                                       build_system, static_deflection)
+from sloshride.vehicle.halfcar import (
+    LINEAR_OUTPUTS,
+    OUTPUTS,
+    STATE_NAMES,
+    LiquidParameters,
+    VehicleParameters,
+    build_system,
+    static_deflection,
+)
 
 TANK = Tank(0.3, 1.0, 1000.0)
 VEHICLE = VehicleParameters()

@@ -3,8 +3,8 @@
 The definitions (``docs/model/road-metrics.md``, README "Half-car metrics") are tested once, on histories
 whose indicators follow from the arithmetic in the comments, through every stage that reports them:
 the half-car stage (:func:`sloshride.stages.ride.metrics_dataset`), the drain windows
-(:func:`sloshride.stages.drain.window_metrics`) and the sweeps (:func:`sloshride.stages.sweep.simulate_batch`, which must
-give what the same definitions give on the half-car stage's histories of the same scenario).
+(:func:`sloshride.stages.drain.window_metrics`) and the sweeps (:func:`sloshride.stages.sweep.simulate_batch`,
+which must give what the same definitions give on the half-car stage's histories of the same scenario).
 
 The ISO 2631-1 weighting factors quoted are the standard's Tables 3 and 4 (the filters themselves are
 tested against those tables in ``test_metrics.py``); the weighted values below are those factors times the

@@ -182,7 +182,8 @@ def test_sweep_on_slurm_matches_the_local_run_bit_for_bit(slurm, tmp_path):
                       "--slurm-init-seconds-before-status-checks", "2")
     assert proc.returncode == 0, proc.stderr[-4000:] + (slurm / "slurmctld.log").read_text()[-2000:]
 
-    # the jobs really ran as SLURM jobs: sweep batches, gather, design maps and their upstream parameter job, all COMPLETED
+    # the jobs really ran as SLURM jobs: sweep batches, gather, design maps and their upstream parameter job,
+    # all COMPLETED
     jobs = subprocess.run(["squeue", "--states=all", "-h", "-o", "%k|%T"], capture_output=True, text=True,
                           check=True).stdout.split()
     rules = [j.split("|")[0].removeprefix("rule_").split("_wildcards_")[0] for j in jobs]

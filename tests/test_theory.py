@@ -11,8 +11,13 @@ from sloshride import GRAVITY
 from sloshride.plotting.theory import plot_frequency_vs_fill, plot_mass_ratio_vs_fill, plot_surface_shapes
 from sloshride.tank import Tank
 from sloshride.theory.modes import (
-    first_mode_parameters, fixed_mass_ratio, pressure_spring_height, sloshing_modes, spring_mass_parameters,
-    stokes_damping_ratio, theory_dataset,
+    first_mode_parameters,
+    fixed_mass_ratio,
+    pressure_spring_height,
+    sloshing_modes,
+    spring_mass_parameters,
+    stokes_damping_ratio,
+    theory_dataset,
 )
 from sloshride.theory.response import forced_response
 

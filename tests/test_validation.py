@@ -12,6 +12,7 @@ import pytest
 import xarray as xr
 import yaml
 from conftest import ROOT, run_snakemake
+
 from sloshride import GRAVITY
 from sloshride.io import InputError
 from sloshride.io import surfaces as bench_traces

@@ -43,17 +43,17 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import GRAVITY  # noqa: E402
+from . import GRAVITY
 from .stages import extraction, ride, sweep
-from .tank import Tank  # noqa: E402
+from .tank import Tank
 from .vehicle import simulate as simulate_module
-from .vehicle.halfcar import (  # noqa: E402
+from .vehicle.halfcar import (
     HalfCarSystem,
     LiquidParameters,
     VehicleParameters,
     build_system,
 )
-from .vehicle.simulate import equilibrium_state, simulate  # noqa: E402
+from .vehicle.simulate import equilibrium_state, simulate
 
 FILLS = (0.1, 0.5, 0.9)
 OMEGA1 = (5.75, 6.11, 6.62)
@@ -65,9 +65,10 @@ COMPARED = ("body_acceleration", "roll_angle")
 GD0_E, N0 = 4096e-6, 0.1
 
 
-def scenarios(*, tank: Tank = Tank(0.3, 1.0, 1000.0), vehicle: VehicleParameters = VehicleParameters(),
+def scenarios(*, tank: Tank = Tank(0.3, 1.0, 1000.0), vehicle: VehicleParameters | None = None,
               g: float = GRAVITY) -> tuple[list[HalfCarSystem], list[int]]:
-    """The 18 benchmark systems and the road seed of each."""
+    """The 18 benchmark systems and the road seed of each (default vehicle: the paper's Table 7)."""
+    vehicle = VehicleParameters() if vehicle is None else vehicle
     systems, seeds = [], []
     for fill, omega, share in zip(FILLS, OMEGA1, MASS_SHARE):
         m1 = share * float(tank.liquid_mass(fill))

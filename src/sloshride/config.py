@@ -122,7 +122,7 @@ def _validation_checks(config: Mapping, source: str, schema: Mapping) -> list[st
 
 def _sweep_checks(config: Mapping, source: str) -> list[str]:
     """Every sweep's batch count fits its road cases, and its vehicle design points can run."""
-    from . import sweep  # the simulation stack, only for configs with a sweep
+    from .stages import sweep  # the simulation stack, only for configs with a sweep
 
     problems = []
     for name, spec in config.get("sweep", {}).items():

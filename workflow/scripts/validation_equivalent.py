@@ -3,7 +3,7 @@
 import xarray as xr
 
 from sloshride import results, runlog
-from sloshride.stages import extraction, validation
+from sloshride.stages import validation
 from sloshride.tank import Tank
 
 

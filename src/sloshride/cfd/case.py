@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from sloshride import GRAVITY
-from sloshride.excitation import harmonic_acceleration, step_acceleration
+from sloshride.slosh.excitation import harmonic_acceleration, step_acceleration
 from sloshride.tank import check_fill
 
 #: Lateral-only excitations with a built-in table (``rest``: no acceleration, a check case).

@@ -26,8 +26,13 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import curve_fit
 
-from sloshride.cfd.case import (CaseSpec, harmonic_acceleration, openfoam_spline, step_acceleration,
-                                 surface_line_positions)
+from sloshride.cfd.case import (
+    CaseSpec,
+    harmonic_acceleration,
+    openfoam_spline,
+    step_acceleration,
+    surface_line_positions,
+)
 
 #: Column and sign of the tipping moment in ``fill_<F>.dat`` (sloshride M = sign x column).
 MOMENT_COLUMN = "total_x"

@@ -104,7 +104,7 @@ class TankMotion:
 
     @classmethod
     def from_halfcar(cls, time: np.ndarray, outputs: Mapping[str, np.ndarray], *, g: float = GRAVITY) -> TankMotion:
-        """Motion of the half-car body from its outputs (names of :data:`sloshride.vehicle.halfcar.OUTPUTS`, one scenario).
+        """Motion of the half-car body from its outputs (:data:`sloshride.vehicle.halfcar.OUTPUTS`, one scenario).
 
         O is the roll centre, which does not move laterally (``a_y = 0``);
         ``body_acceleration`` is ``Z_b''``.

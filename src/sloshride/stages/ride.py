@@ -116,16 +116,20 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
                     attrs=dict(attrs))
     for name in HISTORIES:
         unit, long_name, _ = halfcar.OUTPUTS[name]
-        ds[name] = (("fill", "road", "slosh", "time"), out[name].reshape(shape), {"units": unit, "long_name": long_name})
+        ds[name] = (("fill", "road", "slosh", "time"), out[name].reshape(shape),
+                    {"units": unit, "long_name": long_name})
     ds.attrs["tyre_contact"] = tyre_contact
-    ds["road_left"] = (("road", "time"), np.stack([tracks[n][0] for n in names]), {"units": "m", "long_name": "left road displacement"})
-    ds["road_right"] = (("road", "time"), np.stack([tracks[n][1] for n in names]), {"units": "m", "long_name": "right road displacement"})
+    for i, side in enumerate(("left", "right")):
+        ds[f"road_{side}"] = (("road", "time"), np.stack([tracks[n][i] for n in names]),
+                              {"units": "m", "long_name": f"{side} road displacement"})
     static = out["static_tyre_load_left"].reshape(shape[:3])
-    ds["static_tyre_load"] = (("fill", "road", "slosh"), static, {"units": "N", "long_name": "static load of each tyre"})
+    ds["static_tyre_load"] = (("fill", "road", "slosh"), static,
+                              {"units": "N", "long_name": "static load of each tyre"})
     for var in ("sloshing_mass", "natural_frequency", "damping_ratio", "interpolated", "flagged_source"):
         ds[f"equivalent_{var}"] = ("fill", params[var].values, dict(params[var].attrs))
     ds["liquid_mass"] = ("fill", tank.liquid_mass(fills), {"units": "kg", "long_name": "liquid mass"})
-    ds["free_surface_width"] = ("fill", tank.free_surface_width(fills), {"units": "m", "long_name": "free-surface width"})
+    ds["free_surface_width"] = ("fill", tank.free_surface_width(fills),
+                                {"units": "m", "long_name": "free-surface width"})
     return ds
 
 
@@ -215,7 +219,8 @@ def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_
         "peak |suspension deflection| (worse side)")
     tyre_rms = worse(metrics.rms, "tyre_load_dynamic")
     put("tyre_load_dynamic_rms", tyre_rms, "N", "r.m.s. dynamic tyre load (worse side)")
-    put("tyre_load_dynamic_peak", worse(metrics.peak, "tyre_load_dynamic"), "N", "peak |dynamic tyre load| (worse side)")
+    put("tyre_load_dynamic_peak", worse(metrics.peak, "tyre_load_dynamic"), "N",
+        "peak |dynamic tyre load| (worse side)")
     put("relative_dynamic_tyre_load", tyre_rms / static_tyre_load, "1",
         "r.m.s. dynamic tyre load / static tyre load (about 1/3 is the usual limit)")
     # LTR is 0/0 = NaN while both wheels are in the air: the peak is taken where a tyre is down
