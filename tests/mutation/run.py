@@ -15,8 +15,10 @@ recorded in docs/mutation.md. Not part of CI: a full run takes a few minutes.
 from __future__ import annotations
 
 import argparse
+import platform
 import subprocess
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,72 +36,125 @@ class Mutation:
 
 
 KNOWN = ("tests/test_known_answers.py",)
+LIFT = ("tests/test_liftoff.py",)
+ROAD = ("tests/test_road.py",)
+FINDINGS_HALFCAR = ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)
+FINDINGS_ROAD = ("tests/test_findings.py::test_road_table_reads_the_record_the_model_and_the_indicators",)
 MUTATIONS = (
     # --- the eight of issue 12
     Mutation("worse side taken with min", "stages/ride.py",
-             'put("suspension_deflection_rms", metrics.rms(defl).max(axis=0)',
-             'put("suspension_deflection_rms", metrics.rms(defl).min(axis=0)', KNOWN),
+             'put("suspension_deflection_rms", worse(metrics.rms, "suspension_deflection"), "m",',
+             'put("suspension_deflection_rms", np.minimum(metrics.rms(hist["suspension_deflection_left"]), '
+             'metrics.rms(hist["suspension_deflection_right"])), "m",', KNOWN),
     Mutation("roll lag sign swapped", "stages/ride.py",
-             "h.roll_angle.values[i, j, 0], h.roll_angle.values[i, j, 1], max_lag",
-             "h.roll_angle.values[i, j, 1], h.roll_angle.values[i, j, 0], max_lag", KNOWN),
+             "metrics.response_lag(t, roll[..., 0, :], roll[..., 1, :], max_lag=MAX_ROLL_LAG)",
+             "metrics.response_lag(t, roll[..., 1, :], roll[..., 0, :], max_lag=MAX_ROLL_LAG)", KNOWN),
     Mutation("linearity ratio over the full width", "stages/ride.py",
-             "(0.5 * h.free_surface_width.values[:, None, None])",
-             "(1.0 * h.free_surface_width.values[:, None, None])", KNOWN),
+             "slosh_peak / (0.5 * free_surface_width)", "slosh_peak / (1.0 * free_surface_width)", KNOWN),
     Mutation("settling from the left wheel's bump", "stages/ride.py",
-             'after = spec["right_start"] + spec["length"] / speed',
-             'after = spec["left_start"] + spec["length"] / speed', KNOWN),
+             'roads[n]["right_start"] + roads[n]["length"] / speed',
+             'roads[n]["left_start"] + roads[n]["length"] / speed', KNOWN),
     Mutation("roll acceleration weighted with Wd", "stages/ride.py",
-             'metrics.weighted_rms(roll_acc, dt, "We")', 'metrics.weighted_rms(roll_acc, dt, "Wd")', KNOWN),
+             'metrics.weighted_rms(hist["roll_acceleration"], dt, "We")',
+             'metrics.weighted_rms(hist["roll_acceleration"], dt, "Wd")', KNOWN),
     Mutation("relative tyre load over twice the static load", "stages/ride.py",
-             "metrics.rms(tyre).max(axis=0) / h.static_tyre_load.values",
-             "metrics.rms(tyre).max(axis=0) / (2 * h.static_tyre_load.values)", KNOWN),
+             "tyre_rms / static_tyre_load", "tyre_rms / (2 * static_tyre_load)", KNOWN),
     Mutation("Stokes damping prefactor +5 %", "theory/modes.py",
              "return (np.sqrt(nu / (2 * modes.natural_frequency))",
              "return 1.05 * (np.sqrt(nu / (2 * modes.natural_frequency))", ("tests/test_theory.py",)),
     Mutation("drain: no equilibrium shift at segment boundaries", "stages/drain.py",
              "initial[: q_static.size] += q_prev - q_static", "pass", ("tests/test_drain.py",)),
     # --- more of the same kind: one indicator's definition, one side, one weighting, one constant
+    Mutation("worse-side helper with min (every worse-side indicator)", "stages/ride.py",
+             'return np.maximum(stat(hist[f"{side}_left"]), stat(hist[f"{side}_right"]))',
+             'return np.minimum(stat(hist[f"{side}_left"]), stat(hist[f"{side}_right"]))', KNOWN),
     Mutation("vertical acceleration weighted with Wd", "stages/ride.py",
-             'metrics.weighted_rms(acc, dt, "Wk")', 'metrics.weighted_rms(acc, dt, "Wd")', KNOWN),
-    Mutation("VDV unweighted", "stages/ride.py", 'metrics.vdv(acc, dt, "Wk")', "metrics.vdv(acc, dt, None)", KNOWN),
+             'acc_wk = metrics.weighted_signal(acc, dt, "Wk")', 'acc_wk = metrics.weighted_signal(acc, dt, "Wd")',
+             KNOWN),
+    Mutation("VDV unweighted", "stages/ride.py", "metrics.vdv(acc_wk, dt, None)", "metrics.vdv(acc, dt, None)", KNOWN),
     Mutation("tyre load peak: worse side with min", "stages/ride.py",
-             'put("tyre_load_dynamic_peak", metrics.peak(tyre).max(axis=0)',
-             'put("tyre_load_dynamic_peak", metrics.peak(tyre).min(axis=0)', KNOWN),
-    Mutation("suspension and tyre sides confused", "stages/ride.py",
-             "tyre = np.stack([h.tyre_load_dynamic_left.values, h.tyre_load_dynamic_right.values])",
-             "tyre = np.stack([h.tyre_load_dynamic_left.values, h.tyre_load_dynamic_left.values])", KNOWN),
-    Mutation("slosh change as off/on - 1", "stages/ride.py", 'm[f"{name}_slosh_change"] = (on / off - 1)',
-             'm[f"{name}_slosh_change"] = (off / on - 1)', KNOWN),
+             'put("tyre_load_dynamic_peak", worse(metrics.peak, "tyre_load_dynamic")',
+             'put("tyre_load_dynamic_peak", np.minimum(metrics.peak(hist["tyre_load_dynamic_left"]), '
+             'metrics.peak(hist["tyre_load_dynamic_right"]))', KNOWN),
+    Mutation("worse side: right replaced by left", "stages/ride.py",
+             'stat(hist[f"{side}_left"]), stat(hist[f"{side}_right"]))',
+             'stat(hist[f"{side}_left"]), stat(hist[f"{side}_left"]))', KNOWN),
+    Mutation("slosh change as off/on - 1", "stages/ride.py", "v[..., 1] / v[..., 0] - 1", "v[..., 0] / v[..., 1] - 1",
+             KNOWN),
+    Mutation("peak LTR: NaN (both wheels in the air) not skipped", "stages/ride.py",
+             'metrics.peak(np.nan_to_num(hist["load_transfer_ratio"], nan=0.0))',
+             'metrics.peak(hist["load_transfer_ratio"])', KNOWN),
+    Mutation("lift-off fraction of the other side", "stages/ride.py",
+             'off = [1.0 - hist[f"tyre_contact_{side}"] for side in ("left", "right")]',
+             'off = [1.0 - hist[f"tyre_contact_{side}"] for side in ("right", "left")]', KNOWN),
+    Mutation("first lift-off at the first sample in contact", "stages/ride.py",
+             "t[np.argmax(either, axis=-1)]", "t[np.argmax(~either, axis=-1)]", KNOWN),
+    Mutation("lift-off only when both wheels are off", "stages/ride.py",
+             "either = np.maximum(off[0], off[1]) > 0", "either = np.minimum(off[0], off[1]) > 0", KNOWN),
     Mutation("sweep: static tyre load of both tyres", "stages/sweep.py",
-             'out["static_tyre_load_left"].reshape(shape[:3]).transpose(1, 0, 2))',
-             '2 * out["static_tyre_load_left"].reshape(shape[:3]).transpose(1, 0, 2))', KNOWN),
+             'static = out["static_tyre_load_left"].reshape(shape[:4])',
+             'static = 2 * out["static_tyre_load_left"].reshape(shape[:4])', KNOWN),
+    Mutation("sweep: linearity over the full width", "stages/sweep.py",
+             "free_surface_width=tank.free_surface_width(fills)[None, None, :, None]",
+             "free_surface_width=0.5 * tank.free_surface_width(fills)[None, None, :, None]", KNOWN),
     Mutation("rms without the square root", "vehicle/metrics.py",
-             "return np.sqrt(np.mean(x**2, axis=axis))", "return np.mean(x**2, axis=axis)",
+             "return np.sqrt(_sum_of_squares(x) / x.shape[-1])", "return _sum_of_squares(x) / x.shape[-1]",
              ("tests/test_metrics.py",)),
     Mutation("VDV fourth root replaced by square root", "vehicle/metrics.py",
-             "np.sum(aw**4, axis=axis)) ** 0.25", "np.sum(aw**4, axis=axis)) ** 0.5", ("tests/test_metrics.py",)),
+             '(_positive(dt, "dt") * _sum_of_squares(aw2)) ** 0.25', '(_positive(dt, "dt") * _sum_of_squares(aw2)) ** 0.5',
+             ("tests/test_metrics.py",)),
     Mutation("LTR sign: left minus right", "vehicle/metrics.py", "return (fr - fl) / (fr + fl)",
              "return (fl - fr) / (fr + fl)", ("tests/test_metrics.py",)),
     Mutation("settling band against the first peak only", "vehicle/metrics.py",
              "threshold = band * mag.max(axis=-1, keepdims=True)",
              "threshold = band * mag[..., :1]", ("tests/test_metrics.py",)),
+    # --- wheel lift-off (the unilateral tyre)
+    Mutation("lift-off: switch taken at the next sample, not located", "vehicle/liftoff.py",
+             "x_next = _step_with_switches(modes, s, x, on, u_aug[:, k], u_aug[:, k + 1], dt)", "pass", LIFT),
+    Mutation("lift-off: lifted tyre's constant force with the wrong sign", "vehicle/halfcar.py",
+             "force[2 + side] = -system.static_tyre_load[side]", "force[2 + side] = system.static_tyre_load[side]",
+             LIFT),
+    Mutation("lift-off: lifted tyre's dynamic load output +F_s", "vehicle/halfcar.py",
+             "d_out[row] = 0.0, [0.0, 0.0, -system.static_tyre_load[side]]",
+             "d_out[row] = 0.0, [0.0, 0.0, system.static_tyre_load[side]]", LIFT),
+    Mutation("lift-off: lifted tyre keeps its stiffness", "vehicle/halfcar.py",
+             "stiffness[2 + side, 2 + side] -= kt", "stiffness[2 + side, 2 + side] -= 0.0", LIFT),
+    Mutation("lift-off: hand-over at the first negative load, not the sample before", "vehicle/simulate.py",
+             "np.argmax(~contact[lifted].all(axis=1), axis=1) - 1, 0)",
+             "np.argmax(~contact[lifted].all(axis=1), axis=1) - 0, 0)", LIFT),
+    # --- the two-track road
+    Mutation("road: coherence x K0(x) instead of x K1(x)", "vehicle/road.py", "return x * kv(1, x)",
+             "return x * kv(0, x)", ROAD),
+    Mutation("road: cross-level variance sigma^2 instead of 2 sigma^2", "vehicle/road.py",
+             "return float(2.0 * var * -np.expm1(-2.0 * np.pi * n00 * track_width))",
+             "return float(var * -np.expm1(-2.0 * np.pi * n00 * track_width))", ROAD),
+    Mutation("road: generator with half the track width", "vehicle/road.py",
+             "c_lr = isotropic_covariance(np.hypot(distance, track_width)",
+             "c_lr = isotropic_covariance(np.hypot(distance, 0.5 * track_width)", ROAD),
+    Mutation("road: half-car stage passes half the track width", "stages/ride.py",
+             'coherence=spec["coherence"], track_width=track_width)',
+             'coherence=spec["coherence"], track_width=0.5 * track_width)',
+             ("tests/test_ride.py", "tests/test_sweep.py", "tests/test_halfcar.py")),
+    # --- drain windows
     Mutation("drain window: suspension worse side with min", "stages/drain.py",
-             "worse = {k: np.maximum(", "worse = {k: np.minimum(", ("tests/test_known_answers.py",)),
+             "worse = {k: np.maximum(", "worse = {k: np.minimum(", KNOWN),
     Mutation("drain window: Wd instead of Wk", "stages/drain.py",
              'metrics.weighted_signal(series["body_acceleration"], dt, "Wk")',
-             'metrics.weighted_signal(series["body_acceleration"], dt, "Wd")', ("tests/test_known_answers.py",)),
+             'metrics.weighted_signal(series["body_acceleration"], dt, "Wd")', KNOWN),
     Mutation("drain window: fill of the window's first sample", "stages/drain.py",
-             ".reshape(n_win, size).mean(axis=1)", ".reshape(n_win, size)[:, 0]", ("tests/test_known_answers.py",)),
+             ".reshape(n_win, size).mean(axis=1)", ".reshape(n_win, size)[:, 0]", KNOWN),
+    # --- findings tables
     Mutation("findings: LTR off and on swapped", "stages/findings.py",
              'f"{float(ltr.sel(slosh=0)):.2f} -> {float(ltr.sel(slosh=1)):.2f}"',
-             'f"{float(ltr.sel(slosh=1)):.2f} -> {float(ltr.sel(slosh=0)):.2f}"', ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)),
+             'f"{float(ltr.sel(slosh=1)):.2f} -> {float(ltr.sel(slosh=0)):.2f}"', FINDINGS_HALFCAR),
     Mutation("findings: lag in s printed as ms", "stages/findings.py",
              'f"{round(1e3 * float(q.roll_angle_lag)) + 0:d} ms"', 'f"{round(float(q.roll_angle_lag)) + 0:d} ms"',
-             ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)),
+             FINDINGS_HALFCAR),
     Mutation("findings: suspension and tyre columns swapped", "stages/findings.py",
-             "_pct(float(q.suspension_deflection_rms_slosh_change)),\n                         _pct(float(q.tyre_load_dynamic_rms_slosh_change)),",
-             "_pct(float(q.tyre_load_dynamic_rms_slosh_change)),\n                         _pct(float(q.suspension_deflection_rms_slosh_change)),",
-             ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)),
+             "_pct(float(q.suspension_deflection_rms_slosh_change)),\n                         "
+             "_pct(float(q.tyre_load_dynamic_rms_slosh_change)),",
+             "_pct(float(q.tyre_load_dynamic_rms_slosh_change)),\n                         "
+             "_pct(float(q.suspension_deflection_rms_slosh_change)),", FINDINGS_HALFCAR),
     Mutation("findings: drain difference as frozen / window", "stages/findings.py",
              'ds[f"window_{k}"] / ds[f"frozen_{k}"] - 1', 'ds[f"frozen_{k}"] / ds[f"window_{k}"] - 1',
              ("tests/test_findings.py::test_drain_table_is_the_largest_window_difference",)),
@@ -107,6 +162,19 @@ MUTATIONS = (
              "FREQUENCY_T_START = 1.0", "FREQUENCY_T_START = 0.0",
              ("tests/test_cfd.py::test_committed_step_frequency_is_just_below_linear_theory_at_every_fill",
               "tests/test_findings.py::test_frequency_table_of_a_pure_oscillation")),
+    Mutation("findings road table: model and record cross-level swapped", "stages/findings.py",
+             'model = np.sqrt(road_model.cross_level_variance(spec["class"], track_width, coherence=spec["coherence"]))',
+             'cross, model = np.sqrt(road_model.cross_level_variance(spec["class"], track_width, '
+             'coherence=spec["coherence"])), cross', FINDINGS_ROAD),
+    Mutation("findings road table: roll in rad printed as deg", "stages/findings.py",
+             "roll, ltr = np.degrees(q.roll_angle_rms.values), q.load_transfer_ratio_peak.values",
+             "roll, ltr = q.roll_angle_rms.values, q.load_transfer_ratio_peak.values", FINDINGS_ROAD),
+    Mutation("findings road table: cross-slope in rad printed as deg", "stages/findings.py",
+             "{np.degrees(np.arctan(cross / track_width)):.2f} deg", "{np.arctan(cross / track_width):.2f} deg",
+             FINDINGS_ROAD),
+    Mutation("findings road table: lift-off of the better side", "stages/findings.py",
+             "off = 100 * np.maximum(q.tyre_lift_off_left.values, q.tyre_lift_off_right.values)",
+             "off = 100 * np.minimum(q.tyre_lift_off_left.values, q.tyre_lift_off_right.values)", FINDINGS_ROAD),
     Mutation("theory damping: omega in place of 2 omega", "theory/modes.py",
              "np.sqrt(nu / (2 * modes.natural_frequency))", "np.sqrt(nu / (modes.natural_frequency))",
              ("tests/test_theory.py",)),
@@ -114,6 +182,8 @@ MUTATIONS = (
 
 
 def run(mutation: Mutation, python: str) -> str:
+    """Apply `mutation`, run its tests, restore the file: "caught [by <first failed test>]", "SURVIVED",
+    "stale (n matches)" or "error <pytest exit status>"."""
     path = SRC / mutation.path
     text = path.read_text()
     count = text.count(mutation.old)
@@ -125,7 +195,10 @@ def run(mutation: Mutation, python: str) -> str:
                               check=False, cwd=ROOT, capture_output=True, text=True)
     finally:
         path.write_text(text)
-    return "caught" if proc.returncode == 1 else ("SURVIVED" if proc.returncode == 0 else f"error {proc.returncode}")
+    if proc.returncode != 1:
+        return "SURVIVED" if proc.returncode == 0 else f"error {proc.returncode}"
+    failed = [line.split()[1] for line in proc.stdout.splitlines() if line.startswith("FAILED ")]
+    return f"caught by {failed[0]}" if failed else "caught"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -136,14 +209,18 @@ def main(argv: list[str] | None = None) -> int:
     chosen = [m for m in MUTATIONS if args.k.lower() in m.name.lower()]
     if args.list:
         for m in chosen:
-            print(f"{m.path:12s} {m.name}")
+            print(f"{m.path:20s} {m.name}")
         return 0
-    caught = 0
+    caught, start, stamp = 0, time.perf_counter(), time.strftime("%Y-%m-%d %H:%M %Z")
     for m in chosen:
+        t0 = time.perf_counter()
         verdict = run(m, sys.executable)
-        caught += verdict == "caught"
-        print(f"{verdict:10s} {m.path:12s} {m.name}", flush=True)
-    print(f"caught {caught}/{len(chosen)}")
+        caught += verdict.startswith("caught")
+        status, _, by = verdict.partition(" by ")
+        print(f"{status:10s} {time.perf_counter() - t0:6.1f} s  {m.path:20s} {m.name}"
+              + (f"  [{by}]" if by else ""), flush=True)
+    print(f"caught {caught}/{len(chosen)} in {time.perf_counter() - start:.0f} s "
+          f"({platform.node()}, {platform.processor() or platform.machine()}, started {stamp})")
     return 0 if caught == len(chosen) else 1
 
 
