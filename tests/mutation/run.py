@@ -109,6 +109,10 @@ MUTATIONS = (
              "threshold = band * mag.max(axis=-1, keepdims=True)",
              "threshold = band * mag[..., :1]", ("tests/test_metrics.py",)),
     # --- wheel lift-off (the unilateral tyre)
+    Mutation("LTR history: left minus right", "vehicle/simulate.py",
+             'derived["load_transfer_ratio"] = (right - left) / (right + left)',
+             'derived["load_transfer_ratio"] = (left - right) / (right + left)',
+             ("tests/test_halfcar.py", "tests/test_liftoff.py")),
     Mutation("lift-off: switch taken at the next sample, not located", "vehicle/liftoff.py",
              "x_next = _step_with_switches(modes, s, x, on, u_aug[:, k], u_aug[:, k + 1], dt)", "pass", LIFT),
     Mutation("lift-off: lifted tyre's constant force with the wrong sign", "vehicle/halfcar.py",
