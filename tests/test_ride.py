@@ -6,7 +6,7 @@ import pytest
 from sloshride.slosh import equivalent
 from sloshride.stages import extraction, ride
 from sloshride.tank import Tank
-from sloshride.vehicle import halfcar
+from sloshride.vehicle import halfcar, road
 
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 ROADS = {"bump": {"type": "bump", "shape": "cosine", "height": 0.05, "length": 0.5, "left_start": 0.5,
@@ -81,3 +81,11 @@ def test_metrics_and_their_slosh_change(stage):
     # heave does not couple to the lateral slosh in the linear model: vertical acceleration is unchanged
     acc = h.body_acceleration.sel(road="bump")
     np.testing.assert_allclose(acc.sel(slosh=0), acc.sel(slosh=1), atol=1e-9)
+
+
+def test_road_tracks_pass_the_track_width_to_the_isotropic_road():
+    # the isotropic tracks' coherence depends on the track width: the stage must hand over the vehicle's own
+    spec = {"type": "iso8608", "class": "E", "seed": 3, "coherence": "isotropic"}
+    got = ride.road_tracks(spec, name="rough", speed=10.0, duration=2.0, dt=1e-3, track_width=1.5)
+    want = road.two_track_profiles("E", 10.0, 2.0, 1e-3, 3, coherence="isotropic", track_width=1.5)
+    np.testing.assert_array_equal(got, want)
