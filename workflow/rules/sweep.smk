@@ -33,6 +33,7 @@ rule sweep_batch:
         vehicle=config["halfcar"]["vehicle"],
         hold=config["halfcar"]["hold"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
         settle_band=config["halfcar"]["settle_band"],
         tank=config["tank"],
     script:

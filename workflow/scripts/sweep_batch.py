@@ -12,7 +12,7 @@ from sloshride.vehicle import halfcar
 log = logging.getLogger(__name__)
 
 #: The halfcar config keys this stage reads (the rule passes each as its own param).
-SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "settle_band")
+SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "tyre_contact", "settle_band")
 
 
 def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, source: dict, settings: dict,
