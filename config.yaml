@@ -222,3 +222,24 @@ cfd:
     surface_points: 200
     step_spacing: 1.0e-4             # s, acceleration-table spacing around the step
     points_per_period: 200           # acceleration-table nodes per harmonic period
+
+# Coupled CFD-vehicle reference (issue 17, docs/model/coupled.md). `snakemake -j2 coupled` (needs OpenFOAM) writes
+# the CFD histories to `output_dir`; data/raw/coupled is the committed copy the default run reads (never OpenFOAM).
+coupled:
+  fills: [0.1, 0.5, 0.9]
+  roads: [bump, iso_E]
+  motion_source: theory      # half-car source of the one-way motion and of the iso_E window's largest roll
+  sources: [theory, openfoam, paper_table4]   # equivalent models compared with the CFD
+  bump_duration: 8.0         # s, first part of a bump road (the roll has decayed by ~6 s)
+  window: 10.0               # s, window of a random road around its largest roll
+  ramp: 1.0                  # s, fade-in of a window's road from a flat start
+  two_way: [bump/fill_0.100, bump/fill_0.500]   # cases iterated to the coupled solution; the others one-way only
+  tolerance: 0.01            # roll residual (r.m.s. change / r.m.s.) at convergence
+  max_iterations: 5
+  relaxation: 0.5            # first (Aitken) relaxation factor
+  scheme: aitken
+  max_roll_angle: 30.0       # deg, admissible roll of a tank motion
+  output_dir: results/coupled_cfd   # where `snakemake coupled` writes (never data/raw)
+  work_dir: results/coupled_cases   # scratch OpenFOAM cases
+  data_dir: data/raw/coupled        # committed copy read by the default run
+  runtime_min: 30            # resources.runtime per case

@@ -451,6 +451,34 @@ properties:
                                  description: "suspension damping, each side, N s/m"}
             track_width: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
                           description: "track width, m"}
+  coupled:
+    type: object
+    additionalProperties: false
+    description: coupled CFD-vehicle reference (issue 17); `snakemake coupled` needs OpenFOAM, the default run reads data_dir
+    properties:
+      fills: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1,
+              default: [0.1, 0.5, 0.9], description: "fills of the coupled cases (each a configured fill)"}
+      roads: {type: array, items: {type: string}, minItems: 1, default: [bump, iso_E],
+              description: "roads of the coupled cases (keys of roads)"}
+      motion_source: {type: string, default: theory, description: "halfcar.sources key of the one-way motion"}
+      sources: {type: array, items: {type: string}, minItems: 1, default: [theory, openfoam, paper_table4],
+                description: "halfcar.sources keys of the equivalent models compared"}
+      bump_duration: {$ref: "#/$defs/positive", default: 8.0, description: "s, span of a bump road"}
+      window: {$ref: "#/$defs/positive", default: 10.0, description: "s, window of a random road"}
+      ramp: {$ref: "#/$defs/positive", default: 1.0, description: "s, fade-in of a window"}
+      two_way: {type: array, items: {type: string, pattern: "^[A-Za-z0-9_]+/fill_0\\.\\d{3}$"}, default: [],
+                description: "cases <road>/fill_<F> iterated to the coupled solution; others one-way only"}
+      tolerance: {$ref: "#/$defs/positive", default: 0.01, description: "roll residual at convergence"}
+      max_iterations: {type: integer, minimum: 1, default: 5, description: "iterations of a two-way case"}
+      relaxation: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "first relaxation"}
+      scheme: {enum: [aitken, constant], default: aitken, description: "relaxation scheme"}
+      max_roll_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0,
+                       description: "deg, admissible roll of a tank motion"}
+      output_dir: {type: string, pattern: "^(?!data/raw)", default: results/coupled_cfd,
+                   description: "where the coupled target writes (not under data/raw)"}
+      work_dir: {type: string, default: results/coupled_cases, description: "scratch OpenFOAM cases"}
+      data_dir: {type: string, default: data/raw/coupled, description: "committed CFD histories the default run reads"}
+      runtime_min: {type: integer, minimum: 1, default: 30, description: "resources.runtime per case, min"}
   cfd:
     type: object
     additionalProperties: false

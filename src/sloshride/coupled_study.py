@@ -1,0 +1,360 @@
+"""Coupled CFD-vehicle study (issue 17): cases, CFD histories, one-way comparison, ride models.
+
+Method: ``docs/model/coupled.md``. A case is (fill, road). Its road input
+is the first ``bump_duration`` s of a ``bump`` road, or, for a random road,
+the ``window``-long span containing the largest roll of the slosh-on
+half-car (parameters of ``coupled.motion_source``), faded in over ``ramp``
+s from a flat start (:func:`sloshride.coupled.ramped_window`). The
+half-car of this stage is the linear one of :mod:`sloshride.coupled`
+(a tyre that can pull); where a tyre of the unilateral half-car
+(``halfcar.tyre_contact: unilateral``) would lift off in the same window
+is recorded per case (:func:`lift_off_time`), so a reader knows where the
+linear tyre is outside its range.
+
+:func:`run_cfd_case` (needs OpenFOAM) iterates the half-car and
+``OpenFOAMFluid`` from the equivalent model's loads on the slosh-on motion
+(so iteration 1 is the one-way check) and returns every iteration's motion,
+CFD loads and convergence record as a Dataset. :func:`ride_models` and
+:func:`load_comparison` read such Datasets (never OpenFOAM).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import xarray as xr
+
+from . import simulate
+from .coupled import (
+    CouplingError,
+    EquivalentFluid,
+    LiquidLoads,
+    OpenFOAMFluid,
+    TankMotion,
+    compare_loads,
+    couple,
+    largest_roll_window,
+    ramped_window,
+    rigid_part,
+    simulate_with_loads,
+    sloshing_part,
+)
+from .halfcar import HalfCarSystem, LiquidParameters, VehicleParameters, build_system
+from .results import TIME_ATTRS, fill_coord
+
+#: Motion outputs of the half-car that make a :class:`TankMotion`.
+MOTION_OUTPUTS = ("roll_angle", "roll_rate", "roll_acceleration", "body_acceleration")
+#: Loads compared in the one-way check.
+COMPARED = ("lateral_force", "roll_moment")
+MOTION_ATTRS = {"roll_angle": ("rad", "body (tank) roll angle"), "roll_rate": ("rad/s", "roll rate"),
+                "roll_acceleration": ("rad/s^2", "roll acceleration"),
+                "heave_acceleration": ("m/s^2", "vertical acceleration of the roll centre O")}
+LOAD_ATTRS = {"lateral_force": ("N", "lateral force of the liquid on the tank, tank frame"),
+              "vertical_force": ("N", "vertical force of the liquid on the tank, tank frame"),
+              "roll_moment": ("N m", "moment of the liquid on the tank about O, about +x (sense of roll)")}
+CFD_NOTE = ("simulation, not measurement: OpenFOAM v1912 interFoam, 2D laminar VOF (one cell across the "
+            "tank length), run at geometric scale {scale:g} (Froude-Reynolds similarity), {cell_mm:g} mm cells")
+
+
+# --------------------------------------------------------------------------- case inputs
+def case_road(tracks: np.ndarray, system_on: HalfCarSystem, *, road_type: str, dt: float, window: float,
+              ramp: float, bump_duration: float) -> tuple[np.ndarray, float]:
+    """Road input (2, n) of a case and its start time in the full record, s.
+
+    ``bump``: the first `bump_duration` s (the vehicle starts at rest on the
+    flat road before the bump). Other roads: the `window` around the
+    largest |roll| of `system_on` on `tracks` (linear tyre), ramped in.
+    """
+    if road_type == "bump":
+        n = round(bump_duration / dt) + 1
+        if n > tracks.shape[1]:
+            raise ValueError(f"coupled.bump_duration={bump_duration!r} s is longer than the road record")
+        return np.array(tracks[:, :n], dtype=float), 0.0
+    roll = simulate.simulate(system_on, tracks[None], dt, outputs=["roll_angle"])["roll_angle"][0]
+    span = largest_roll_window(np.arange(tracks.shape[1]) * dt, roll, window=window)
+    return ramped_window(tracks, span, dt=dt, ramp=ramp), span.start * dt
+
+
+def halfcar_motion(system: HalfCarSystem, road: np.ndarray, dt: float) -> tuple[TankMotion, np.ndarray]:
+    """Tank motion and load transfer ratio of `system` (linear tyre) on `road` (2, n)."""
+    out = simulate.simulate(system, road[None], dt, outputs=[*MOTION_OUTPUTS, "load_transfer_ratio"])
+    time = np.arange(road.shape[1]) * dt
+    motion = TankMotion.from_halfcar(time, {k: out[k][0] for k in MOTION_OUTPUTS}, g=system.g)
+    return motion, out["load_transfer_ratio"][0]
+
+
+def lift_off_time(system_on: HalfCarSystem, road: np.ndarray, dt: float) -> float:
+    """Seconds during which a tyre of the unilateral half-car (`system_on`) is off the ground on `road`."""
+    out = simulate.simulate(system_on, road[None], dt, outputs=["tyre_contact_left", "tyre_contact_right"],
+                            tyre_contact="unilateral")
+    off = (out["tyre_contact_left"][0] < 0.5) | (out["tyre_contact_right"][0] < 0.5)
+    return float(np.count_nonzero(off) * dt)
+
+
+def equivalent_sloshing(motion: TankMotion, liquid: LiquidParameters) -> LiquidLoads:
+    """Sloshing part (total - C3) of the equivalent model's loads under `motion`."""
+    return sloshing_part(EquivalentFluid(liquid)(motion), motion, liquid)
+
+
+def external_from(loads: LiquidLoads) -> np.ndarray:
+    """Generalised forces (n, 2) ``(Q_Z, Q_theta)`` of a sloshing part."""
+    return np.stack([loads.vertical_force, loads.roll_moment], axis=1)
+
+
+# --------------------------------------------------------------------------- CFD case (needs OpenFOAM)
+class _Recorder:
+    """Wraps a fluid; keeps every motion it was given and every load it returned."""
+
+    def __init__(self, fluid):
+        self.fluid, self.motions, self.loads = fluid, [], []
+
+    def __call__(self, motion: TankMotion) -> LiquidLoads:
+        self.motions.append(motion)
+        loads = self.fluid(motion)
+        self.loads.append(loads)
+        return loads
+
+
+def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarray, dt: float, *, case: str,
+                 max_iterations: int, tolerance: float, relaxation: float, scheme: str, attrs: Mapping
+                 ) -> xr.Dataset:
+    """Iterate half-car and CFD from the one-way start; every iteration's record as a Dataset.
+
+    ``max_iterations = 1`` is the one-way check alone (``status = one_way``).
+    A case that does not converge within ``max_iterations > 1`` is kept
+    with ``status = not_converged`` (its histories and residuals are the
+    report), never dropped.
+    """
+    liquid = system_on.liquid
+    system_off = build_system(system_on.vehicle, liquid, slosh=False, gravity_roll_stiffness=True, g=system_on.g)
+    motion_on, _ = halfcar_motion(system_on, road, dt)
+    initial = external_from(equivalent_sloshing(motion_on, liquid))
+    recorder = _Recorder(fluid)
+    try:
+        result = couple(system_off, road, dt, recorder, case=case, tolerance=tolerance,
+                        max_iterations=max_iterations, relaxation=relaxation, scheme=scheme, initial=initial)
+        history, status, message = result.history, "converged", ""
+    except CouplingError as err:
+        history, message = err.history, str(err)
+        status = "one_way" if max_iterations == 1 else "not_converged"
+    return _case_dataset(recorder, history, fluid.runs, road, dt, status=status, message=message,
+                         attrs={**attrs, "case": case, "tolerance": tolerance, "max_iterations": max_iterations,
+                                "relaxation": relaxation, "scheme": scheme})
+
+
+def _case_dataset(recorder: _Recorder, history: list[dict], runs: list[dict], road: np.ndarray, dt: float, *,
+                  status: str, message: str, attrs: Mapping) -> xr.Dataset:
+    n = len(recorder.loads)
+    time = np.arange(road.shape[1]) * dt
+    ds = xr.Dataset(coords={"iteration": ("iteration", np.arange(1, n + 1), {"long_name": "coupling iteration"}),
+                            "time": ("time", time, TIME_ATTRS)}, attrs=dict(attrs))
+    ds.attrs.update(status=status, message=message)
+    ds["road_left"] = ("time", road[0], {"units": "m", "long_name": "left road displacement (case input)"})
+    ds["road_right"] = ("time", road[1], {"units": "m", "long_name": "right road displacement (case input)"})
+    for name, (unit, long_name) in MOTION_ATTRS.items():
+        ds[name] = (("iteration", "time"), np.stack([getattr(m, name) for m in recorder.motions[:n]]),
+                    {"units": unit, "long_name": f"{long_name}, the motion given to the CFD"})
+    for name, (unit, long_name) in LOAD_ATTRS.items():
+        ds[f"cfd_{name}"] = (("iteration", "time"), np.stack([getattr(lo, name) for lo in recorder.loads]),
+                             {"units": unit, "long_name": f"{long_name} (CFD, total incl. weight)"})
+    for key, unit in (("roll_residual", "1"), ("roll_change", "1"), ("roll_rms", "rad"), ("relaxation", "1")):
+        ds[key] = ("iteration", [h.get(key, np.nan) for h in history][:n], {"units": unit})
+    ds["wall_time"] = ("iteration", [r["wall_time"] for r in runs][-n:], {"units": "s",
+                                                                          "long_name": "CFD wall time of the run"})
+    return ds
+
+
+# --------------------------------------------------------------------------- default run (reads the data)
+def cfd_sloshing(case: xr.Dataset, iteration: int, liquid: LiquidParameters, g: float) -> tuple[TankMotion,
+                                                                                                 LiquidLoads]:
+    """Motion given to the CFD at `iteration` and the sloshing part of the CFD's loads under it."""
+    it = case.sel(iteration=iteration)
+    t = case.time.values
+    motion = TankMotion(t, *(it[k].values for k in MOTION_ATTRS), g=g)
+    total = LiquidLoads(t, *(it[f"cfd_{k}"].values for k in LOAD_ATTRS))
+    return motion, sloshing_part(total, motion, liquid)
+
+
+def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *, period: float, g: float
+                    ) -> dict[str, dict[str, dict[str, float]]]:
+    """One-way check: each source's equivalent sloshing loads vs the CFD's, same motion (iteration 1)."""
+    ref_liquid = next(iter(liquids.values()))
+    motion, cfd = cfd_sloshing(case, 1, ref_liquid, g)
+    return {src: compare_loads(motion.time, equivalent_sloshing(motion, lq), cfd, period=period)
+            for src, lq in liquids.items()}
+
+
+def _ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
+    kt = system.vehicle.tyre_stiffness
+    static = np.asarray(system.static_tyre_load, dtype=float).reshape(-1)
+    left = static[0] + kt * (road[0] - state[:, 2])
+    right = static[-1] + kt * (road[1] - state[:, 3])
+    return (right - left) / (right + left)
+
+
+def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[str, LiquidParameters],
+                dt: float, g: float) -> dict[str, dict[str, np.ndarray]]:
+    """Roll, LTR and tank loads of every model on the case's road (linear tyre).
+
+    ``frozen``: liquid rigid. One entry per parameter source: the slosh-on
+    half-car with that source's equivalent model. ``one_way_cfd``: the
+    half-car with the liquid rigid plus the CFD's sloshing loads of
+    iteration 1 (computed under the motion of the slosh-on ``motion_source``
+    half-car); its tank loads are those CFD loads. ``coupled_cfd``: the same
+    with the last iteration of a converged two-way case (NaN otherwise).
+    """
+    road = np.stack([case.road_left.values, case.road_right.values])
+    ref_liquid = next(iter(liquids.values()))
+    off = build_system(vehicle, ref_liquid, slosh=False, gravity_roll_stiffness=True, g=g)
+    n = road.shape[1]
+    out: dict[str, dict[str, np.ndarray]] = {}
+    run = simulate_with_loads(off, road, dt, np.zeros((n, 2)))
+    out["frozen"] = _entry(off, run, road, rigid_part(run.motion, ref_liquid, linear=True))
+    for src, lq in liquids.items():
+        on = build_system(vehicle, lq, slosh=True, gravity_roll_stiffness=True, g=g)
+        motion, ltr = halfcar_motion(on, road, dt)
+        loads = EquivalentFluid(lq)(motion)
+        out[src] = {"roll_angle": motion.roll_angle, "load_transfer_ratio": ltr,
+                    "tank_lateral_force": loads.lateral_force, "tank_moment": loads.roll_moment}
+    last = int(case.iteration.values[-1])
+    for name, it in (("one_way_cfd", 1), ("coupled_cfd", last if case.attrs["status"] == "converged" else None)):
+        if it is None:
+            out[name] = {k: np.full(n, np.nan) for k in out["frozen"]}
+            continue
+        motion, slosh = cfd_sloshing(case, it, ref_liquid, g)
+        run = simulate_with_loads(off, road, dt, external_from(slosh))
+        total = LiquidLoads(motion.time, *(case.sel(iteration=it)[f"cfd_{k}"].values for k in LOAD_ATTRS))
+        out[name] = _entry(off, run, road, total)
+    return out
+
+
+def _entry(system: HalfCarSystem, run, road: np.ndarray, loads: LiquidLoads) -> dict[str, np.ndarray]:
+    return {"roll_angle": run.motion.roll_angle, "load_transfer_ratio": _ltr(system, run.state, road),
+            "tank_lateral_force": np.asarray(loads.lateral_force), "tank_moment": np.asarray(loads.roll_moment)}
+
+
+RIDE_ATTRS = {"roll_angle": ("rad", "body roll angle"),
+              "load_transfer_ratio": ("1", "load transfer ratio (F_zR - F_zL) / (F_zR + F_zL), linear tyre"),
+              "tank_lateral_force": ("N", "lateral force of the liquid on the tank (tank frame)"),
+              "tank_moment": ("N m", "moment of the liquid on the tank about O, about +x")}
+REFERENCES = ("coupled_cfd", "one_way_cfd")
+
+
+def ride_dataset(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: VehicleParameters,
+                 liquids: Mapping[float, Mapping[str, LiquidParameters]], *, dt: float, g: float,
+                 attrs: Mapping) -> xr.Dataset:
+    """``ride.nc``: every model's histories over (model, fill, road, time); convergence over iterations.
+
+    Cases of one road share its time axis; a shorter case is padded with NaN.
+    """
+    fills = sorted({f for f, _ in cases})
+    roads = list(dict.fromkeys(r for _, r in cases))
+    n_time = max(c.sizes["time"] for c in cases.values())
+    n_iter = max(c.sizes["iteration"] for c in cases.values())
+    models = None
+    data: dict[str, np.ndarray] = {}
+    conv = {k: np.full((len(fills), len(roads), n_iter), np.nan) for k in ("roll_residual", "roll_change",
+                                                                           "wall_time")}
+    status = np.full((len(fills), len(roads)), "", dtype=object)
+    lift = np.full((len(fills), len(roads)), np.nan)
+    for (fill, road), case in cases.items():
+        i, j = fills.index(fill), roads.index(road)
+        res = ride_models(case, vehicle, liquids[fill], dt, g)
+        if models is None:
+            models = list(res)
+            data = {k: np.full((len(models), len(fills), len(roads), n_time), np.nan) for k in RIDE_ATTRS}
+        for m, entry in enumerate(models):
+            for k in RIDE_ATTRS:
+                data[k][m, i, j, :case.sizes["time"]] = res[entry][k]
+        for k in conv:
+            conv[k][i, j, :case.sizes["iteration"]] = case[k].values
+        status[i, j] = case.attrs["status"]
+        lift[i, j] = float(case.attrs.get("lift_off_time_unilateral", np.nan))
+    ds = xr.Dataset(coords={"model": ("model", models, {"long_name": "vehicle / liquid model"}),
+                            "fill": fill_coord(fills), "road": ("road", roads, {"long_name": "road profile"}),
+                            "time": ("time", np.arange(n_time) * dt, TIME_ATTRS),
+                            "iteration": ("iteration", np.arange(1, n_iter + 1), {"long_name": "coupling iteration"})},
+                    attrs=dict(attrs))
+    for k, (unit, long_name) in RIDE_ATTRS.items():
+        ds[k] = (("model", "fill", "road", "time"), data[k], {"units": unit, "long_name": long_name})
+    ds["convergence"] = (("fill", "road", "iteration"), conv["roll_residual"],
+                         {"units": "1", "long_name": "roll residual per iteration: r.m.s. change of the roll an "
+                          "unrelaxed update makes / its r.m.s. (criterion < coupled.tolerance)"})
+    ds["roll_change"] = (("fill", "road", "iteration"), conv["roll_change"],
+                         {"units": "1", "long_name": "r.m.s. change of the roll from the previous iteration / r.m.s."})
+    ds["cfd_wall_time"] = (("fill", "road", "iteration"), conv["wall_time"], {"units": "s"})
+    ds["cfd_status"] = (("fill", "road"), status.astype(str),
+                        {"long_name": "one_way (iteration 1 only), converged or not_converged (two-way)"})
+    ds["lift_off_time_unilateral"] = (("fill", "road"), lift,
+                                      {"units": "s", "long_name": "time a tyre of the unilateral slosh-on half-car "
+                                       "(motion source) is off the ground in the case window; the models here "
+                                       "use a linear tyre"})
+    return ds
+
+
+def metrics_dataset(ride: xr.Dataset, comparisons: Mapping[tuple[float, str], Mapping], *, attrs: Mapping
+                    ) -> xr.Dataset:
+    """``ride_metrics.nc``: r.m.s. roll, peak |LTR|, their errors against each CFD reference; one-way load errors."""
+    roll, ltr = ride.roll_angle, ride.load_transfer_ratio
+    ds = xr.Dataset(attrs=dict(attrs))
+    ds["roll_rms"] = np.sqrt((roll**2).mean("time", skipna=True)).assign_attrs(units="rad", long_name="r.m.s. roll")
+    ds["peak_ltr"] = abs(ltr).max("time", skipna=True).assign_attrs(units="1", long_name="peak |LTR|")
+    ref = xr.DataArray(list(REFERENCES), dims="reference", attrs={"long_name": "CFD reference of the errors"})
+    ds = ds.assign_coords(reference=ref)
+    rr = ds.roll_rms.sel(model=ref)
+    ds["roll_rms_error"] = ((ds.roll_rms - rr) / rr).assign_attrs(units="1", long_name="relative error of r.m.s. roll")
+    pr = ds.peak_ltr.sel(model=ref)
+    ds["peak_ltr_error"] = ((ds.peak_ltr - pr) / pr).assign_attrs(units="1", long_name="relative error of peak |LTR|")
+    diff = roll - roll.sel(model=ref)
+    span = roll.sel(model=ref).max("time") - roll.sel(model=ref).min("time")
+    ds["roll_nrmse"] = (np.sqrt((diff**2).mean("time", skipna=True)) / span).assign_attrs(
+        units="1", long_name="r.m.s. roll difference / range of the reference roll")
+    for k in ("roll_rms_error", "peak_ltr_error", "roll_nrmse"):
+        ds[k] = ds[k].drop_vars("model").rename(reference="reference") if "model" in ds[k].coords else ds[k]
+    sources = list(next(iter(comparisons.values())))
+    stats = ("nrmse", "peak_error", "lag", "correlation")
+    arr = np.full((len(sources), ride.fill.size, ride.road.size, len(COMPARED), len(stats)), np.nan)
+    for (fill, road), comp in comparisons.items():
+        i, j = list(ride.fill.values).index(fill), list(ride.road.values).index(road)
+        for s, src in enumerate(sources):
+            for c, load in enumerate(COMPARED):
+                for q, stat in enumerate(stats):
+                    arr[s, i, j, c, q] = comp[src][load].get(stat, np.nan)
+    ds = ds.assign_coords(source=("source", sources, {"long_name": "equivalent-model parameter source"}),
+                          load=("load", list(COMPARED)), statistic=("statistic", list(stats)))
+    ds["one_way_sloshing_error"] = (("source", "fill", "road", "load", "statistic"), arr,
+                                    {"long_name": "one-way check: equivalent sloshing loads vs the CFD's under the "
+                                     "same motion (nrmse over the CFD range, peak error relative to the CFD peak, "
+                                     "lag in s (model behind CFD > 0), correlation)"})
+    return ds
+
+
+def case_key(road: str, fill: float) -> str:
+    """Name ``<road>/fill_<F:.3f>`` of a case (config ``coupled.two_way``, file names)."""
+    return f"{road}/fill_{fill:.3f}"
+
+
+
+
+# --------------------------------------------------------------------------- stage entry points
+def case_liquid(parameters: xr.Dataset, *, tank, fill: float, method: str, allow_flagged: bool,
+                source: str) -> LiquidParameters:
+    """LiquidParameters of one source at `fill` (``halfcar.sources.<source>`` semantics)."""
+    from .ride import liquid_at, select_parameters
+    p = select_parameters(parameters, method=method, fills=[fill], tank=tank, allow_flagged=allow_flagged,
+                          source=source)
+    return liquid_at(tank, fill, p.sel(fill=fill))
+
+
+def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: str, road_spec: Mapping, dt: float,
+               duration: float, window: float, ramp: float, bump_duration: float
+               ) -> tuple[HalfCarSystem, np.ndarray, float]:
+    """Slosh-on half-car of the motion source, the case's road input and its start in the full record."""
+    from .ride import road_tracks
+    on = build_system(vehicle, liquid, slosh=True, gravity_roll_stiffness=True)
+    tracks = road_tracks(road_spec, name=road, speed=vehicle.speed, duration=duration, dt=dt,
+                         track_width=vehicle.track_width)
+    u, t0 = case_road(tracks, on, road_type=road_spec["type"], dt=dt, window=window, ramp=ramp,
+                      bump_duration=bump_duration)
+    return on, u, t0

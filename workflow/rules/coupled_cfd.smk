@@ -1,0 +1,69 @@
+# Coupled CFD-vehicle reference (issue 17, docs/model/coupled.md): `snakemake -j2 coupled` needs OpenFOAM and
+# writes the CFD histories to config `coupled.output_dir`. No rule writes data/raw/coupled: the committed copy
+# is made by hand from this output after its checks pass, so the default run never runs OpenFOAM.
+
+
+COUPLED_OUT = config["coupled"]["output_dir"]
+
+
+rule coupled:
+    input:
+        expand(f"{COUPLED_OUT}/{{case}}.nc", case=coupled_cases()),
+        f"{COUPLED_OUT}/exact_checks.json",
+
+
+rule coupled_exact_checks:
+    output:
+        f"{COUPLED_OUT}/exact_checks.json",
+    log:
+        "logs/coupled/exact_checks.log",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        tank=config["tank"],
+        settings=config["cfd"]["settings"],
+        work_dir=f"{config['coupled']['work_dir']}/exact_checks",
+        foam_bashrc=config["cfd"]["foam_bashrc"],
+        niceness=config["cfd"]["niceness"],
+    script:
+        "../scripts/coupled_exact_checks.py"
+
+
+rule coupled_cfd_case:
+    input:
+        parameters=f"results/parameters/{config['coupled']['motion_source']}.nc",
+    output:
+        f"{COUPLED_OUT}/{{road}}/fill_{{fill}}.nc",
+    log:
+        "logs/coupled/{road}/fill_{fill}.log",
+    benchmark:
+        "benchmarks/coupled/{road}/fill_{fill}.tsv"
+    wildcard_constraints:
+        fill=r"\d\.\d{3}",
+    resources:
+        runtime=config["coupled"]["runtime_min"],
+        mem_mb=1500,
+    params:
+        tank=config["tank"],
+        source=config["halfcar"]["sources"][config["coupled"]["motion_source"]],
+        motion_source=config["coupled"]["motion_source"],
+        vehicle=config["halfcar"]["vehicle"],
+        dt=config["halfcar"]["dt"],
+        duration=config["halfcar"]["duration"],
+        road_spec=lambda w: config["roads"][w.road],
+        window=config["coupled"]["window"],
+        ramp=config["coupled"]["ramp"],
+        bump_duration=config["coupled"]["bump_duration"],
+        two_way=config["coupled"]["two_way"],
+        tolerance=config["coupled"]["tolerance"],
+        max_iterations=config["coupled"]["max_iterations"],
+        relaxation=config["coupled"]["relaxation"],
+        scheme=config["coupled"]["scheme"],
+        max_roll_angle=config["coupled"]["max_roll_angle"],
+        settings=config["cfd"]["settings"],
+        work_dir=config["coupled"]["work_dir"],
+        foam_bashrc=config["cfd"]["foam_bashrc"],
+        niceness=config["cfd"]["niceness"],
+    script:
+        "../scripts/coupled_cfd_case.py"
