@@ -21,6 +21,7 @@ CFD loads and convergence record as a Dataset. :func:`ride_models` and
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -106,31 +107,43 @@ def external_from(loads: LiquidLoads) -> np.ndarray:
 class _Recorder:
     """Wraps a fluid; keeps every motion it was given and every load it returned."""
 
-    def __init__(self, fluid):
-        self.fluid, self.motions, self.loads = fluid, [], []
+    def __init__(self, fluid, after=None):
+        self.fluid, self.motions, self.loads, self.after = fluid, [], [], after
 
     def __call__(self, motion: TankMotion) -> LiquidLoads:
         self.motions.append(motion)
         loads = self.fluid(motion)
         self.loads.append(loads)
+        if self.after is not None:
+            self.after(self)
         return loads
 
 
 def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarray, dt: float, *, case: str,
-                 max_iterations: int, tolerance: float, relaxation: float, scheme: str, attrs: Mapping
-                 ) -> xr.Dataset:
+                 max_iterations: int, tolerance: float, relaxation: float, scheme: str, attrs: Mapping,
+                 checkpoint: str | Path | None = None) -> xr.Dataset:
     """Iterate half-car and CFD from the one-way start; every iteration's record as a Dataset.
 
     ``max_iterations = 1`` is the one-way check alone (``status = one_way``).
     A case that does not converge within ``max_iterations > 1`` is kept
     with ``status = not_converged`` (its histories and residuals are the
-    report), never dropped.
+    report), never dropped. With `checkpoint`, the records so far are
+    written there after every CFD run (``status = incomplete``; residuals
+    of the last run not yet known), so an interrupted case keeps its runs.
     """
     liquid = system_on.liquid
     system_off = build_system(system_on.vehicle, liquid, slosh=False, gravity_roll_stiffness=True, g=system_on.g)
     motion_on, _ = halfcar_motion(system_on, road, dt)
     initial = external_from(equivalent_sloshing(motion_on, liquid))
-    recorder = _Recorder(fluid)
+    attrs = {**attrs, "case": case, "tolerance": tolerance, "max_iterations": max_iterations,
+             "relaxation": relaxation, "scheme": scheme}
+
+    def save(rec: _Recorder) -> None:
+        from .results import write_netcdf
+        write_netcdf(_case_dataset(rec, [], fluid.runs, road, dt, status="incomplete", message="", attrs=attrs),
+                     checkpoint)
+
+    recorder = _Recorder(fluid, save if checkpoint is not None else None)
     try:
         result = couple(system_off, road, dt, recorder, case=case, tolerance=tolerance,
                         max_iterations=max_iterations, relaxation=relaxation, scheme=scheme, initial=initial)
@@ -138,9 +151,7 @@ def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarra
     except CouplingError as err:
         history, message = err.history, str(err)
         status = "one_way" if max_iterations == 1 else "not_converged"
-    return _case_dataset(recorder, history, fluid.runs, road, dt, status=status, message=message,
-                         attrs={**attrs, "case": case, "tolerance": tolerance, "max_iterations": max_iterations,
-                                "relaxation": relaxation, "scheme": scheme})
+    return _case_dataset(recorder, history, fluid.runs, road, dt, status=status, message=message, attrs=attrs)
 
 
 def _case_dataset(recorder: _Recorder, history: list[dict], runs: list[dict], road: np.ndarray, dt: float, *,
@@ -159,7 +170,8 @@ def _case_dataset(recorder: _Recorder, history: list[dict], runs: list[dict], ro
         ds[f"cfd_{name}"] = (("iteration", "time"), np.stack([getattr(lo, name) for lo in recorder.loads]),
                              {"units": unit, "long_name": f"{long_name} (CFD, total incl. weight)"})
     for key, unit in (("roll_residual", "1"), ("roll_change", "1"), ("roll_rms", "rad"), ("relaxation", "1")):
-        ds[key] = ("iteration", [h.get(key, np.nan) for h in history][:n], {"units": unit})
+        values = [h.get(key, np.nan) for h in history][:n]
+        ds[key] = ("iteration", values + [np.nan] * (n - len(values)), {"units": unit})
     ds["wall_time"] = ("iteration", [r["wall_time"] for r in runs][-n:], {"units": "s",
                                                                           "long_name": "CFD wall time of the run"})
     return ds
@@ -358,3 +370,37 @@ def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: st
     u, t0 = case_road(tracks, on, road_type=road_spec["type"], dt=dt, window=window, ramp=ramp,
                       bump_duration=bump_duration)
     return on, u, t0
+
+
+def read_motion_table(path: str | Path) -> np.ndarray:
+    """Rows (n, 10) of a case's ``constant/acceleration.dat`` (model units, as written)."""
+    lines = Path(path).read_text().splitlines()
+    rows = [[float(v) for v in ln.replace("(", " ").replace(")", " ").split()] for ln in lines[2:-1]]
+    if len(rows) != int(lines[0]) or any(len(r) != 10 for r in rows):
+        raise ValueError(f"{path}: expected {lines[0]} rows of 10 numbers (t and three vectors)")
+    return np.array(rows)
+
+
+def run_statistics(case_dir: str | Path, log: str | Path, *, scale: float) -> dict:
+    """Cells, steps, time steps (physical s), liquid-volume drift and table-vs-log acceleration error of one run.
+
+    ``acceleration_error``: max over steps of |a - a_table| (m/s^2) for the three linear components
+    the solver logged against the table through OpenFOAM's spline (:func:`sloshride.cfd_case.openfoam_spline`).
+    """
+    import re
+
+    from .cfd_case import openfoam_spline
+    text = Path(log).read_text()
+    cells = re.search(r"nCells:\s*(\d+)", text)
+    build = re.search(r"^Build\s*:\s*(.+)$", text, re.M)
+    dts = np.array([float(v) for v in re.findall(r"^deltaT = (\S+)$", text, re.M)])
+    pat = re.compile(r"Time = (\S+) accelerations: \(\((\S+) (\S+) (\S+)\)")
+    logged = np.array([[float(m[i]) for i in range(1, 5)] for m in pat.finditer(text)])
+    table = read_motion_table(Path(case_dir) / "constant" / "acceleration.dat")
+    expected = np.stack([openfoam_spline(logged[:, 0], table[:, 0], table[:, k]) for k in (1, 2, 3)], axis=1)
+    vol = np.loadtxt(Path(case_dir) / "postProcessing/liquidVolume/0/volFieldValue.dat", comments="#", ndmin=2)
+    root = np.sqrt(scale)
+    return {"openfoam_build": build[1].strip() if build else "unknown", "cells": int(cells[1]) if cells else -1,
+            "steps": int(dts.size), "dt_median": float(np.median(dts) / root), "dt_min": float(dts.min() / root),
+            "volume_drift": float(np.max(np.abs(vol[:, 1] / vol[0, 1] - 1.0))),
+            "acceleration_error": float(np.max(np.abs(logged[:, 1:] - expected)))}

@@ -48,7 +48,8 @@ def main(parameters: str, output: str, *, road: str, fill: float, p: dict) -> No
              "settings": json.dumps({k: v for k, v in p.items() if k != "road_spec"} | {"road_spec": p["road_spec"]},
                                     sort_keys=True, default=str)}
     ds = cs.run_cfd_case(fluid, on, u, p["dt"], case=key, max_iterations=iterations, tolerance=p["tolerance"],
-                         relaxation=p["relaxation"], scheme=p["scheme"], attrs=attrs)
+                         relaxation=p["relaxation"], scheme=p["scheme"], attrs=attrs,
+                         checkpoint=f"{p['work_dir']}/{key}/partial.nc")
     ds.attrs["total_wall_time"] = time.perf_counter() - start
     log.info("%s: %s after %d iteration(s); residuals %s; wall %.0f s", key, ds.attrs["status"],
              ds.sizes["iteration"], [round(float(v), 4) for v in ds.roll_residual.values], ds.attrs["total_wall_time"])
