@@ -65,9 +65,9 @@ def full_tank_roll(tank: Tank, work_dir: Path, settings: CaseSettings, **run_opt
     return {"check": "full tank under roll (F = 1, 5 deg sin(2 pi t), 1 s)", "wall_time_s": wall,
             "lateral_force_error": float(np.max(np.abs(fy[keep] - rigid.lateral_force[keep]))) / peak,
             "vertical_force_error": float(np.max(np.abs(fz[keep] - rigid.vertical_force[keep]))) / peak,
-            "force_error_scale": "peak rigid lateral force m |g_eff,y - a_C,y|, N: %.6g" % peak,
+            "force_error_scale": f"peak rigid lateral force m |g_eff,y - a_C,y|, N: {peak:.6g}",
             "moment_error": float(np.max(np.abs(mx[keep] + tank.radius * fy[keep]))) / spin,
-            "moment_error_scale": "spin inertia moment m R^2 / 2 max|theta''|, N m: %.6g" % spin}
+            "moment_error_scale": f"spin inertia moment m R^2 / 2 max|theta''|, N m: {spin:.6g}"}
 
 
 def tilted_rest(tank: Tank, work_dir: Path, settings: CaseSettings, **run_options) -> dict:
@@ -87,7 +87,7 @@ def tilted_rest(tank: Tank, work_dir: Path, settings: CaseSettings, **run_option
     return {"check": "half-full tank at rest under a constant 5 deg roll, tilted start, 2 s", "wall_time_s": wall,
             "force_error": float(np.max(np.abs(f - target))) / weight, "force_error_scale": "liquid weight m g",
             "moment_error": float(np.max(np.abs(moment["total_x"].to_numpy() / target_m - 1.0))),
-            "moment_error_scale": "m g R sin(theta), N m: %.6g" % target_m}
+            "moment_error_scale": f"m g R sin(theta), N m: {target_m:.6g}"}
 
 
 def lateral_as_motion(tank: Tank, work_dir: Path, settings: CaseSettings, **run_options) -> dict:
@@ -103,7 +103,7 @@ def lateral_as_motion(tank: Tank, work_dir: Path, settings: CaseSettings, **run_
     same_shape = m_step.shape == m_motion.shape
     diff = float(np.max(np.abs(m_step.to_numpy() - m_motion.to_numpy()))) if same_shape else float("inf")
     return {"check": "pure lateral step (5 m/s^2, 0.1 s, F = 0.5, 0.5 s) as motion vs step case",
-            "wall_time_s": wall1 + wall2, "max_moment_difference_Nm": diff, "rows": int(len(m_step)),
+            "wall_time_s": wall1 + wall2, "max_moment_difference_Nm": diff, "rows": len(m_step),
             "identical": bool(same_shape and diff == 0.0)}
 
 

@@ -279,8 +279,8 @@ def ride_dataset(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: Vehicle
         for m, entry in enumerate(models):
             for k in RIDE_ATTRS:
                 data[k][m, i, j, :case.sizes["time"]] = res[entry][k]
-        for k in conv:
-            conv[k][i, j, :case.sizes["iteration"]] = case[k].values
+        for k, values in conv.items():
+            values[i, j, :case.sizes["iteration"]] = case[k].values
         status[i, j] = case.attrs["status"]
         lift[i, j] = float(case.attrs.get("lift_off_time_unilateral", np.nan))
     ds = xr.Dataset(coords={"model": ("model", models, {"long_name": "vehicle / liquid model"}),
@@ -392,8 +392,8 @@ def run_statistics(case_dir: str | Path, log: str | Path, *, scale: float) -> di
     from .cfd_case import openfoam_spline
     text = Path(log).read_text()
     cells = re.search(r"nCells:\s*(\d+)", text)
-    build = re.search(r"^Build\s*:\s*(.+)$", text, re.M)
-    dts = np.array([float(v) for v in re.findall(r"^deltaT = (\S+)$", text, re.M)])
+    build = re.search(r"^Build\s*:\s*(.+)$", text, re.MULTILINE)
+    dts = np.array([float(v) for v in re.findall(r"^deltaT = (\S+)$", text, re.MULTILINE)])
     pat = re.compile(r"Time = (\S+) accelerations: \(\((\S+) (\S+) (\S+)\)")
     logged = np.array([[float(m[i]) for i in range(1, 5)] for m in pat.finditer(text)])
     table = read_motion_table(Path(case_dir) / "constant" / "acceleration.dat")
@@ -404,3 +404,27 @@ def run_statistics(case_dir: str | Path, log: str | Path, *, scale: float) -> di
             "steps": int(dts.size), "dt_median": float(np.median(dts) / root), "dt_min": float(dts.min() / root),
             "volume_drift": float(np.max(np.abs(vol[:, 1] / vol[0, 1] - 1.0))),
             "acceleration_error": float(np.max(np.abs(logged[:, 1:] - expected)))}
+
+
+def reference_note(case: xr.Dataset) -> str:
+    """Caption text naming what the CFD reference is (from a case file's provenance)."""
+    return (f"CFD reference: {case.attrs.get('data_provenance', 'unknown')}; half-car linear tyre; one_way_cfd = "
+            "half-car with the CFD's sloshing loads under the slosh-on motion, coupled_cfd = converged two-way")
+
+
+def coupled_stage(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: VehicleParameters,
+                  liquids: Mapping[float, Mapping[str, LiquidParameters]], *, dt: float, g: float,
+                  settings: Mapping) -> tuple[xr.Dataset, xr.Dataset]:
+    """``ride.nc`` and ``ride_metrics.nc`` of the committed CFD cases (lag window: the first source's period)."""
+    import json
+    first = next(iter(cases.values()))
+    attrs = {"title": "sloshride coupled CFD-vehicle reference (issue 17)", "stage": "coupled",
+             "cfd_reference_note": reference_note(first), "data_provenance": first.attrs.get("data_provenance", ""),
+             "settings": json.dumps(dict(settings), sort_keys=True, default=str)}
+    ride = ride_dataset(cases, vehicle, liquids, dt=dt, g=g, attrs=attrs)
+    comparisons = {}
+    for (fill, road), case in cases.items():
+        lq = next(iter(liquids[fill].values()))
+        period = 2 * np.pi / np.sqrt(lq.stiffness / lq.sloshing_mass)
+        comparisons[(fill, road)] = load_comparison(case, liquids[fill], period=period, g=g)
+    return ride, metrics_dataset(ride, comparisons, attrs=attrs)

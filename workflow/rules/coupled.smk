@@ -14,3 +14,39 @@ def coupled_cases():
         if key not in names:
             raise ValueError(f"coupled.two_way[{i}] = {key!r} is not a coupled case; cases: {', '.join(names)}")
     return names
+
+
+COUPLED_DATA = config["coupled"]["data_dir"]
+
+
+rule coupled_ride:
+    input:
+        cases=[f"{COUPLED_DATA}/{c}.nc" for c in coupled_cases()],
+        parameters=[f"results/parameters/{s}.nc" for s in config["coupled"]["sources"]],
+    output:
+        ride="results/coupled/ride.nc",
+        metrics="results/coupled/ride_metrics.nc",
+        histories=[
+            report(f"results/coupled/histories_{r}.png", caption="../report/coupled_histories.rst",
+                   category="Coupled CFD")
+            for r in config["coupled"]["roads"]
+        ],
+        errors_one_way=report("results/coupled/errors_one_way.png", caption="../report/coupled_errors.rst",
+                              category="Coupled CFD"),
+        errors_coupled=report("results/coupled/errors_coupled.png", caption="../report/coupled_errors.rst",
+                              category="Coupled CFD"),
+    log:
+        "logs/coupled/ride.log",
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        tank=config["tank"],
+        sources=config["coupled"]["sources"],
+        halfcar_sources=config["halfcar"]["sources"],
+        roads=config["coupled"]["roads"],
+        vehicle=config["halfcar"]["vehicle"],
+        dt=config["halfcar"]["dt"],
+        g=9.81,
+    script:
+        "../scripts/coupled_ride.py"

@@ -1,0 +1,138 @@
+"""The coupled study's records and models (sloshride.coupled_study) against a stand-in fluid, no OpenFOAM.
+
+References independent of the code under test: the monolithic slosh-on half-car
+(`simulate.simulate`, its own block algorithm and output matrices) for the
+half-car driven by a fluid that *is* the equivalent model; the same for the
+load transfer ratio of the frozen liquid.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sloshride import GRAVITY as G
+from sloshride import road as roads
+from sloshride import simulate as sim
+from sloshride.coupled import EquivalentFluid
+from sloshride.coupled_study import (
+    case_road,
+    load_comparison,
+    read_motion_table,
+    ride_models,
+    run_cfd_case,
+)
+from sloshride.halfcar import LiquidParameters, VehicleParameters, build_system
+from sloshride.tank import Tank
+
+TANK = Tank(0.3, 1.0, 1000.0)
+VEHICLE = VehicleParameters()
+DT = 0.002
+
+
+def liquid(fill: float, *, share: float = 0.5, omega: float = 6.0, xi: float = 0.05) -> LiquidParameters:
+    m1 = share * float(TANK.liquid_mass(fill))
+    return LiquidParameters.from_tank(TANK, fill, sloshing_mass=m1, stiffness=m1 * omega**2,
+                                      damping=2 * xi * omega * m1, fixed_height=TANK.radius,
+                                      sloshing_height=TANK.radius - G / omega**2)
+
+
+def bump(duration: float = 4.0) -> np.ndarray:
+    t = roads.time_grid(duration, DT)
+    return roads.two_track_bump(t, speed=1.4, height=0.05, length=0.5, left_start=1.0, right_start=1.5,
+                                shape="cosine")
+
+
+class Stand:
+    """A "CFD" that is an equivalent model (optionally with another fixed-part inertia); records runs."""
+
+    def __init__(self, lq: LiquidParameters, fixed_inertia: float | None = None):
+        self.fluid, self.runs = EquivalentFluid(lq, fixed_inertia=fixed_inertia), []
+
+    def __call__(self, motion):
+        self.runs.append({"wall_time": 0.5})
+        return self.fluid(motion)
+
+
+def _case(lq, fluid, *, max_iterations=8, checkpoint=None):
+    on = build_system(VEHICLE, lq, slosh=True)
+    ds = run_cfd_case(fluid, on, bump(), DT, case="bump/fill_0.500", max_iterations=max_iterations, tolerance=0.01,
+                      relaxation=1.0, scheme="aitken", attrs={"fill": lq.fill, "road": "bump"}, checkpoint=checkpoint)
+    return on, ds
+
+
+def test_equivalent_fluid_case_is_the_monolithic_halfcar():
+    lq = liquid(0.5)
+    on, ds = _case(lq, Stand(lq))
+    assert ds.attrs["status"] == "converged" and ds.sizes["iteration"] == 1
+    ref = sim.simulate(on, bump()[None], DT, outputs=["roll_angle", "load_transfer_ratio"])
+    models = ride_models(ds, VEHICLE, {"theory": lq}, DT, G)
+    for name in ("one_way_cfd", "coupled_cfd", "theory"):
+        roll = models[name]["roll_angle"]
+        assert np.sqrt(np.mean((roll - ref["roll_angle"][0]) ** 2) / np.mean(ref["roll_angle"][0] ** 2)) < 1e-4
+        np.testing.assert_allclose(models[name]["load_transfer_ratio"], ref["load_transfer_ratio"][0],
+                                   atol=1e-4 * np.max(np.abs(ref["load_transfer_ratio"][0])))
+    # the motion the CFD saw is the slosh-on half-car's (iteration 1 = the one-way check), up to the first-order
+    # hold of the loads against the monolithic block algorithm (O(dt^2), docs/model/coupled.md: ~1e-5 at 2 ms)
+    peak = np.max(np.abs(ref["roll_angle"][0]))
+    np.testing.assert_allclose(ds.roll_angle.sel(iteration=1), ref["roll_angle"][0], rtol=0, atol=1e-4 * peak)
+
+
+def test_frozen_ltr_from_states_matches_the_output_matrices():
+    lq = liquid(0.3)
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    off = build_system(VEHICLE, lq, slosh=False)
+    ref = sim.simulate(off, bump()[None], DT, outputs=["roll_angle", "load_transfer_ratio"])
+    frozen = ride_models(ds, VEHICLE, {"theory": lq}, DT, G)["frozen"]
+    np.testing.assert_allclose(frozen["load_transfer_ratio"], ref["load_transfer_ratio"][0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(frozen["roll_angle"], ref["roll_angle"][0], rtol=0, atol=1e-9)
+    # frozen liquid: tank moment = (C3) m h_c g theta - J theta''
+    assert np.max(np.abs(frozen["tank_moment"])) > 0
+
+
+def test_one_way_comparison_of_the_model_with_itself_and_with_another_inertia():
+    lq = liquid(0.5)
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    same = load_comparison(ds, {"theory": lq}, period=1.0, g=G)["theory"]
+    for load in ("lateral_force", "roll_moment"):
+        assert same[load]["nrmse"] < 1e-9 and same[load]["lag"] == 0.0
+    other = LiquidParameters.from_tank(TANK, 0.5, sloshing_mass=lq.sloshing_mass, stiffness=lq.stiffness * 1.3,
+                                       damping=lq.damping, fixed_height=lq.fixed_height,
+                                       sloshing_height=lq.sloshing_height)
+    differ = load_comparison(ds, {"theory": lq, "stiffer": other}, period=1.0, g=G)["stiffer"]
+    assert differ["lateral_force"]["nrmse"] > 0.01
+
+
+def test_a_case_that_does_not_converge_is_kept_and_named(tmp_path):
+    lq = liquid(0.9, share=0.2)
+    fluid = Stand(lq, fixed_inertia=0.6 * lq.rigid_roll_inertia)  # the CFD's missing spin inertia
+    _, one = _case(lq, fluid, max_iterations=1, checkpoint=tmp_path / "partial.nc")
+    assert one.attrs["status"] == "one_way" and one.sizes["iteration"] == 1
+    assert one.roll_residual.item() > 0.01
+    partial = xr.open_dataset(tmp_path / "partial.nc")
+    assert partial.attrs["status"] == "incomplete" and partial.sizes["iteration"] == 1
+    _, two = _case(lq, Stand(lq, fixed_inertia=0.6 * lq.rigid_roll_inertia), max_iterations=2)
+    assert two.attrs["status"] == "not_converged" and "bump/fill_0.500" in two.attrs["message"]
+    assert two.sizes["iteration"] == 2 and np.all(np.isfinite(two.roll_residual))
+    _, conv = _case(lq, Stand(lq, fixed_inertia=0.6 * lq.rigid_roll_inertia), max_iterations=10)
+    assert conv.attrs["status"] == "converged" and conv.roll_residual.values[-1] < 0.01
+
+
+def test_bump_case_road_and_window():
+    lq = liquid(0.5)
+    on = build_system(VEHICLE, lq, slosh=True)
+    tracks = bump(6.0)
+    u, t0 = case_road(tracks, on, road_type="bump", dt=DT, window=3.0, ramp=0.5, bump_duration=4.0)
+    assert t0 == 0.0 and u.shape == (2, round(4.0 / DT) + 1)
+    u, t0 = case_road(tracks, on, road_type="iso8608", dt=DT, window=3.0, ramp=0.5, bump_duration=4.0)
+    assert u.shape == (2, round(3.0 / DT) + 1) and np.all(u[:, 0] == 0.0)
+    with pytest.raises(ValueError, match="coupled.bump_duration"):
+        case_road(tracks, on, road_type="bump", dt=DT, window=3.0, ramp=0.5, bump_duration=60.0)
+
+
+def test_read_motion_table_rejects_a_bad_file(tmp_path):
+    path = tmp_path / "acceleration.dat"
+    path.write_text("2\n(\n(0 ((0 1 2) (0 0 0) (0 0 0)))\n)\n")
+    with pytest.raises(ValueError, match="expected 2 rows of 10 numbers"):
+        read_motion_table(path)
