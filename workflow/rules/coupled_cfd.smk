@@ -10,6 +10,27 @@ rule coupled:
     input:
         expand(f"{COUPLED_OUT}/{{case}}.nc", case=coupled_cases()),
         f"{COUPLED_OUT}/exact_checks.json",
+        f"{COUPLED_OUT}/PROVENANCE.md",
+
+
+rule coupled_provenance:
+    input:
+        cases=expand(f"{COUPLED_OUT}/{{case}}.nc", case=coupled_cases()),
+        checks=f"{COUPLED_OUT}/exact_checks.json",
+    output:
+        f"{COUPLED_OUT}/PROVENANCE.md",
+    log:
+        "logs/coupled/provenance.log",
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        names=coupled_cases(),
+        work_dir=config["coupled"]["work_dir"],
+        settings=config["cfd"]["settings"],
+        coupled=config["coupled"],
+    script:
+        "../scripts/coupled_provenance.py"
 
 
 rule coupled_exact_checks:

@@ -1,0 +1,30 @@
+"""PROVENANCE.md of the coupled CFD histories (run statistics read from the scratch case directories)."""
+
+import datetime
+import json
+from pathlib import Path
+
+import xarray as xr
+
+from sloshride import coupled_study as cs
+from sloshride import runlog
+
+
+def main(cases: list[str], checks: str, output: str, *, names: list[str], work_dir: str, settings: dict,
+         coupled: dict) -> None:
+    data = {name: xr.load_dataset(path) for name, path in zip(names, cases)}
+    runs = {}
+    for name, ds in data.items():
+        runs[name] = [cs.run_statistics(Path(work_dir) / name / f"iter_{k:02d}",
+                                        Path(work_dir) / name / f"iter_{k:02d}.log", scale=settings["scale"])
+                      for k in ds.iteration.values]
+    date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    cs.write_provenance(output, data, runs, json.loads(Path(checks).read_text()), settings=settings,
+                        coupled=coupled, date=date)
+
+
+if __name__ == "__main__":
+    runlog.configure(snakemake.log[0])  # noqa: F821
+    p = snakemake.params  # noqa: F821
+    main(list(snakemake.input.cases), snakemake.input.checks, snakemake.output[0], names=p.names,  # noqa: F821
+         work_dir=p.work_dir, settings=p.settings, coupled=p.coupled)
