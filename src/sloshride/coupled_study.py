@@ -491,3 +491,26 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
     lines += ["", (f"Sum of case wall times: {total:.0f} s (two cases at a time on a shared 2-core machine, "
               "solver at nice 10).")]
     Path(path).write_text("\n".join(lines) + "\n")
+
+
+def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[Path]:
+    """Copy the case files `names` (``<road>/fill_<F>``) and PROVENANCE.md / exact_checks.json to `dst_dir`.
+
+    The (iteration, time) histories are stored as float32 with zlib (about 7 significant digits: far below
+    the CFD's own noise); done by hand after the checks pass (no rule writes data/raw).
+    """
+    import shutil
+    src, dst = Path(src_dir), Path(dst_dir)
+    written = []
+    for name in names:
+        ds = xr.load_dataset(src / f"{name}.nc")
+        enc = {v: {"zlib": True, "complevel": 6, "dtype": "float32"} for v in ds.data_vars
+               if ds[v].dims == ("iteration", "time")}
+        out = dst / f"{name}.nc"
+        out.parent.mkdir(parents=True, exist_ok=True)
+        ds.to_netcdf(out, encoding=enc)
+        written.append(out)
+    for extra in ("PROVENANCE.md", "exact_checks.json"):
+        shutil.copy(src / extra, dst / extra)
+        written.append(dst / extra)
+    return written
