@@ -13,13 +13,20 @@ include: "workflow/rules/drain.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/findings.smk"
-include: "workflow/rules/coupled.smk"
+
+# The coupled CFD-vehicle reference exists only with a `coupled:` block; its CFD target also needs `cfd:`.
+if "coupled" in config:
+
+    include: "workflow/rules/coupled.smk"
 
 # The OpenFOAM stage (`snakemake -j2 cfd`) exists only with a `cfd:` block in the config.
 if "cfd" in config:
 
     include: "workflow/rules/cfd.smk"
-    include: "workflow/rules/coupled_cfd.smk"
+
+    if "coupled" in config:
+
+        include: "workflow/rules/coupled_cfd.smk"
 
 
 rule all:
