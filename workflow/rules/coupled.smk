@@ -7,12 +7,18 @@ from sloshride.coupled_study import case_key as coupled_case_key
 def coupled_cases():
     """Case names <road>/fill_<F> of config `coupled` (fills and roads checked against the configured ones)."""
     c = config["coupled"]
-    cases = coupled_check_cases(c["fills"], c["roads"], configured_fills=config["fills"],
-                                configured_roads=list(config["roads"]))
+    cases = coupled_check_cases(
+        c["fills"],
+        c["roads"],
+        configured_fills=config["fills"],
+        configured_roads=list(config["roads"]),
+    )
     names = [coupled_case_key(r, f) for f, r in cases]
     for i, key in enumerate(c["two_way"]):
         if key not in names:
-            raise ValueError(f"coupled.two_way[{i}] = {key!r} is not a coupled case; cases: {', '.join(names)}")
+            raise ValueError(
+                f"coupled.two_way[{i}] = {key!r} is not a coupled case; cases: {', '.join(names)}"
+            )
     return names
 
 
@@ -27,14 +33,23 @@ rule coupled_ride:
         ride="results/coupled/ride.nc",
         metrics="results/coupled/ride_metrics.nc",
         histories=[
-            report(f"results/coupled/histories_{r}.png", caption="../report/coupled_histories.rst",
-                   category="Coupled CFD")
+            report(
+                f"results/coupled/histories_{r}.png",
+                caption="../report/coupled_histories.rst",
+                category="Coupled CFD",
+            )
             for r in config["coupled"]["roads"]
         ],
-        errors_one_way=report("results/coupled/errors_one_way.png", caption="../report/coupled_errors.rst",
-                              category="Coupled CFD"),
-        errors_coupled=report("results/coupled/errors_coupled.png", caption="../report/coupled_errors.rst",
-                              category="Coupled CFD"),
+        errors_one_way=report(
+            "results/coupled/errors_one_way.png",
+            caption="../report/coupled_errors.rst",
+            category="Coupled CFD",
+        ),
+        errors_coupled=report(
+            "results/coupled/errors_coupled.png",
+            caption="../report/coupled_errors.rst",
+            category="Coupled CFD",
+        ),
     log:
         "logs/coupled/ride.log",
     resources:
