@@ -136,3 +136,20 @@ def test_read_motion_table_rejects_a_bad_file(tmp_path):
     path.write_text("2\n(\n(0 ((0 1 2) (0 0 0) (0 0 0)))\n)\n")
     with pytest.raises(ValueError, match="expected 2 rows of 10 numbers"):
         read_motion_table(path)
+
+
+def test_stage_datasets_name_every_model_and_the_reference_errors():
+    from sloshride.coupled_study import coupled_stage
+    lq = liquid(0.5)
+    _, ds = _case(lq, Stand(lq))
+    ds.attrs["data_provenance"] = "stand-in (equivalent model), not CFD"
+    ride, metrics = coupled_stage({(0.5, "bump"): ds}, VEHICLE, {0.5: {"theory": lq}}, dt=DT, g=G, settings={})
+    assert list(ride.model.values) == ["frozen", "theory", "one_way_cfd", "coupled_cfd"]
+    for var in ("roll_angle", "load_transfer_ratio", "tank_lateral_force", "tank_moment"):
+        assert ride[var].dims == ("model", "fill", "road", "time") and "units" in ride[var].attrs
+    assert ride.convergence.dims == ("fill", "road", "iteration")
+    err = metrics.roll_rms_error.sel(fill=0.5, road="bump")
+    assert err.sel(model="coupled_cfd", reference="coupled_cfd") == 0.0
+    assert abs(float(err.sel(model="theory", reference="coupled_cfd"))) < 1e-4  # the stand-in is the theory model
+    assert abs(float(err.sel(model="frozen", reference="coupled_cfd"))) > 1e-3
+    assert "stand-in" in metrics.attrs["data_provenance"]

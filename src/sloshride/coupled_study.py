@@ -314,16 +314,14 @@ def metrics_dataset(ride: xr.Dataset, comparisons: Mapping[tuple[float, str], Ma
     ds["peak_ltr"] = abs(ltr).max("time", skipna=True).assign_attrs(units="1", long_name="peak |LTR|")
     ref = xr.DataArray(list(REFERENCES), dims="reference", attrs={"long_name": "CFD reference of the errors"})
     ds = ds.assign_coords(reference=ref)
-    rr = ds.roll_rms.sel(model=ref)
+    rr = ds.roll_rms.sel(model=ref).drop_vars("model")
     ds["roll_rms_error"] = ((ds.roll_rms - rr) / rr).assign_attrs(units="1", long_name="relative error of r.m.s. roll")
-    pr = ds.peak_ltr.sel(model=ref)
+    pr = ds.peak_ltr.sel(model=ref).drop_vars("model")
     ds["peak_ltr_error"] = ((ds.peak_ltr - pr) / pr).assign_attrs(units="1", long_name="relative error of peak |LTR|")
-    diff = roll - roll.sel(model=ref)
-    span = roll.sel(model=ref).max("time") - roll.sel(model=ref).min("time")
-    ds["roll_nrmse"] = (np.sqrt((diff**2).mean("time", skipna=True)) / span).assign_attrs(
+    ref_roll = roll.sel(model=ref).drop_vars("model")
+    span = ref_roll.max("time") - ref_roll.min("time")
+    ds["roll_nrmse"] = (np.sqrt(((roll - ref_roll) ** 2).mean("time", skipna=True)) / span).assign_attrs(
         units="1", long_name="r.m.s. roll difference / range of the reference roll")
-    for k in ("roll_rms_error", "peak_ltr_error", "roll_nrmse"):
-        ds[k] = ds[k].drop_vars("model").rename(reference="reference") if "model" in ds[k].coords else ds[k]
     sources = list(next(iter(comparisons.values())))
     stats = ("nrmse", "peak_error", "lag", "correlation")
     arr = np.full((len(sources), ride.fill.size, ride.road.size, len(COMPARED), len(stats)), np.nan)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
@@ -12,7 +14,7 @@ STYLES = {"coupled_cfd": {"color": "k", "lw": 1.6}, "one_way_cfd": {"color": "0.
 
 
 def _note(ds: xr.Dataset) -> str:
-    return str(ds.attrs.get("cfd_reference_note", ""))
+    return textwrap.fill(str(ds.attrs.get("cfd_reference_note", "")), 150)
 
 
 def histories(ride: xr.Dataset, *, road: str) -> Figure:
@@ -34,8 +36,8 @@ def histories(ride: xr.Dataset, *, road: str) -> Figure:
             if i == 0:
                 ax.set_title(f"{road}, fill {fill:.1f} ({sel.cfd_status.item()})")
         axes[-1, j].set_xlabel("time in case window (s)")
-    axes[0, 0].legend(fontsize=7)
-    fig.suptitle(f"Roll and load transfer: equivalent models vs CFD reference. {_note(ride)}", fontsize=8)
+    axes[0, -1].legend(fontsize=7)
+    fig.suptitle(f"Roll and load transfer: equivalent models vs CFD reference.\n{_note(ride)}", fontsize=8)
     return fig
 
 
@@ -60,6 +62,6 @@ def errors_against_fill(metrics: xr.Dataset, *, reference: str) -> Figure:
             if i == 0:
                 ax.set_title(f"{road}: against {reference}")
         axes[-1, j].set_xlabel("fill (-)")
-    axes[0, 0].legend(fontsize=7)
+    axes[0, -1].legend(fontsize=7)
     fig.suptitle(_note(metrics), fontsize=8)
     return fig
