@@ -25,6 +25,11 @@ def coupled_cases():
 COUPLED_DATA = config["coupled"]["data_dir"]
 
 
+def coupled_outputs():
+    """Outputs of the default-run coupled stage (it reads the committed CFD histories, never OpenFOAM)."""
+    return ["results/coupled/ride.nc", "results/coupled/ride_metrics.nc"]
+
+
 rule coupled_ride:
     input:
         cases=[f"{COUPLED_DATA}/{c}.nc" for c in coupled_cases()],
