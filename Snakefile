@@ -31,8 +31,5 @@ if "cfd" in config:
 
 rule all:
     input:
-        get_final_outputs()
-        + get_validation_outputs()
-        + ["results/summary/findings.md"]
-        + (coupled_outputs() if "coupled" in config else []),
+        get_final_outputs() + get_validation_outputs() + ["results/summary/findings.md"],
     default_target: True
