@@ -458,7 +458,8 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
         ("- Files `<road>/fill_<F>.nc`: per iteration the motion given to the CFD (roll angle, rate, "
         "acceleration, heave acceleration of O) and the CFD's total liquid loads on the tank (lateral and "
         "vertical force, tank frame, N; moment about O, about +x, N m), resampled linearly from the solver's "
-        "adaptive steps onto the half-car's 1 ms grid; the road input; the convergence record."),
+        "adaptive steps onto the half-car's 1 ms grid (stored as float32 in data/raw/coupled); the road input; "
+         "the convergence record (roll residual: r.m.s. change an unrelaxed update makes to the roll / its r.m.s.)."),
         "",
         "## Exact checks (sloshride.coupled_checks, same mesh and scale)",
         "",
