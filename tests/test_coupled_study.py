@@ -153,3 +153,14 @@ def test_stage_datasets_name_every_model_and_the_reference_errors():
     assert abs(float(err.sel(model="theory", reference="coupled_cfd"))) < 1e-4  # the stand-in is the theory model
     assert abs(float(err.sel(model="frozen", reference="coupled_cfd"))) > 1e-3
     assert "stand-in" in metrics.attrs["data_provenance"]
+
+
+def test_closing_an_interrupted_case_recomputes_the_loop_residuals():
+    from sloshride.coupled_study import close_interrupted
+    lq = liquid(0.9, share=0.2)
+    _, ds = _case(lq, Stand(lq, fixed_inertia=0.6 * lq.rigid_roll_inertia), max_iterations=3)
+    ds.attrs.update(case="bump/fill_0.900", tolerance=0.01)
+    closed = close_interrupted(ds.drop_vars(["roll_residual", "roll_change"]), lq, VEHICLE, dt=DT, reason="time box")
+    np.testing.assert_allclose(closed.roll_residual, ds.roll_residual, rtol=1e-9)
+    np.testing.assert_allclose(closed.roll_change[1:], ds.roll_change[1:], rtol=1e-9)
+    assert closed.attrs["status"] == "not_converged" and "time box" in closed.attrs["message"]

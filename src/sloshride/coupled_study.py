@@ -513,3 +513,37 @@ def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[
         shutil.copy(src / extra, dst / extra)
         written.append(dst / extra)
     return written
+
+
+def close_interrupted(partial: xr.Dataset, liquid: LiquidParameters, vehicle: VehicleParameters, *, dt: float,
+                      reason: str) -> xr.Dataset:
+    """A checkpointed case whose iteration was stopped (time box): residuals recomputed, ``not_converged``.
+
+    For each stored run k the roll residual is that of :func:`sloshride.coupled.couple`:
+    r.m.s.(theta[S_k] - theta_k) / r.m.s.(theta[S_k]) with theta_k the motion the CFD was given and
+    theta[S_k] the half-car (liquid rigid) under the CFD's sloshing loads; ``roll_change`` the change of
+    theta_k from the previous run. The relaxation factors are not in a checkpoint (NaN).
+    """
+    off = build_system(vehicle, liquid, slosh=False, gravity_roll_stiffness=True)
+    road = np.stack([partial.road_left.values, partial.road_right.values])
+    ds = partial.copy()
+    residual, change, roll_rms = [], [], []
+    previous = None
+    for k in ds.iteration.values:
+        motion, slosh = cfd_sloshing(ds, int(k), liquid, off.g)
+        target = simulate_with_loads(off, road, dt, external_from(slosh)).motion.roll_angle
+        residual.append(float(np.sqrt(np.mean((target - motion.roll_angle) ** 2) / np.mean(target**2))))
+        roll = motion.roll_angle
+        change.append(np.nan if previous is None else float(np.sqrt(np.mean((roll - previous) ** 2) / np.mean(roll**2))))
+        roll_rms.append(float(np.sqrt(np.mean(roll**2))))
+        previous = roll
+    ds["roll_residual"] = ("iteration", residual, {"units": "1"})
+    ds["roll_change"] = ("iteration", change, {"units": "1"})
+    ds["roll_rms"] = ("iteration", roll_rms, {"units": "rad"})
+    ds["relaxation"] = ("iteration", np.full(len(residual), np.nan), {"units": "1"})
+    steps = ", ".join(f"{r:.3g}" for r in residual)
+    ds.attrs["total_wall_time"] = float(ds.wall_time.sum())  # CFD runs only (the half-car runs take seconds)
+    ds.attrs.update(status="not_converged", message=f"coupled case {ds.attrs.get('case')!r} stopped after "
+                    f"{len(residual)} run(s) ({reason}): roll residual per iteration [{steps}], tolerance "
+                    f"{ds.attrs.get('tolerance')}")
+    return ds
