@@ -31,5 +31,8 @@ if "cfd" in config:
 
 rule all:
     input:
-        get_final_outputs() + get_validation_outputs() + ["results/summary/findings.md"],
+        get_final_outputs()
+        + get_validation_outputs()
+        + ["results/summary/findings.md"]
+        + (coupled_outputs() if "coupled" in config else []),
     default_target: True
