@@ -18,13 +18,26 @@ include: "workflow/rules/validation.smk"
 include: "workflow/rules/findings.smk"
 
 
+# The coupled CFD-vehicle reference exists only with a `coupled:` block; its CFD target also needs `cfd:`.
+if "coupled" in config:
+
+    include: "workflow/rules/coupled.smk"
+
+
 # The OpenFOAM stage (`snakemake -j2 cfd`) exists only with a `cfd:` block in the config.
 if "cfd" in config:
 
     include: "workflow/rules/cfd.smk"
 
+    if "coupled" in config:
+
+        include: "workflow/rules/coupled_cfd.smk"
+
 
 rule all:
     default_target: True
     input:
-        get_final_outputs() + get_validation_outputs() + ["results/summary/findings.md"],
+        get_final_outputs()
+        + get_validation_outputs()
+        + ["results/summary/findings.md"]
+        + (coupled_outputs() if "coupled" in config else []),

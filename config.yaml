@@ -222,3 +222,24 @@ cfd:
     surface_points: 200
     step_spacing: 1.0e-4             # s, acceleration-table spacing around the step
     points_per_period: 200           # acceleration-table nodes per harmonic period
+
+# Coupled CFD-vehicle reference (issue 17, docs/model/coupled.md). `snakemake -j2 coupled` (needs OpenFOAM) writes
+# the CFD histories to `output_dir`; data/raw/coupled is the committed copy the default run reads (never OpenFOAM).
+coupled:
+  fills: [0.1, 0.5, 0.9]
+  roads: [bump, iso_E]
+  motion_source: theory      # half-car source of the one-way motion and of the iso_E window's largest roll
+  sources: [theory, openfoam, paper_table4]   # equivalent models compared with the CFD
+  bump_duration: 8.0         # s, first part of a bump road (the roll has decayed by ~6 s)
+  window: 10.0               # s, window of a random road around its largest roll
+  ramp: 1.0                  # s, fade-in of a window's road from a flat start
+  two_way: [bump/fill_0.100, bump/fill_0.500, bump/fill_0.900, iso_E/fill_0.100, iso_E/fill_0.900]   # iterated to the coupled solution; iso_E/fill_0.500 one-way only (time box of the first run)
+  tolerance: 0.01            # roll residual (r.m.s. change / r.m.s.) at convergence
+  max_iterations: 8          # the stand-in 0.6 J fluid needs 7 at F = 0.5 on the bump (relaxation 1)
+  relaxation: 1.0            # first (Aitken) relaxation factor (1: with the stand-in 0.6 J fluid at F = 0.9, 4 iterations against 5 at 0.5)
+  scheme: aitken
+  max_roll_angle: 30.0       # deg, admissible roll of a tank motion
+  output_dir: results/coupled_cfd   # where `snakemake coupled` writes (never data/raw)
+  work_dir: results/coupled_cases   # scratch OpenFOAM cases
+  data_dir: data/raw/coupled        # committed copy read by the default run
+  runtime_min: 30            # resources.runtime per case

@@ -143,6 +143,8 @@ import math
 from sloshride.plotting import sweep as sweep_plots
 from sloshride.stages import sweep as sloshride_sweep
 from sloshride.vehicle.road import time_grid
+from sloshride.stages.coupled import check_cases as coupled_check_cases
+from sloshride.stages.coupled_study import case_key as coupled_case_key
 
 #: Resource model of a sweep batch job, from the 1,000-scenario sweep of config.yaml on the 2-core development
 #: machine (20,001 samples each: 14-20 s of CPU, peak RSS 320 MB with about 190 MB of interpreter and
@@ -295,3 +297,24 @@ def findings_road_source():
 def findings_method():
     """Identification method shown against theory: the dataset's half-car method, else `constrained`."""
     return config["halfcar"]["sources"].get(config["dataset"], {}).get("method", "constrained")
+
+
+def coupled_cases():
+    """Case names <road>/fill_<F> of config `coupled` (fills and roads checked against the configured ones)."""
+    c = config["coupled"]
+    cases = coupled_check_cases(
+        c["fills"],
+        c["roads"],
+        configured_fills=config["fills"],
+        configured_roads=list(config["roads"]),
+    )
+    names = [coupled_case_key(r, f) for f, r in cases]
+    for i, key in enumerate(c["two_way"]):
+        if key not in names:
+            raise ValueError(f"coupled.two_way[{i}] = {key!r} is not a coupled case; cases: {', '.join(names)}")
+    return names
+
+
+def coupled_outputs():
+    """Outputs of the default-run coupled stage (it reads the committed CFD histories, never OpenFOAM)."""
+    return ["results/coupled/ride.nc", "results/coupled/ride_metrics.nc"]
