@@ -10,6 +10,18 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def circular_wall_liquid(tank, fill: float, *, share: float, omega: float, xi: float):
+    """Liquid of `tank` at `fill` with a test equivalent model: m1 = share x liquid mass, k1 = m1 omega^2,
+    c1 = 2 xi omega m1 and the circular-wall heights h0 = R, h1 = R - g / omega^2 (docs/model.md)."""
+    from sloshride import GRAVITY
+    from sloshride.vehicle.halfcar import LiquidParameters
+
+    m1 = share * float(tank.liquid_mass(fill))
+    return LiquidParameters.from_tank(tank, fill, sloshing_mass=m1, stiffness=m1 * omega**2,
+                                      damping=2 * xi * omega * m1, fixed_height=tank.radius,
+                                      sloshing_height=tank.radius - GRAVITY / omega**2)
+
+
 def run_snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
     """Run the repository's Snakefile in `workdir` with two cores."""
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(workdir),

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import circular_wall_liquid
 
 from sloshride import GRAVITY as G
 from sloshride.stages.coupled import EquivalentFluid
@@ -32,10 +33,7 @@ DT = 0.002
 
 
 def liquid(fill: float, *, share: float = 0.5, omega: float = 6.0, xi: float = 0.05) -> LiquidParameters:
-    m1 = share * float(TANK.liquid_mass(fill))
-    return LiquidParameters.from_tank(TANK, fill, sloshing_mass=m1, stiffness=m1 * omega**2,
-                                      damping=2 * xi * omega * m1, fixed_height=TANK.radius,
-                                      sloshing_height=TANK.radius - G / omega**2)
+    return circular_wall_liquid(TANK, fill, share=share, omega=omega, xi=xi)
 
 
 def bump(duration: float = 4.0) -> np.ndarray:

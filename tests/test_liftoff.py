@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import circular_wall_liquid
 from scipy.integrate import solve_ivp
 
-from sloshride import GRAVITY as G
 from sloshride.tank import Tank
 from sloshride.vehicle import road as rd
 from sloshride.vehicle import simulate as sim
@@ -25,10 +25,7 @@ SPEED = 1.4
 
 
 def sloshing(fill: float, *, omega: float = 6.0, xi: float = 0.01, share: float = 0.8) -> LiquidParameters:
-    m1 = share * float(TANK.liquid_mass(fill))
-    return LiquidParameters.from_tank(TANK, fill, sloshing_mass=m1, stiffness=m1 * omega**2,
-                                      damping=2 * xi * omega * m1, fixed_height=TANK.radius,
-                                      sloshing_height=TANK.radius - G / omega**2)
+    return circular_wall_liquid(TANK, fill, share=share, omega=omega, xi=xi)
 
 
 def bump(t: np.ndarray, height: float) -> np.ndarray:
