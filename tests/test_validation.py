@@ -16,7 +16,7 @@ from conftest import ROOT, run_snakemake
 from sloshride import GRAVITY
 from sloshride.io import InputError
 from sloshride.io import surfaces as bench_traces
-from sloshride.stages import validation
+from sloshride.stages import validation_bench, validation_equivalent, validation_summary
 from sloshride.tank import Tank
 from sloshride.theory import modes as theory
 
@@ -32,31 +32,31 @@ def test_correlation_matches_numpy_corrcoef():
     for n in (5, 50, 500):
         a, b = rng.normal(size=n), rng.normal(size=n) + 0.3 * rng.normal(size=n)
         # two algebraically identical formulas in float64: agreement to rounding (1e-12 leaves 1e4 ulps)
-        assert validation.correlation(a, b) == pytest.approx(np.corrcoef(a, b)[0, 1], abs=1e-12)
+        assert validation_bench.correlation(a, b) == pytest.approx(np.corrcoef(a, b)[0, 1], abs=1e-12)
 
 
 def test_correlation_identical_negated_and_affine():
     y = np.sin(np.linspace(0, 3, 40)) + 0.1 * np.linspace(0, 3, 40) ** 2
     # exact values up to rounding of sums of 40 terms
-    assert validation.correlation(y, y) == pytest.approx(1.0, abs=1e-14)
-    assert validation.correlation(y, -y) == pytest.approx(-1.0, abs=1e-14)
+    assert validation_bench.correlation(y, y) == pytest.approx(1.0, abs=1e-14)
+    assert validation_bench.correlation(y, -y) == pytest.approx(-1.0, abs=1e-14)
     z = np.cos(np.linspace(0, 3, 40))
-    r = validation.correlation(y, z)
+    r = validation_bench.correlation(y, z)
     assert abs(r) < 0.99
-    assert validation.correlation(y, 3.7 * z + 0.25) == pytest.approx(r, abs=1e-14)  # a > 0: unchanged
-    assert validation.correlation(y, -0.5 * z + 9.0) == pytest.approx(-r, abs=1e-14)  # a < 0: sign flips
+    assert validation_bench.correlation(y, 3.7 * z + 0.25) == pytest.approx(r, abs=1e-14)  # a > 0: unchanged
+    assert validation_bench.correlation(y, -0.5 * z + 9.0) == pytest.approx(-r, abs=1e-14)  # a < 0: sign flips
 
 
 def test_correlation_of_constant_curve_is_undefined():
-    assert np.isnan(validation.correlation(np.full(10, 0.3), np.arange(10.0)))
+    assert np.isnan(validation_bench.correlation(np.full(10, 0.3), np.arange(10.0)))
     with pytest.raises(ValueError, match="equal length"):
-        validation.correlation(np.arange(3.0), np.arange(4.0))
+        validation_bench.correlation(np.arange(3.0), np.arange(4.0))
 
 
 def test_shifted_curve_lowers_correlation_as_cos_of_the_shift():
     # sin(x) and sin(x + d) over whole periods, uniformly sampled: discrete orthogonality gives r = cos d exactly
     x = np.linspace(0, 4 * np.pi, 400, endpoint=False)
-    rs = [validation.correlation(np.sin(x), np.sin(x + d)) for d in (0.0, 0.3, 0.9, 1.6)]
+    rs = [validation_bench.correlation(np.sin(x), np.sin(x + d)) for d in (0.0, 0.3, 0.9, 1.6)]
     np.testing.assert_allclose(rs, np.cos([0.0, 0.3, 0.9, 1.6]), atol=1e-12)
     assert np.all(np.diff(rs) < 0)
 
@@ -64,23 +64,23 @@ def test_shifted_curve_lowers_correlation_as_cos_of_the_shift():
 def test_resampling_onto_the_overlap_of_different_grids():
     x1 = np.linspace(-1.0, 0.8, 13)
     x2 = np.sort(np.r_[-0.5, np.random.default_rng(1).uniform(-0.5, 1.0, 30), 1.0])
-    grid, a, b = validation.resample_pair(x1, 2 * x1 + 1, x2, -x2 + 4, n_points=51)
+    grid, a, b = validation_bench.resample_pair(x1, 2 * x1 + 1, x2, -x2 + 4, n_points=51)
     assert grid[0] == -0.5 and grid[-1] == 0.8 and grid.size == 51
     np.testing.assert_allclose(np.diff(grid), 1.3 / 50, rtol=1e-12)
     # linear functions are reproduced exactly by linear interpolation
     np.testing.assert_allclose(a, 2 * grid + 1, atol=1e-14)
     np.testing.assert_allclose(b, -grid + 4, atol=1e-14)
     # a parabola: linear interpolation error <= h^2 / 8 max|f''| with h = 1.8 / 12 = 0.15, f'' = 2
-    _, c, _ = validation.resample_pair(x1, x1**2, x2, x2, n_points=51)
+    _, c, _ = validation_bench.resample_pair(x1, x1**2, x2, x2, n_points=51)
     assert np.max(np.abs(c - grid**2)) <= 0.15**2 / 8 * 2 + 1e-15
     assert np.max(np.abs(c - grid**2)) > 0.15**2 / 8 * 2 / 4  # the error is real: the bound is not vacuous
 
 
 def test_resampling_rejects_disjoint_or_unsorted_curves():
     with pytest.raises(ValueError, match="do not overlap"):
-        validation.resample_pair(np.array([0.0, 1.0]), np.zeros(2), np.array([2.0, 3.0]), np.zeros(2))
+        validation_bench.resample_pair(np.array([0.0, 1.0]), np.zeros(2), np.array([2.0, 3.0]), np.zeros(2))
     with pytest.raises(ValueError, match="strictly increasing"):
-        validation.resample_pair(np.array([0.0, 0.0, 1.0]), np.zeros(3), np.array([0.0, 1.0]), np.zeros(2))
+        validation_bench.resample_pair(np.array([0.0, 0.0, 1.0]), np.zeros(3), np.array([0.0, 1.0]), np.zeros(2))
 
 
 # --- the free-surface reader --------------------------------------------------------------------------------
@@ -186,7 +186,7 @@ def test_linear_theory_reference_is_quasi_static_tilt_for_slow_forcing():
     w = 2 * np.pi * 0.01
     spec = {"type": "harmonic", "amplitude": 5.0, "frequency": 0.01}  # peak a = 0.0197 m/s^2
     t = 25.0  # a quarter period: a = -X w^2
-    (c,) = validation.linear_theory_curves([0.5], TANK, spec, monitor_times=[t], n_modes=4, resolution=6,
+    (c,) = validation_bench.linear_theory_curves([0.5], TANK, spec, monitor_times=[t], n_modes=4, resolution=6,
                                            viscosity=1e-6, n_points=41, dt=0.05)
     a = -5.0 * w**2 * np.sin(w * t)
     expected = 2 * R * 0.5 - a / GRAVITY * c.position
@@ -221,7 +221,7 @@ PARAMS = {"natural_frequency": 6.2, "damping_ratio": 0.08, "sloshing_mass": 40.0
 
 def test_simulated_step_moment_matches_closed_form():
     t = 1e-3 * np.arange(3001)
-    m = validation.simulate_moment(PARAMS, STEP, t)
+    m = validation_equivalent.simulate_moment(PARAMS, STEP, t)
     ref = _closed_form_step_moment(t, w=6.2, xi=0.08, m1=40.0, h1=0.12, m0=101.4, h0=0.3, a0=5.0, T=0.1)
     # ZOH is exact for a step with its edges on the grid: rounding only
     np.testing.assert_allclose(m, ref, atol=1e-9 * np.abs(ref).max())
@@ -229,17 +229,17 @@ def test_simulated_step_moment_matches_closed_form():
 
 def test_unidentified_fixed_height_only_blanks_the_excitation_phase():
     t = 1e-3 * np.arange(1001)
-    m = validation.simulate_moment({**PARAMS, "fixed_height": np.nan}, STEP, t)
-    full = validation.simulate_moment(PARAMS, STEP, t)
+    m = validation_equivalent.simulate_moment({**PARAMS, "fixed_height": np.nan}, STEP, t)
+    full = validation_equivalent.simulate_moment(PARAMS, STEP, t)
     assert np.isnan(m[t < 0.1]).all()
     np.testing.assert_array_equal(m[t >= 0.1], full[t >= 0.1])
-    assert np.isnan(validation.simulate_moment({**PARAMS, "sloshing_mass": np.nan}, STEP, t)).all()
+    assert np.isnan(validation_equivalent.simulate_moment({**PARAMS, "sloshing_mass": np.nan}, STEP, t)).all()
 
 
 def test_metrics_of_an_exactly_reproduced_moment():
     t = 1e-3 * np.arange(4001)
-    m = validation.simulate_moment(PARAMS, STEP, t)
-    res = validation.compare_moments(t, m, t, m.copy(), period=2 * np.pi / 6.2)
+    m = validation_equivalent.simulate_moment(PARAMS, STEP, t)
+    res = validation_equivalent.compare_moments(t, m, t, m.copy(), period=2 * np.pi / 6.2)
     assert res["nrmse"] == 0 and res["peak_error"] == 0 and res["lag"] == 0
     assert res["correlation"] == pytest.approx(1.0, abs=1e-14)
 
@@ -248,13 +248,13 @@ def test_coarse_data_are_compared_at_their_own_times():
     # data every 10 ms, including the step's jump at 0.1 s: compared where they are, nothing is interpolated
     # across the jump, so an exact copy scores 0; the free decay alone (t >= 0.1 s) is compared likewise
     t = 1e-3 * np.arange(3001)
-    m = validation.simulate_moment(PARAMS, STEP, t)
-    res = validation.compare_moments(t, m, t[::10], m[::10], period=2 * np.pi / 6.2)
+    m = validation_equivalent.simulate_moment(PARAMS, STEP, t)
+    res = validation_equivalent.compare_moments(t, m, t[::10], m[::10], period=2 * np.pi / 6.2)
     assert res["nrmse"] == 0 and res["lag"] == 0
     late = t[::10] >= 0.1
-    res = validation.compare_moments(t, m, t[::10][late], m[::10][late], period=2 * np.pi / 6.2)
+    res = validation_equivalent.compare_moments(t, m, t[::10][late], m[::10][late], period=2 * np.pi / 6.2)
     assert res["nrmse"] == 0 and res["lag"] == 0
-    assert np.isnan(validation.compare_moments(t, np.full_like(t, np.nan), t, m, period=1.0)["nrmse"])
+    assert np.isnan(validation_equivalent.compare_moments(t, np.full_like(t, np.nan), t, m, period=1.0)["nrmse"])
 
 
 @pytest.mark.parametrize("shift", [37, -12])
@@ -265,18 +265,18 @@ def test_lag_of_a_shifted_copy(shift):
     def signal(s):
         return np.exp(-0.3 * s) * np.sin(6.2 * s + 0.4)
 
-    res = validation.compare_moments(t, signal(t - tau), t, signal(t), period=2 * np.pi / 6.2)
+    res = validation_equivalent.compare_moments(t, signal(t - tau), t, signal(t), period=2 * np.pi / 6.2)
     assert res["lag"] == pytest.approx(tau, abs=1e-12)  # a lag on the grid is found exactly
     assert res["lag_fraction"] == pytest.approx(tau * 6.2 / (2 * np.pi), abs=1e-12)
     assert res["nrmse"] > 0.01  # the shift is seen as an error too
-    off_grid = validation.compare_moments(t, signal(t - tau - 0.4 * dt), t, signal(t), period=1.0)
+    off_grid = validation_equivalent.compare_moments(t, signal(t - tau - 0.4 * dt), t, signal(t), period=1.0)
     assert abs(off_grid["lag"] - tau - 0.4 * dt) <= 0.5 * dt + 1e-12  # off the grid: to dt/2
 
 
 def test_metrics_scale_with_amplitude_error():
     t = 1e-3 * np.arange(3001)
     d = np.sin(2 * np.pi * t)  # 3 whole periods
-    res = validation.compare_moments(t, 1.2 * d, t, d, period=1.0)
+    res = validation_equivalent.compare_moments(t, 1.2 * d, t, d, period=1.0)
     assert res["peak_error"] == pytest.approx(0.2, rel=1e-12)
     # rms(0.2 sin) / ptp(sin) = 0.2 / sqrt(2) / 2 over whole periods (uniform sampling)
     assert res["nrmse"] == pytest.approx(0.2 / np.sqrt(2) / 2, rel=1e-3)
@@ -287,9 +287,10 @@ def test_metrics_scale_with_amplitude_error():
 
 def test_within_is_inclusive_and_nan_fails():
     v = np.array([0.85, 0.8499, 0.9, np.nan, -0.95])
-    np.testing.assert_array_equal(validation.within(v, minimum=0.85), [True, False, True, False, False])
-    np.testing.assert_array_equal(validation.within(v, maximum=0.9), [True, True, True, False, False])
-    np.testing.assert_array_equal(validation.within(v, minimum=0.0, maximum=0.86), [True, True, False, False, False])
+    np.testing.assert_array_equal(validation_summary.within(v, minimum=0.85), [True, False, True, False, False])
+    np.testing.assert_array_equal(validation_summary.within(v, maximum=0.9), [True, True, True, False, False])
+    np.testing.assert_array_equal(validation_summary.within(v, minimum=0.0, maximum=0.86),
+                                  [True, True, False, False, False])
 
 
 BENCH_SETTINGS = {"min_correlation": 0.85, "max_peak_error": 0.2, "min_wave_height": 0.002}
@@ -308,17 +309,17 @@ def _bench_ds(corr, peak, wave):
 def test_bench_checks_pass_fail_and_unassessed_curves():
     wave = np.array([[0.05, 0.05], [0.05, 0.001]])
     ds = _bench_ds(np.array([[0.85, 0.99], [0.84, 0.2]]), np.array([[0.01, -0.01], [0.0, 0.0]]), wave)
-    corr, peak = validation.bench_checks(ds, BENCH_SETTINGS)
+    corr, peak = validation_bench.bench_checks(ds, BENCH_SETTINGS)
     assert not corr.passed and "2/3 curves pass" in corr.detail and "1 not assessed" in corr.detail
     assert "fill 0.5 at 0.3 s: r = 0.840" in corr.detail and "0.6 s" not in corr.detail
     assert peak.passed  # |0.01| / 0.05 = 0.2: on the threshold passes
     assert "reference: linear theory" in corr.data
     ds = _bench_ds(np.full((2, 2), 0.9), np.array([[0.0101, 0.0], [0.0, 0.0]]), wave)
-    assert [c.passed for c in validation.bench_checks(ds, BENCH_SETTINGS)] == [True, False]
-    flat = validation.bench_checks(_bench_ds(np.full((2, 2), 0.9), np.zeros((2, 2)), np.full((2, 2), 0.001)),
+    assert [c.passed for c in validation_bench.bench_checks(ds, BENCH_SETTINGS)] == [True, False]
+    flat = validation_bench.bench_checks(_bench_ds(np.full((2, 2), 0.9), np.zeros((2, 2)), np.full((2, 2), 0.001)),
                                    BENCH_SETTINGS)
     assert [c.passed for c in flat] == [None, None] and "4 not assessed" in flat[0].detail
-    text = validation.summary_markdown(dataset="x", dataset_config={}, checks=flat, not_run=[], thresholds={})
+    text = validation_summary.summary_markdown(dataset="x", dataset_config={}, checks=flat, not_run=[], thresholds={})
     assert "**NOT ASSESSED**" in text
 
 
@@ -344,7 +345,7 @@ def _eq_ds(**metrics):
     ("nrmse", 0.1, True), ("nrmse", 0.11, False), ("correlation", 0.84, False), ("peak_error", -0.21, False),
     ("lag_fraction", -0.05, True), ("lag_fraction", 0.051, False), ("nrmse", np.nan, False)])
 def test_equivalent_checks_each_threshold(metric, value, passes):
-    checks = validation.equivalent_checks(_eq_ds(**{metric: value}), EQ_SETTINGS)
+    checks = validation_equivalent.equivalent_checks(_eq_ds(**{metric: value}), EQ_SETTINGS)
     assert [c.name for c in checks] == [f"equivalent model `{m}` vs moments, step" for m in "ab"]
     assert checks[0].passed  # method a untouched
     assert checks[1].passed is passes
@@ -353,10 +354,11 @@ def test_equivalent_checks_each_threshold(metric, value, passes):
 
 
 def test_summary_lists_checks_not_run_and_escapes_tables():
-    checks = validation.equivalent_checks(_eq_ds(nrmse=0.5), EQ_SETTINGS)
-    text = validation.summary_markdown(dataset="x", dataset_config={"provenance": "synthetic", "description": "d"},
-                                       checks=checks, not_run=[("free surface", "no surfaces")],
-                                       thresholds={"equivalent": EQ_SETTINGS}, notes=["n1"])
+    checks = validation_equivalent.equivalent_checks(_eq_ds(nrmse=0.5), EQ_SETTINGS)
+    text = validation_summary.summary_markdown(dataset="x",
+                                               dataset_config={"provenance": "synthetic", "description": "d"},
+                                               checks=checks, not_run=[("free surface", "no surfaces")],
+                                               thresholds={"equivalent": EQ_SETTINGS}, notes=["n1"])
     assert "SYNTHETIC (not CFD, not measured)" in text
     assert "**PASS**" in text and "**FAIL**" in text and "fail at fill 0.5" in text
     assert "* **free surface**: no surfaces" in text and "* n1" in text
@@ -382,12 +384,12 @@ def _synthetic_dataset(wd: Path, settings: dict) -> None:
     params = {k: float(p[k].values[0]) for k in PARAMS}
     t = 1e-3 * np.arange(3001)
     for name, spec in (("step", SMALL_STEP), ("harmonic", HARMONIC)):
-        m = validation.simulate_moment(params, spec, t)
+        m = validation_equivalent.simulate_moment(params, spec, t)
         out = wd / f"data/raw/synth/{name}/fill_{FILL:.3f}.csv"
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text("# SYNTHETIC test fixture: theory equivalent model\ntime,moment\n"
                        + "".join(f"{ti:.4f},{mi:.10e}\n" for ti, mi in zip(t[::2], m[::2])))
-    curves = validation.linear_theory_curves([FILL], TANK, HARMONIC, monitor_times=TIMES,
+    curves = validation_bench.linear_theory_curves([FILL], TANK, HARMONIC, monitor_times=TIMES,
                                              n_modes=settings["n_modes"], resolution=settings["resolution"],
                                              viscosity=settings["viscosity"], n_points=101)
     still = 2 * R * FILL

@@ -3,7 +3,8 @@
 from sloshride import results, runlog
 from sloshride.io import surfaces as bench_traces
 from sloshride.plotting import validation as plots
-from sloshride.stages import extraction, validation
+from sloshride.stages import extraction, validation_bench
+from sloshride.stages.validation_summary import PROVENANCE_LABELS
 from sloshride.tank import Tank
 
 #: The validation.bench and theory config keys this stage reads (rule validation_bench passes each as a param).
@@ -21,14 +22,14 @@ def main(table6: str, output: str, table_figure: str, curves_figure: str, *, nam
         raise ValueError(f"dataset {name!r} has neither `surfaces` nor `bench`: no free-surface check")
     theory_curves = None
     if "surfaces" not in dataset or "bench" not in dataset:
-        theory_curves = validation.linear_theory_curves(
+        theory_curves = validation_bench.linear_theory_curves(
             fills, tank_, spec, monitor_times=monitor_times, n_modes=theory["n_modes"],
             resolution=theory["resolution"], viscosity=theory["viscosity"], n_points=settings["grid_points"])
-    theory_label = (f"{validation.LINEAR_THEORY} (forced linear response, {theory['n_modes']} modes, "
+    theory_label = (f"{validation_bench.LINEAR_THEORY} (forced linear response, {theory['n_modes']} modes, "
                     "Stokes-layer damping)")
     if "surfaces" in dataset:
         simulated = bench_traces.read_pattern(dataset["surfaces"], **read)
-        kind = validation.PROVENANCE_LABELS.get(dataset["provenance"], dataset["provenance"])
+        kind = PROVENANCE_LABELS.get(dataset["provenance"], dataset["provenance"])
         simulated_label = f"{kind} surfaces of dataset {name}"
     else:
         simulated, simulated_label = theory_curves, theory_label
@@ -39,9 +40,9 @@ def main(table6: str, output: str, table_figure: str, curves_figure: str, *, nam
         reference, reference_label = theory_curves, f"reference: {theory_label}"
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (free surface)",
                                settings={"bench": settings, "monitoring_times": monitor_times, "spec": spec})
-    ds = validation.bench_dataset(simulated, reference, radius=tank_.radius, n_points=settings["grid_points"],
-                                  simulated_label=simulated_label, reference_label=reference_label,
-                                  excitation_name=excitation, attrs=attrs)
+    ds = validation_bench.bench_dataset(simulated, reference, radius=tank_.radius, n_points=settings["grid_points"],
+                                        simulated_label=simulated_label, reference_label=reference_label,
+                                        excitation_name=excitation, attrs=attrs)
     results.write_netcdf(ds, output)
     paper = extraction.paper_table(table6)
     plots.correlation_tables(ds, paper, threshold=settings["min_correlation"]).savefig(table_figure, dpi=120)

@@ -3,7 +3,7 @@
 import xarray as xr
 
 from sloshride import results, runlog
-from sloshride.stages import validation
+from sloshride.stages import validation_equivalent
 from sloshride.tank import Tank
 
 
@@ -11,13 +11,13 @@ def main(parameters: str, sources: list[str], output: str, *, name: str, source_
          moment_files: dict, dataset: dict, fills: list[float], specs: dict, settings: dict, tank: dict) -> None:
     files = {parameters: xr.open_dataset(parameters)}
     files.update({p: xr.open_dataset(p) for s, p in zip(source_names, sources) if s != name})
-    sets = validation.parameter_sets(files, fills, Tank(**tank))
+    sets = validation_equivalent.parameter_sets(files, fills, Tank(**tank))
     # results/moments files (rules collect_moments, collect_excitation_moments): the fit's reader and time grid
     data = {exc: xr.open_dataset(moment_files[exc]) if exc in moment_files else None for exc in specs}
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (equivalent model)",
                                settings={"equivalent": settings, "sources": [name, *source_names]})
-    ds = validation.equivalent_dataset(sets, data, specs, fills, dt=settings["dt"], end_time=settings["end_time"],
-                                       attrs=attrs)
+    ds = validation_equivalent.equivalent_dataset(sets, data, specs, fills, dt=settings["dt"],
+                                                  end_time=settings["end_time"], attrs=attrs)
     results.write_netcdf(ds, output)
 
 

@@ -5,7 +5,7 @@ from pathlib import Path
 import xarray as xr
 
 from sloshride import runlog
-from sloshride.stages import validation
+from sloshride.stages import validation_bench, validation_equivalent, validation_summary
 
 
 def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: dict, thresholds: dict,
@@ -14,23 +14,24 @@ def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: 
     checks, notes, not_run = [], [], []
     if bench:
         surface = xr.open_dataset(bench[0])
-        checks += validation.bench_checks(surface, thresholds["bench"])
-        notes += validation.linear_theory_notes(surface)
+        checks += validation_bench.bench_checks(surface, thresholds["bench"])
+        notes += validation_bench.linear_theory_notes(surface)
     else:
         not_run.append(("free-surface correlation (bench test, Eq. 13, Table 6)",
                         f"dataset `{name}` has neither `surfaces` (CFD free-surface CSVs) nor `bench` (measured "
                         "traces) in config.yaml. The paper's bench traces are not public, so its Table 6 "
                         "(data/paper/table6_correlation.csv) is not recomputed here."))
-    checks += validation.equivalent_checks(eq, thresholds["equivalent"])
-    notes += validation.equivalent_notes(eq, specs)
+    checks += validation_equivalent.equivalent_checks(eq, thresholds["equivalent"])
+    notes += validation_equivalent.equivalent_notes(eq, specs)
     for exc in eq.excitation.values:
         if not int(eq.data_available.sel(excitation=exc)):
             not_run.append((f"equivalent model vs moments, {exc}",
                             f"dataset `{name}` has no {exc} moment files (datasets.{name}.excitations = "
                             f"{list(dataset['excitations'])}); results/validation/{name}/equivalent_{exc}.png "
                             "shows the models' predictions without data."))
-    Path(output).write_text(validation.summary_markdown(dataset=name, dataset_config=dataset, checks=checks,
-                                                        not_run=not_run, thresholds=thresholds, notes=notes))
+    Path(output).write_text(validation_summary.summary_markdown(dataset=name, dataset_config=dataset, checks=checks,
+                                                                not_run=not_run, thresholds=thresholds,
+                                                                notes=notes))
 
 
 if __name__ == "__main__":

@@ -53,7 +53,7 @@ from ..tank import segment_area
 from ..vehicle import simulate
 from ..vehicle.halfcar import HalfCarSystem, LiquidParameters
 from ..vehicle.metrics import rms
-from .validation import compare_moments
+from .validation_equivalent import compare_moments
 
 #: Default admissible roll range of a tank motion, degrees (config key ``coupled.max_roll_angle``).
 MAX_ROLL_ANGLE = 30.0
@@ -548,7 +548,7 @@ def compare_loads(time: np.ndarray, model: LiquidLoads, reference: LiquidLoads, 
                   ) -> dict[str, dict[str, float]]:
     """NRMSE, correlation, peak error and lag of each load of `model` against `reference`.
 
-    Per component :func:`sloshride.stages.validation.compare_moments` (NRMSE over
+    Per component :func:`sloshride.stages.validation_equivalent.compare_moments` (NRMSE over
     the reference's range, peak error relative to its peak, lag by
     cross-correlation within half a `period`).
     """
