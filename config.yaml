@@ -116,17 +116,12 @@ halfcar:
   tyre_contact: unilateral # tyres carry load only in compression (wheel lift-off); linear = a tyre that can pull
   settle_band: 0.05        # roll settling band after the bump, fraction of the peak
   figure_fill: 0.9         # fill of the slosh on/off figures (Figs. 18-19)
-  vehicle:                 # the paper's Table 7, units corrected
-    sprung_mass: 103.7           # kg
-    sprung_roll_inertia: 89.7    # kg m^2 about the roll centre (printed kg m^3)
-    sprung_mass_mode: frame_plus_liquid   # sprung_mass is the frame's share; the liquid is added per fill
-    unsprung_mass: 15.8          # kg, each side
-    suspension_stiffness: 16000.0   # N/m (printed kg m^-1)
-    suspension_damping: 500.0    # N s/m
-    tyre_stiffness: 20000.0      # N/m (printed kg m^-1)
-    track_width: 0.75            # m (printed "wheelbase")
-    speed: 1.4                   # m/s
-    frame_cog_height: 0.0        # m above the roll centre; the paper is silent
+  # vehicle: the paper's Table 7 (units corrected) by default. Its defaults, units and meanings are written once,
+  # in the schema's halfcar.vehicle block (workflow/schemas/config.schema.yaml); print them as YAML with
+  # `sloshride defaults halfcar.vehicle`. Set here only what differs, e.g.
+  #   vehicle:
+  #     sprung_mass: 150.0           # kg, the frame's share (sprung_mass_mode: frame_plus_liquid)
+  #     suspension_damping: 800.0    # N s/m, each side
 
 roads:
   bump:                    # Fig. 17 gives no numbers: 5 cm cosine bump, 0.5 m long, left at 1.0 s, right at 1.5 s

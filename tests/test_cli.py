@@ -9,7 +9,7 @@ import yaml
 from sloshride import cli, config
 
 ROOT = Path(__file__).resolve().parents[1]
-SCHEMA = config.load_schema(ROOT / "workflow/schemas/config.schema.yaml")
+SCHEMA = config.load_schema()
 
 
 def _snippet(report: str) -> dict:
@@ -83,3 +83,34 @@ def test_inspect_postprocessing_directory(tmp_path, capsys, monkeypatch):
     assert snippet["mydata"]["moments"] == "{excitation}/fill_{fill}/postProcessing/forces"
     assert snippet["mydata"]["excitations"] == ["harmonic"]
     _valid(snippet)
+
+
+@pytest.mark.parametrize("block", ["halfcar.vehicle", "halfcar", "validation.bench"])
+def test_defaults_prints_yaml_that_parses_and_validates(block, capsys):
+    assert cli.main(["defaults", block]) == 0
+    printed = yaml.safe_load(capsys.readouterr().out)
+    raw = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())  # read apart from sloshride
+    node = raw
+    for part in block.split("."):
+        node = node["properties"][part]
+    scalars = {k: v["default"] for k, v in node["properties"].items() if "default" in v and v["default"] != {}}
+    assert {k: v for k, v in printed.items() if not isinstance(v, dict)} == scalars
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    *parents, last = block.split(".")
+    target = cfg
+    for part in parents:
+        target = target.setdefault(part, {})
+    target[last] = {**target.get(last, {}), **printed}
+    config.validate(cfg, SCHEMA)
+
+
+def test_defaults_of_the_vehicle_are_the_table7_values(capsys):
+    assert cli.main(["defaults", "halfcar.vehicle"]) == 0
+    out = capsys.readouterr().out
+    assert "sprung_mass: 103.7  # half-car sprung mass m_b, kg (Table 7)" in out
+    assert yaml.safe_load(out)["track_width"] == 0.75
+
+
+def test_defaults_of_an_unknown_block_fail_with_the_known_keys(capsys):
+    assert cli.main(["defaults", "halfcar.vehicel"]) == 2
+    assert "no config block 'vehicel' in halfcar; known: sources" in capsys.readouterr().err

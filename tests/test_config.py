@@ -9,7 +9,9 @@ import yaml
 from sloshride import config
 
 ROOT = Path(__file__).resolve().parents[1]
-SCHEMA = config.load_schema(ROOT / "workflow/schemas/config.schema.yaml")
+SCHEMA = config.load_schema()
+#: The schema file read as plain YAML, independently of sloshride.config (no reference inlining, no defaults logic).
+RAW_SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
 SHIPPED = yaml.safe_load((ROOT / "config.yaml").read_text())
 
 
@@ -68,7 +70,7 @@ def test_bad_coherence_names_the_key_and_the_allowed_values(where, value):
 
 def test_negative_track_width_names_the_key():
     cfg = copy.deepcopy(SHIPPED)
-    cfg["halfcar"]["vehicle"]["track_width"] = -0.75
+    cfg["halfcar"].setdefault("vehicle", {})["track_width"] = -0.75
     with pytest.raises(config.ConfigError, match=r"halfcar.vehicle.track_width = -0.75"):
         config.validate(cfg, SCHEMA)
 
@@ -86,18 +88,58 @@ def _object_schemas(node):
 
 def test_no_key_is_both_required_and_defaulted():
     # a default of a required key never applies: defaults live in the schema, and a key with one is optional
-    raw = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
-    both = [(key, sorted(node["properties"])[:3]) for node in _object_schemas(raw) for key in node.get("required", [])
-            if "default" in node["properties"].get(key, {})]
+    both = [(key, sorted(node["properties"])[:3]) for node in _object_schemas(RAW_SCHEMA)
+            for key in node.get("required", []) if "default" in node["properties"].get(key, {})]
     assert both == []
+
+
+def _raw_vehicle_defaults() -> dict:
+    """halfcar.vehicle defaults read straight from the schema file with yaml."""
+    block = RAW_SCHEMA["properties"]["halfcar"]["properties"]["vehicle"]["properties"]
+    return {key: sub["default"] for key, sub in block.items()}
+
+
+def test_the_workflow_schema_is_the_package_schema():
+    # one file: workflow/schemas/config.schema.yaml resolves to the package data the library reads its defaults from
+    assert (ROOT / "workflow/schemas/config.schema.yaml").resolve() == config.SCHEMA_PATH.resolve()
+    assert config.SCHEMA_PATH.resolve().is_relative_to((ROOT / "src/sloshride").resolve())
+    assert '"config.schema.yaml"' in (ROOT / "pyproject.toml").read_text()  # shipped as package data
 
 
 def test_vehicle_defaults_come_from_the_schema():
     cfg = copy.deepcopy(SHIPPED)
-    cfg["halfcar"]["vehicle"] = {}
+    cfg["halfcar"].pop("vehicle", None)
     config.validate(cfg, SCHEMA)
-    vehicle = config.with_defaults(cfg, SCHEMA)["halfcar"]["vehicle"]
-    assert vehicle == SHIPPED["halfcar"]["vehicle"]  # the shipped config states the schema's Table 7 values
+    assert config.with_defaults(cfg, SCHEMA)["halfcar"]["vehicle"] == _raw_vehicle_defaults()
+    assert config.defaults("halfcar.vehicle") == _raw_vehicle_defaults()
+    assert _raw_vehicle_defaults()["sprung_mass"] == 103.7  # the paper's Table 7
+
+
+def test_shipped_configs_do_not_repeat_vehicle_defaults():
+    defaults = _raw_vehicle_defaults()
+    for path in ("config.yaml", "tests/config/test.yaml"):
+        given = yaml.safe_load((ROOT / path).read_text())["halfcar"].get("vehicle", {})
+        assert {k: v for k, v in given.items() if defaults.get(k) == v} == {}, path
+
+
+def test_vehicle_parameters_from_an_empty_mapping_are_the_schema_defaults():
+    from dataclasses import MISSING, asdict, fields
+
+    from sloshride.vehicle.halfcar import VehicleParameters
+
+    assert asdict(VehicleParameters.from_config({})) == _raw_vehicle_defaults()
+    assert {f.name for f in fields(VehicleParameters)} == set(_raw_vehicle_defaults())  # a field per schema key
+    assert all(f.default is MISSING and f.default_factory is MISSING for f in fields(VehicleParameters))
+    v = VehicleParameters.from_config({"sprung_mass": 150.0}, suspension_damping=0.0)
+    assert (v.sprung_mass, v.suspension_damping) == (150.0, 0.0)
+    assert v.tyre_stiffness == _raw_vehicle_defaults()["tyre_stiffness"]
+    with pytest.raises(ValueError, match=r"halfcar.vehicle: unknown key\(s\) sprung_mas; allowed: sprung_mass"):
+        VehicleParameters.from_config({"sprung_mas": 1.0})
+
+
+def test_defaults_of_an_unknown_block_name_the_known_keys():
+    with pytest.raises(ValueError, match=r"'halfcar.vehicel': no config block 'vehicel' in halfcar; known: sources"):
+        config.defaults("halfcar.vehicel")
 
 
 @pytest.mark.parametrize(("edit", "message"), [

@@ -39,7 +39,7 @@ from sloshride.vehicle import simulate as sim
 from sloshride.vehicle.halfcar import LiquidParameters, VehicleParameters, build_system
 
 TANK = Tank(0.3, 1.0, 1000.0)
-VEHICLE = VehicleParameters()
+VEHICLE = VehicleParameters.from_config()
 
 
 def liquid(fill: float, *, share: float = 0.5, omega: float = 6.0, xi: float = 0.05) -> LiquidParameters:

@@ -28,7 +28,7 @@ from sloshride.vehicle import simulate as sim
 from sloshride.vehicle.halfcar import LiquidParameters, VehicleParameters, build_system
 
 TANK = Tank(0.3, 1.0, 1000.0)
-VEHICLE = VehicleParameters()
+VEHICLE = VehicleParameters.from_config()
 DT = 0.002
 
 

@@ -8,7 +8,7 @@ from sloshride.tank import Tank
 from sloshride.vehicle import halfcar, road, simulate
 
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
-VEHICLE = halfcar.VehicleParameters()
+VEHICLE = halfcar.VehicleParameters.from_config()
 PARAMS = extraction.table4_parameters(extraction.paper_table("data/paper/table4_equivalent.csv"), tank=TANK, attrs={})
 DT = 2e-3
 

@@ -29,7 +29,7 @@ from sloshride.vehicle.halfcar import (
 )
 
 TANK = Tank(0.3, 1.0, 1000.0)
-VEHICLE = VehicleParameters()
+VEHICLE = VehicleParameters.from_config()
 DT = 1e-3
 # road components (amplitude m, frequency Hz) per track; sines, so z(0) = 0 and the start is the rest state
 ROAD = {"left": ((0.02, 1.1), (0.004, 4.1)), "right": ((0.015, 1.7), (0.003, 3.3))}
@@ -171,7 +171,7 @@ def test_identical_roads_give_no_roll_and_no_slosh():
 
 @pytest.mark.parametrize("slosh", [True, False])
 def test_exact_discretisation_conserves_energy_without_damping(slosh):
-    vehicle = VehicleParameters(suspension_damping=0.0)
+    vehicle = VehicleParameters.from_config(suspension_damping=0.0)
     liquid = sloshing(0.5, share=0.5, xi=0.0)
     system = build_system(vehicle, liquid, slosh=slosh, gravity_roll_stiffness=True)
     n_time = 20001
@@ -206,7 +206,7 @@ def test_static_deflection_matches_hand_calculation():
     fill = 0.5
     m_liquid = float(TANK.liquid_mass(fill))
     for mode, sprung, mb in (("frame_plus_liquid", 103.7, 103.7 + m_liquid), ("total", 300.0, 300.0)):
-        vehicle = VehicleParameters(sprung_mass=sprung, sprung_mass_mode=mode)
+        vehicle = VehicleParameters.from_config(sprung_mass=sprung, sprung_mass_mode=mode)
         system = build_system(vehicle, sloshing(fill), slosh=True)
         static = static_deflection(system)
         np.testing.assert_allclose(static["suspension"], mb * G / (2 * 16000.0), rtol=1e-12)
@@ -270,7 +270,8 @@ def test_decoupled_eigenfrequencies_match_closed_forms():
     condensed = k[0, 0] - k[0, 1] ** 2 / k[1, 1]
     np.testing.assert_allclose(condensed, ks * b**2 / 2 - G * liquid.liquid_mass * TANK.radius, rtol=1e-12)
     # the state matrix carries the same undamped modes as (M, K)
-    undamped = build_system(VehicleParameters(suspension_damping=0.0), sloshing(fill, omega=5.5, xi=0.0), slosh=True)
+    undamped = build_system(VehicleParameters.from_config(suspension_damping=0.0), sloshing(fill, omega=5.5, xi=0.0),
+                            slosh=True)
     lam = np.linalg.eigvals(undamped.a)
     np.testing.assert_allclose(np.sort(np.abs(lam.imag))[::2], np.sort(omegas(undamped, range(5))), rtol=1e-9)
     assert np.max(np.abs(lam.real)) < 1e-9
@@ -362,9 +363,9 @@ def test_chunks_and_reduce_give_the_same_numbers():
 
 def test_bad_parameters_raise_clear_errors():
     with pytest.raises(ValueError, match="vehicle.sprung_mass=-1"):
-        VehicleParameters(sprung_mass=-1)
+        VehicleParameters.from_config(sprung_mass=-1)
     with pytest.raises(ValueError, match="sprung_mass_mode='half'.*frame_plus_liquid, total"):
-        VehicleParameters(sprung_mass_mode="half")
+        VehicleParameters.from_config(sprung_mass_mode="half")
     with pytest.raises(ValueError, match="liquid.sloshing_mass.*m1 <= liquid_mass"):
         LiquidParameters.from_tank(TANK, 0.5, sloshing_mass=500.0, stiffness=1.0)
     with pytest.raises(ValueError, match="liquid.stiffness.*k1 > 0"):
@@ -373,7 +374,8 @@ def test_bad_parameters_raise_clear_errors():
         LiquidParameters(liquid_mass=10, rigid_roll_inertia=1, centroid_height=0.1, fixed_mass=9, fixed_height=0.3,
                          sloshing_mass=2, sloshing_height=0.1, stiffness=10, damping=0)
     with pytest.raises(ValueError, match="less than the liquid mass .* at fill 0.9"):
-        build_system(VehicleParameters(sprung_mass_mode="total"), LiquidParameters.from_tank(TANK, 0.9), slosh=False)
+        build_system(VehicleParameters.from_config(sprung_mass_mode="total"), LiquidParameters.from_tank(TANK, 0.9),
+                     slosh=False)
     system = build_system(VEHICLE, LiquidParameters.from_tank(TANK, 0.5), slosh=False)
     with pytest.raises(ValueError, match="hold='linear' is not known; allowed: zoh, foh, cubic"):
         sim.simulate(system, np.zeros((1, 2, 10)), DT, hold="linear")

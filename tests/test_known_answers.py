@@ -227,7 +227,7 @@ def test_drain_windows_use_the_same_definitions():
 
 # --------------------------------------------------------------------------- sweeps
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
-VEHICLE = halfcar.VehicleParameters()
+VEHICLE = halfcar.VehicleParameters.from_config()
 SPEC = {"source": "paper_table4", "fills": [0.3, 0.6], "road_classes": ["D"], "speeds": [2.0],
         "seeds": [4], "coherence": 0.0, "duration": 6.0, "dt": 0.002, "batches": 1}
 

@@ -36,7 +36,7 @@ def total_loads(out: dict, side: str) -> np.ndarray:
     return out[f"static_tyre_load_{side}"][:, None] + out[f"tyre_load_dynamic_{side}"]
 
 
-SYSTEM = build_system(VehicleParameters(), sloshing(0.1), slosh=True)
+SYSTEM = build_system(VehicleParameters.from_config(), sloshing(0.1), slosh=True)
 
 
 def test_scenarios_without_lift_off_are_the_linear_ones_bit_for_bit():
@@ -74,7 +74,7 @@ def test_airborne_tyre_carries_no_load_and_never_pulls():
 
 
 def test_energy_is_conserved_through_flights_without_damping():
-    vehicle = VehicleParameters(suspension_damping=0.0)
+    vehicle = VehicleParameters.from_config(suspension_damping=0.0)
     system = build_system(vehicle, sloshing(0.1, xi=0.0), slosh=True)
     dt, n_time = 1e-3, 4001
     x0 = np.zeros(10)
@@ -143,7 +143,7 @@ def _event_reference(system, t_eval: np.ndarray, road) -> dict[str, np.ndarray]:
 
 @pytest.mark.parametrize("height", [0.07])
 def test_switched_scheme_converges_to_the_event_driven_reference(height):
-    system = build_system(VehicleParameters(), sloshing(0.1), slosh=True)
+    system = build_system(VehicleParameters.from_config(), sloshing(0.1), slosh=True)
     t_ref = np.arange(0, 3001) * 1e-3
 
     def road(t):

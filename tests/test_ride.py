@@ -51,8 +51,8 @@ def test_flagged_parameters_are_refused_unless_allowed():
 def stage():
     p = ride.select_parameters(table4(), method="paper_table4", fills=[0.4, 0.5], tank=TANK, allow_flagged=True,
                                source="paper_table4")
-    h = ride.simulate_stage(p, tank=TANK, vehicle=halfcar.VehicleParameters(), roads=ROADS, duration=20.0, dt=2e-3,
-                            hold="foh", gravity_roll_stiffness=True, attrs={})
+    h = ride.simulate_stage(p, tank=TANK, vehicle=halfcar.VehicleParameters.from_config(), roads=ROADS, duration=20.0,
+                            dt=2e-3, hold="foh", gravity_roll_stiffness=True, attrs={})
     return h, ride.metrics_dataset(h, roads=ROADS, speed=1.4, settle_band=0.05)
 
 

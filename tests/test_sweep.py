@@ -18,7 +18,7 @@ from sloshride.vehicle.road import iso8608_gd0
 
 ROOT = Path(__file__).resolve().parents[1]
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
-VEHICLE = halfcar.VehicleParameters()
+VEHICLE = halfcar.VehicleParameters.from_config()
 # 2 fills x 2 classes x 2 speeds x 3 seeds = 12 road cases, 48 scenarios; 4 s at 2 ms keeps it fast
 SPEC = {"source": "paper_table4", "fills": [0.4, 0.5], "road_classes": ["C", "E"], "speeds": [1.4, 2.8],
         "seeds": [1, 2, 3], "coherence": 0.0, "duration": 4.0, "dt": 0.002, "batches": 1}

@@ -68,7 +68,7 @@ GD0_E, N0 = 4096e-6, 0.1
 def scenarios(*, tank: Tank = Tank(0.3, 1.0, 1000.0), vehicle: VehicleParameters | None = None,
               g: float = GRAVITY) -> tuple[list[HalfCarSystem], list[int]]:
     """The 18 benchmark systems and the road seed of each (default vehicle: the paper's Table 7)."""
-    vehicle = VehicleParameters() if vehicle is None else vehicle
+    vehicle = VehicleParameters.from_config() if vehicle is None else vehicle
     systems, seeds = [], []
     for fill, omega, share in zip(FILLS, OMEGA1, MASS_SHARE):
         m1 = share * float(tank.liquid_mass(fill))
@@ -237,8 +237,8 @@ def time_sweep_batch(spec: dict, *, batch: int = 0, table4: Path = TABLE4) -> di
     simulate_module._simulate_chunk, ride.indicators = sim.wrap(chunk), met.wrap(indicators)
     try:
         start, start_cpu = time.perf_counter(), time.process_time()
-        ds = sweep.simulate_batch(params, spec, batch=batch, tank=tank, vehicle=VehicleParameters(), hold="foh",
-                                  gravity_roll_stiffness=True, settle_band=0.05)
+        ds = sweep.simulate_batch(params, spec, batch=batch, tank=tank, vehicle=VehicleParameters.from_config(),
+                                  hold="foh", gravity_roll_stiffness=True, settle_band=0.05)
         wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
     finally:
         simulate_module._simulate_chunk, ride.indicators = chunk, indicators

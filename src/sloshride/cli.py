@@ -1,9 +1,12 @@
-"""``sloshride inspect FILE...``: what sloshride reads in a moment file, and the ``datasets:`` entry to paste.
+"""``sloshride inspect FILE...`` describes moment files; ``sloshride defaults [BLOCK]`` prints config defaults.
 
-For each file (or OpenFOAM ``postProcessing/<name>`` directory): the detected format, the columns, the time
-range and step statistics, the restarts, runs and joins found, the centre of moments (CofR) the header names,
-and a ``datasets:`` snippet for config.yaml. Run as ``sloshride inspect FILE...`` or
-``python -m sloshride.cli inspect FILE...``.
+``inspect``: for each file (or OpenFOAM ``postProcessing/<name>`` directory), the detected format, the
+columns, the time range and step statistics, the restarts, runs and joins found, the centre of moments
+(CofR) the header names, and a ``datasets:`` snippet for config.yaml.
+
+``defaults``: the defaults of one config block (dotted, e.g. ``halfcar.vehicle``; none: the whole config),
+as YAML with each key's description, read from the schema (:data:`sloshride.config.SCHEMA_PATH`), the one
+place they are written. Run as ``sloshride <command>`` or ``python -m sloshride.cli <command>``.
 """
 
 from __future__ import annotations
@@ -15,8 +18,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import yaml
 
-from . import io
+from . import config, io
 
 EXCITATION_WORDS = ("step", "harmonic", "free_decay")
 
@@ -116,6 +120,27 @@ def inspect_one(path: Path, *, name: str, series: str | None = None, run: str | 
     return "\n".join(out)
 
 
+def defaults_yaml(block: str = "") -> str:
+    """The defaults of the config block `block` as YAML to paste under it, each key with its description."""
+    lines = [f"# defaults of {block or 'the whole config'}, from {config.SCHEMA_PATH}",
+             "# (the one place they are written); set in config.yaml only what differs"]
+    _yaml_lines(config.defaults(block), config.block_schema(block), lines, indent="")
+    return "\n".join(lines) + "\n"
+
+
+def _yaml_lines(values: dict, schema: dict, lines: list[str], *, indent: str) -> None:
+    """``key: value  # description`` per key (flow-style values), nested blocks indented."""
+    for name, value in values.items():
+        sub = schema.get("properties", {}).get(name, {})
+        if isinstance(value, dict) and value:
+            lines.append(f"{indent}{name}:")
+            _yaml_lines(value, sub, lines, indent=indent + "  ")
+            continue
+        text = yaml.safe_dump(value, default_flow_style=True, width=10**6).removesuffix("...\n").strip()
+        description = " ".join(str(sub.get("description", "")).split())
+        lines.append(f"{indent}{name}: {text}" + (f"  # {description}" if description else ""))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="sloshride", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -124,7 +149,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     ins.add_argument("--name", default="mydata", help="dataset name in the snippet (default mydata)")
     ins.add_argument("--series", help="series of a Fluent XY file with several")
     ins.add_argument("--run", help="run to keep where runs are appended: last, first or a 0-based index")
+    dfl = sub.add_parser("defaults", help="print the defaults of a config block (e.g. halfcar.vehicle) as YAML")
+    dfl.add_argument("block", nargs="?", default="", help="dotted config block (default: the whole config)")
     args = parser.parse_args(argv)
+    if args.command == "defaults":
+        try:
+            print(defaults_yaml(args.block), end="")
+        except ValueError as err:
+            print(f"sloshride defaults: {err}", file=sys.stderr)
+            return 2
+        return 0
     run = int(args.run) if args.run is not None and args.run.lstrip("-").isdigit() else args.run
     status = 0
     for path in args.files:

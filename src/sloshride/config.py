@@ -1,4 +1,9 @@
-"""Validation of config.yaml against the JSON schema, with messages a user can act on.
+"""Validation of config.yaml against the JSON schema, with messages a user can act on; the schema's defaults.
+
+The schema (:data:`SCHEMA_PATH`, package data, so an installed sloshride has it; the workflow's
+``workflow/schemas/config.schema.yaml`` is a link to it) is the one place where a default is written:
+:func:`defaults` reads a block's defaults from it (``sloshride defaults halfcar.vehicle`` prints them), and
+:func:`with_defaults` fills a config with them.
 
 Each error names the config key (``fills[8]``, ``tank.radius``), the bad
 value and what is allowed (the schema's own description), e.g.::
@@ -10,11 +15,18 @@ value and what is allowed (the schema's own description), e.g.::
 from __future__ import annotations
 
 import copy
+import functools
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import jsonschema
 import yaml
+
+if TYPE_CHECKING:
+    import jsonschema
+
+#: The config schema (JSON Schema in YAML): every key, its allowed values and its default.
+SCHEMA_PATH = Path(__file__).with_name("config.schema.yaml")
 
 #: Parameter sources made by the pipeline itself, not from a dataset (results/parameters/<name>.nc).
 RESERVED_SOURCES = ("theory", "paper_table4")
@@ -61,14 +73,46 @@ def _resolve_refs(schema: Mapping, root: Mapping) -> Mapping:
     return schema
 
 
-def load_schema(path: str | Path) -> dict:
-    """Read the YAML schema and inline its local references."""
+def load_schema(path: str | Path = SCHEMA_PATH) -> dict:
+    """Read the YAML schema (default: the package's, :data:`SCHEMA_PATH`) and inline its local references."""
     raw = yaml.safe_load(Path(path).read_text())
     return _resolve_refs(raw, raw)
 
 
+@functools.cache
+def _package_schema() -> dict:
+    return load_schema(SCHEMA_PATH)
+
+
+def block_schema(key: str, schema: Mapping | None = None) -> Mapping:
+    """The schema of the config block `key` (dotted, e.g. ``"halfcar.vehicle"``; ``""`` the whole config).
+
+    `schema` defaults to the package's. A ``ValueError`` names the first unknown part and the known keys there.
+    """
+    node = _package_schema() if schema is None else schema
+    done = []
+    for part in filter(None, key.split(".")):
+        props = node.get("properties", {})
+        if part not in props:
+            where = ".".join(done) or "the top level"
+            raise ValueError(f"{key!r}: no config block {part!r} in {where}; known: {', '.join(props) or '(none)'}")
+        node = props[part]
+        done.append(part)
+    return node
+
+
+def defaults(key: str, schema: Mapping | None = None) -> dict:
+    """Every default the schema gives inside the config block `key` (:func:`block_schema`), nested blocks too.
+
+    E.g. ``defaults("halfcar.vehicle")["sprung_mass"]`` is the schema's sprung mass (the paper's Table 7).
+    """
+    return with_defaults({}, block_schema(key, schema))
+
+
 def validate(config: Mapping, schema: Mapping, *, source: str = "config.yaml") -> None:
     """Raise :class:`ConfigError` listing every schema violation and cross-reference problem."""
+    import jsonschema  # here, so that reading defaults (every VehicleParameters) does not load the validator
+
     validator = jsonschema.Draft202012Validator(schema)
     problems = []
     for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
@@ -196,5 +240,5 @@ def with_defaults(instance: object, schema: Mapping) -> object:
         out[key] = with_defaults(value, sub)
     for key, sub in props.items():
         if key not in out and "default" in sub:
-            out[key] = copy.deepcopy(sub["default"])
+            out[key] = with_defaults(copy.deepcopy(sub["default"]), sub)
     return out

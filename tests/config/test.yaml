@@ -26,9 +26,6 @@ halfcar:
   gravity_roll_stiffness: true
   settle_band: 0.05
   figure_fill: 0.5
-  vehicle: {sprung_mass: 103.7, sprung_roll_inertia: 89.7, sprung_mass_mode: frame_plus_liquid, unsprung_mass: 15.8,
-            suspension_stiffness: 16000.0, suspension_damping: 500.0, tyre_stiffness: 20000.0, track_width: 0.75,
-            speed: 1.4, frame_cog_height: 0.0}
 roads:
   bump: {type: bump, shape: cosine, height: 0.05, length: 0.5, left_start: 0.5, right_start: 1.0}
   iso_E: {type: iso8608, class: E, seed: 1, coherence: isotropic}

@@ -26,7 +26,7 @@ def main(parameters: str, output: str, *, road: str, fill: float, p: dict) -> No
     src = p["source"]
     liquid = cs.case_liquid(xr.open_dataset(parameters), tank=tank, fill=fill, method=src["method"],
                             allow_flagged=src["allow_flagged"], source=p["motion_source"])
-    vehicle = VehicleParameters(**p["vehicle"])
+    vehicle = VehicleParameters.from_config(p["vehicle"])
     on, u, t0 = cs.case_input(liquid, vehicle, road=road, road_spec=p["road_spec"], dt=p["dt"],
                               duration=p["duration"], window=p["window"], ramp=p["ramp"],
                               bump_duration=p["bump_duration"])

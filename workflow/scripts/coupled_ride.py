@@ -20,7 +20,7 @@ def main(inp, out, *, p: dict) -> None:
     liquids = {fill: {src: cs.case_liquid(params[src], tank=tank, fill=fill, method=p["halfcar_sources"][src]["method"],
                                           allow_flagged=p["halfcar_sources"][src]["allow_flagged"], source=src)
                       for src in p["sources"]} for fill in sorted({f for f, _ in cases})}
-    ride, metrics = cs.coupled_stage(cases, VehicleParameters(**p["vehicle"]), liquids, dt=p["dt"], g=p["g"],
+    ride, metrics = cs.coupled_stage(cases, VehicleParameters.from_config(p["vehicle"]), liquids, dt=p["dt"], g=p["g"],
                                      settings=p)
     write_netcdf(ride, out.ride)
     write_netcdf(metrics, out.metrics)

@@ -26,7 +26,7 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
                            tank=tank_, allow_flagged=source["allow_flagged"], source=source_name)
     out = drain.run_scenario(
         params, method=source["method"], scenario=scenario, road_spec=road, road_name=scenario["road"], tank=tank_,
-        vehicle=halfcar.VehicleParameters(**halfcar_settings["vehicle"]), dt=halfcar_settings["dt"],
+        vehicle=halfcar.VehicleParameters.from_config(halfcar_settings["vehicle"]), dt=halfcar_settings["dt"],
         window=settings["window"], segment=settings["segment"], output_dt=settings["output_dt"],
         hold=halfcar_settings["hold"], gravity_roll_stiffness=halfcar_settings["gravity_roll_stiffness"],
         tyre_contact=halfcar_settings["tyre_contact"])

@@ -27,11 +27,12 @@ def main(parameters: str, histories: str, metrics: str, figure: str, *, name: st
     attrs = dict(p.attrs)
     attrs.update(stage="halfcar", parameter_source=f"{name} ({source['method']})",
                  settings=results.json_attr({"halfcar": settings, "roads": roads}))
-    h = ride.simulate_stage(p, tank=tank_, vehicle=halfcar.VehicleParameters(**settings["vehicle"]), roads=roads,
-                            duration=settings["duration"], dt=settings["dt"], hold=settings["hold"],
+    vehicle = halfcar.VehicleParameters.from_config(settings["vehicle"])
+    h = ride.simulate_stage(p, tank=tank_, vehicle=vehicle, roads=roads, duration=settings["duration"],
+                            dt=settings["dt"], hold=settings["hold"],
                             gravity_roll_stiffness=settings["gravity_roll_stiffness"], attrs=attrs,
                             tyre_contact=settings["tyre_contact"])
-    m = ride.metrics_dataset(h, roads=roads, speed=settings["vehicle"]["speed"], settle_band=settings["settle_band"])
+    m = ride.metrics_dataset(h, roads=roads, speed=vehicle.speed, settle_band=settings["settle_band"])
     results.write_netcdf(h, histories)
     results.write_netcdf(m, metrics)
     plots.metrics_against_fill(m).savefig(figure, dpi=120)

@@ -21,7 +21,7 @@ def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, sou
     p = ride.select_parameters(xr.open_dataset(parameters), method=source["method"], fills=spec["fills"],
                                tank=tank_, allow_flagged=source["allow_flagged"], source=spec["source"])
     ds = sweep.simulate_batch(p, spec, batch=batch, tank=tank_,
-                              vehicle=halfcar.VehicleParameters(**settings["vehicle"]), hold=settings["hold"],
+                              vehicle=halfcar.VehicleParameters.from_config(settings["vehicle"]), hold=settings["hold"],
                               gravity_roll_stiffness=settings["gravity_roll_stiffness"],
                               settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"])
     log.info("sweep %s batch %d: road cases %d..%d, %d scenarios", name, batch, ds.road_case.values[0],

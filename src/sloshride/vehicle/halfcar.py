@@ -37,11 +37,12 @@ outputs with units.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from .. import GRAVITY
+from .. import GRAVITY, config
 from ..tank import Tank, check_fill
 
 #: Allowed interpretations of the paper's sprung mass and inertia (Table 7).
@@ -96,7 +97,12 @@ def _require(condition: bool, name: str, value: object, allowed: str) -> None:
 
 @dataclass(frozen=True)
 class VehicleParameters:
-    """Half-car parameters; the defaults are the paper's Table 7 (units corrected).
+    """Half-car parameters (config.yaml ``halfcar.vehicle``). Build with :meth:`from_config`.
+
+    The fields have no defaults here: the defaults (the paper's Table 7, units corrected) are written once, in
+    the config schema's ``halfcar.vehicle`` block (:mod:`sloshride.config`; ``sloshride defaults
+    halfcar.vehicle`` prints them), and :meth:`from_config` fills in every key a mapping leaves out. A new
+    parameter is a field here and a key with its default in the schema.
 
     Parameters
     ----------
@@ -122,16 +128,36 @@ class VehicleParameters:
         sprung body's; the frame gets what the liquid leaves.
     """
 
-    sprung_mass: float = 103.7
-    sprung_roll_inertia: float = 89.7
-    unsprung_mass: float = 15.8
-    suspension_stiffness: float = 16000.0
-    suspension_damping: float = 500.0
-    tyre_stiffness: float = 20000.0
-    track_width: float = 0.75
-    speed: float = 1.4
-    frame_cog_height: float = 0.0
-    sprung_mass_mode: str = "frame_plus_liquid"
+    sprung_mass: float
+    sprung_roll_inertia: float
+    unsprung_mass: float
+    suspension_stiffness: float
+    suspension_damping: float
+    tyre_stiffness: float
+    track_width: float
+    speed: float
+    frame_cog_height: float
+    sprung_mass_mode: str
+
+    @classmethod
+    def from_config(cls, settings: Mapping[str, object] | None = None, /, **overrides: object) -> VehicleParameters:
+        """The vehicle of `settings` (config ``halfcar.vehicle``, any key may be left out) and `overrides`.
+
+        Every key neither gives is the schema's default (:func:`sloshride.config.defaults`); so
+        ``from_config()`` is the paper's Table 7 vehicle and ``from_config(suspension_damping=0.0)`` the
+        same vehicle undamped. An unknown key is a ``ValueError`` naming it and the known ones.
+        """
+        given = {**(settings or {}), **overrides}
+        names = [f.name for f in fields(cls)]
+        unknown = sorted(set(given) - set(names))
+        if unknown:
+            raise ValueError(f"halfcar.vehicle: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(names)}")
+        values = {**config.defaults("halfcar.vehicle"), **given}
+        missing = [name for name in names if name not in values]
+        if missing:
+            raise ValueError(f"halfcar.vehicle: no value given and no default in {config.SCHEMA_PATH} for "
+                             f"{', '.join(missing)}")
+        return cls(**{name: values[name] for name in names})
 
     def __post_init__(self) -> None:
         for name in ("sprung_mass", "sprung_roll_inertia", "unsprung_mass", "suspension_stiffness",
