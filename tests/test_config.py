@@ -100,9 +100,9 @@ def _raw_vehicle_defaults() -> dict:
 
 
 def test_the_workflow_schema_is_the_package_schema():
-    # one file: workflow/schemas/config.schema.yaml resolves to the package data the library reads its defaults from
-    assert (ROOT / "workflow/schemas/config.schema.yaml").resolve() == config.SCHEMA_PATH.resolve()
-    assert config.SCHEMA_PATH.resolve().is_relative_to((ROOT / "src/sloshride").resolve())
+    # one file: the package's schema (read for the defaults) is the workflow's, not a copy of it
+    assert config.SCHEMA_PATH.resolve() == (ROOT / "workflow/schemas/config.schema.yaml").resolve()
+    assert config.SCHEMA_PATH.parent == (ROOT / "src/sloshride")
     assert '"config.schema.yaml"' in (ROOT / "pyproject.toml").read_text()  # shipped as package data
 
 

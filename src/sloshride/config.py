@@ -1,7 +1,8 @@
 """Validation of config.yaml against the JSON schema, with messages a user can act on; the schema's defaults.
 
-The schema (:data:`SCHEMA_PATH`, package data, so an installed sloshride has it; the workflow's
-``workflow/schemas/config.schema.yaml`` is a link to it) is the one place where a default is written:
+The schema ``workflow/schemas/config.schema.yaml`` (:data:`SCHEMA_PATH`, the package's link to it; a build
+copies it into the package as package data, so an installed sloshride has it) is the one place where a
+default is written:
 :func:`defaults` reads a block's defaults from it (``sloshride defaults halfcar.vehicle`` prints them), and
 :func:`with_defaults` fills a config with them.
 
@@ -25,7 +26,8 @@ import yaml
 if TYPE_CHECKING:
     import jsonschema
 
-#: The config schema (JSON Schema in YAML): every key, its allowed values and its default.
+#: The config schema (JSON Schema in YAML): every key, its allowed values and its default. In the repository
+#: a link to workflow/schemas/config.schema.yaml; in a built package the file itself (pyproject package-data).
 SCHEMA_PATH = Path(__file__).with_name("config.schema.yaml")
 
 #: Parameter sources made by the pipeline itself, not from a dataset (results/parameters/<name>.nc).

@@ -7,7 +7,7 @@ from snakemake.exceptions import WorkflowError
 from sloshride import config as sloshride_config
 from sloshride import io as sloshride_io
 
-_SCHEMA = sloshride_config.load_schema()  # the package's schema (workflow/schemas/config.schema.yaml links to it)
+_SCHEMA = sloshride_config.load_schema()  # workflow/schemas/config.schema.yaml, as the library reads its defaults
 try:
     sloshride_config.validate(config, _SCHEMA)
 except sloshride_config.ConfigError as err:

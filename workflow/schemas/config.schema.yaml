@@ -1,1 +1,519 @@
-../../src/sloshride/config.schema.yaml
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: sloshride configuration (config.yaml). Fills are fractions of the tank diameter (liquid depth / 2R).
+type: object
+additionalProperties: false
+required: [datasets, tank, excitations, fit, equivalent, halfcar, roads, drain, theory]
+$defs:
+  fill:
+    type: number
+    exclusiveMinimum: 0
+    exclusiveMaximum: 1
+    description: fill level as a fraction, liquid depth / tank diameter, strictly between 0 and 1
+  positive:
+    type: number
+    exclusiveMinimum: 0
+  coherence:
+    anyOf:
+      - {enum: [isotropic, independent]}
+      - {type: number, minimum: 0, maximum: 1}
+    default: isotropic
+    description: >-
+      left/right wheel-track model, one of: isotropic (tracks halfcar.vehicle.track_width apart on an isotropic
+      road surface, coherence x K1(x), docs/model/road-metrics.md), independent (the paper's Fig. 16 reading), or a
+      number in [0, 1] (the same correlation at every wavelength; 1 identical tracks)
+properties:
+  dataset:
+    type: string
+    description: name of the dataset (a key of `datasets`) that the default run uses
+    default: paper
+  datasets:
+    type: object
+    description: raw moment datasets, by name
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [description, moments]
+      properties:
+        description:
+          type: string
+          description: what the data are and where they come from; copied into every result's attributes
+        provenance:
+          enum: [synthetic, cfd, measured]
+          description: synthetic (reconstructed, not real), cfd (a simulation), or measured
+          default: cfd
+        moments:
+          type: string
+          pattern: "\\{excitation\\}.*\\{fill\\}|\\{fill\\}.*\\{excitation\\}"
+          description: >-
+            path pattern of the raw moment files, with {excitation} (a key of `excitations`) and {fill}
+            (formatted with three decimals, e.g. 0.500)
+        format:
+          enum: [auto, fluent-out, fluent-monitor, fluent-xy, table, openfoam]
+          default: auto
+          description: >-
+            file format of the raw moment files (auto: from the name and first line; openfoam covers every
+            forces generation and postProcessing/<name> directories)
+        fills:
+          type: [array, string]
+          pattern: "^auto$"
+          items: {$ref: "#/$defs/fill"}
+          minItems: 1
+          uniqueItems: true
+          description: >-
+            fills the dataset has files for (default: the top-level `fills`); auto = every fill whose file the
+            `moments` pattern names exists (for the fit excitation)
+        series:
+          type: [string, "null"]
+          default: null
+          description: label of the series to read from a Fluent XY file with several (xy/key/label ...) series
+        run:
+          type: [string, integer, "null"]
+          pattern: "^(last|first)$"
+          minimum: 0
+          default: null
+          description: >-
+            which run to keep where a file holds several runs appended (time jumps back to the first step):
+            last, first or a 0-based index; null makes such a file an error
+        moment_about:
+          type: [string, array]
+          pattern: "^(bottom_centre|axis)$"
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+          default: bottom_centre
+          description: >-
+            point the file's moments are taken about: bottom_centre, axis (the tank axis) or [y, z] in m in the
+            tank frame (origin the bottom centre, z up); other than bottom_centre the moment is moved to the
+            bottom centre with the force history (M_O = M_C + (C - O) x F)
+        forces:
+          type: string
+          description: >-
+            path pattern of the force files (like `moments`, e.g. .../{excitation}/fill_{fill}/force.dat) for
+            moment_about; default the moment file itself (OpenFOAM forces.dat) or the force.dat beside moment.dat
+        force_columns:
+          type: array
+          items: {type: string}
+          minItems: 2
+          maxItems: 2
+          description: >-
+            names of the lateral (y) and vertical (z) force columns for moment_about; default the OpenFOAM
+            force_<part>_y, force_<part>_z of the moment column's part
+        time_column:
+          type: [string, "null"]
+          default: null
+          description: name of the time column; null picks the first column named like flow-time/time
+        moment_column:
+          type: [string, "null"]
+          default: null
+          description: name of the moment column; null picks the first column named like moment/torque
+        moment_sign:
+          enum: [1.0, -1.0, 1, -1]
+          default: 1.0
+          description: multiplies the file's moment to give sloshride's convention (tips the tank towards +y)
+        resample_dt:
+          type: [number, "null"]
+          exclusiveMinimum: 0
+          default: null
+          description: >-
+            step (s) of the uniform grid the moments are interpolated onto; null = the first file's median
+            step. Choose one that divides the step excitation's duration (e.g. 0.005 for adaptive CFD output)
+        excitations:
+          type: array
+          items: {type: string}
+          minItems: 1
+          default: [step]
+          description: >-
+            excitations for which the dataset has moment files (keys of `excitations`), or free_decay for files
+            that hold only a free decay (no recorded excitation): fitted from their first time on
+        surfaces:
+          type: string
+          description: >-
+            path pattern of the dataset's free-surface CSVs (columns time,y,elevation; data/raw/bench/README.md):
+            with {fill} (three decimals) one file per fill, without it one file with a fill column; optionally
+            {excitation}. Enables the free-surface check
+        bench:
+          type: string
+          description: >-
+            path pattern of measured bench traces (data/raw/bench/README.md): with {fill} one file per fill,
+            without it one file with a fill column; optionally {excitation}. Without it the free-surface
+            reference is linear theory's forced response
+        synthetic:
+          type: object
+          additionalProperties: false
+          required: [table]
+          description: reconstruct the moment files from the paper's Table 3 (synthetic datasets only)
+          properties:
+            table: {type: string, description: "CSV of Eq. 9 coefficients per fill (the paper's Table 3)"}
+            dt: {$ref: "#/$defs/positive", description: "time step of the reconstruction, s", default: 0.01}
+            end_time: {$ref: "#/$defs/positive", description: "last time of the reconstruction, s", default: 5.0}
+            noise_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.02,
+                             description: "standard deviation of the added white noise, as a fraction of the peak |moment|"}
+            seed: {type: integer, minimum: 0, default: 20240607, description: "seed of the noise"}
+  tank:
+    type: object
+    additionalProperties: false
+    properties:
+      radius: {$ref: "#/$defs/positive", description: "tank cross-section radius R, m", default: 0.3}
+      length: {$ref: "#/$defs/positive", description: "tank length L, m", default: 1.0}
+      density: {$ref: "#/$defs/positive", description: "liquid density, kg/m^3", default: 1000.0}
+  fills:
+    type: array
+    description: fill levels simulated and identified, fractions in (0, 1)
+    items: {$ref: "#/$defs/fill"}
+    minItems: 1
+    uniqueItems: true
+    default: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+  excitations:
+    type: object
+    description: lateral tank excitations, by name
+    additionalProperties:
+      oneOf:
+        - type: object
+          additionalProperties: false
+          required: [type, acceleration, duration]
+          properties:
+            type: {const: step}
+            acceleration: {type: number, description: "step acceleration, m/s^2 (Eq. 14: 5)"}
+            duration: {$ref: "#/$defs/positive", description: "step duration, s (Eq. 14: 0.1)"}
+        - type: object
+          additionalProperties: false
+          required: [type, amplitude, frequency]
+          properties:
+            type: {const: harmonic}
+            amplitude: {$ref: "#/$defs/positive", description: "displacement amplitude, m (Eq. 15: 0.02)"}
+            frequency: {$ref: "#/$defs/positive", description: "frequency, Hz (Eq. 15: 4; Table 1 says 2)"}
+  fit:
+    type: object
+    additionalProperties: false
+    properties:
+      excitation: {type: string, default: step, description: "excitation whose free decay is fitted with Eq. 9"}
+      method: {enum: [least_squares], default: least_squares, description: "lmfit method (trust-region reflective)"}
+      loss: {enum: [linear, soft_l1, huber, cauchy, arctan], default: soft_l1,
+             description: "least_squares loss; soft_l1 is the analogue of MATLAB's robust LAR"}
+      ftol: {$ref: "#/$defs/positive", default: 1.0e-6, description: "tolerance on the cost (TolFun)"}
+      xtol: {$ref: "#/$defs/positive", default: 1.0e-6, description: "tolerance on the parameters (TolX)"}
+      max_nfev: {type: integer, minimum: 10, default: 600, description: "maximum function evaluations (MaxFunEvals)"}
+      min_r2: {type: number, minimum: 0, maximum: 1, default: 0.95, description: "R^2 below which a fit is flagged poor"}
+  equivalent:
+    type: object
+    additionalProperties: false
+    properties:
+      methods:
+        type: array
+        items: {enum: [paper, constrained]}
+        minItems: 1
+        uniqueItems: true
+        default: [paper, constrained]
+        description: parameter identification methods, side by side
+      loss: {enum: [linear, soft_l1, huber, cauchy, arctan], default: linear, description: "loss of the constrained fit"}
+      max_nfev: {type: integer, minimum: 10, default: 2000, description: "maximum evaluations of the constrained fit"}
+      max_dt: {$ref: "#/$defs/positive", default: 0.001, description: "simulation step of the constrained fit, s"}
+      heights: {enum: [circular, free], default: circular,
+                description: "constrained fit: circular ties h0 = R and h1 = R - g/omega^2 (the circular wall); free fits both"}
+  validation:
+    type: object
+    additionalProperties: false
+    description: >-
+      validation stage (optional; absent = every default below): free-surface correlation (Eq. 13, Table 6) for
+      datasets with `surfaces` or `bench`, equivalent model vs moments (Figs. 11-12) for every dataset
+    properties:
+      monitoring_times:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: [0.3, 0.6, 0.9, 1.2, 1.5, 1.8]
+        description: free-surface monitoring times, s from the start of the excitation (paper Table 6)
+      bench:
+        type: object
+        additionalProperties: false
+        description: free-surface check (the paper's bench test)
+        properties:
+          excitation: {type: string, default: harmonic,
+                       description: "a key of excitations: the excitation of the bench (the paper's was harmonic)"}
+          grid_points: {type: integer, minimum: 11, default: 201,
+                        description: "points of the common grid over the overlap of two curves (and of the linear-theory curve)"}
+          min_coverage: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.6,
+                         description: "smallest span of a curve as a fraction of the still free-surface width"}
+          min_correlation: {type: number, minimum: -1, maximum: 1, default: 0.85,
+                            description: "pass threshold of Eq. 13 (the paper's 0.85)"}
+          max_peak_error: {type: number, exclusiveMinimum: 0, default: 0.2,
+                           description: "pass threshold of |peak-height error| / reference wave height"}
+          min_wave_height: {type: number, minimum: 0, default: 0.002,
+                            description: "m; flatter reference curves are not assessed (Eq. 13 of a flat curve measures noise)"}
+          figure_fills:
+            type: array
+            items: {$ref: "#/$defs/fill"}
+            default: [0.1, 0.5, 0.9]
+            description: fills of the curve-overlay figure (the paper's Fig. 9); those not validated are skipped
+      equivalent:
+        type: object
+        additionalProperties: false
+        description: equivalent model vs the dataset's moments (the paper's Figs. 11-12)
+        properties:
+          excitations:
+            type: array
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: [step, harmonic]
+            description: keys of excitations simulated; compared where the dataset has moments of them
+          sources:
+            type: array
+            items: {type: string}
+            uniqueItems: true
+            default: [theory, paper_table4]
+            description: parameter sources compared besides the dataset's own methods (theory, paper_table4 or a dataset)
+          dt: {$ref: "#/$defs/positive", default: 0.001, description: "simulation step, s (the paper's Simulink step)"}
+          end_time: {$ref: "#/$defs/positive", default: 5.0, description: "simulated time, s (the paper's 5000 steps)"}
+          max_nrmse: {type: number, exclusiveMinimum: 0, default: 0.1,
+                      description: "pass threshold of r.m.s.(model - data) / (max - min of data)"}
+          min_correlation: {type: number, minimum: -1, maximum: 1, default: 0.85,
+                            description: "pass threshold of the moments' correlation coefficient"}
+          max_peak_error: {type: number, exclusiveMinimum: 0, default: 0.2,
+                           description: "pass threshold of |max |model| - max |data|| / max |data|"}
+          max_lag_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05,
+                             description: "pass threshold of |lag| / period (forcing period, or the model's natural period for a step)"}
+  halfcar:
+    type: object
+    additionalProperties: false
+    required: [sources]
+    properties:
+      sources:
+        type: object
+        minProperties: 1
+        description: parameter sources (results/parameters/<name>.nc; theory, paper_table4 or a dataset name)
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [method]
+          properties:
+            method: {type: string, description: "method coordinate to use (theory, paper_table4, paper, constrained)"}
+            allow_flagged: {type: boolean, default: false, description: "use flagged (unphysical or poorly fitted) parameters"}
+      fills:
+        type: array
+        items: {$ref: "#/$defs/fill"}
+        minItems: 1
+        uniqueItems: true
+        default: [0.1, 0.5, 0.9]
+        description: fills simulated; interpolated (PCHIP, flagged) between identified fills, never extrapolated
+      duration: {$ref: "#/$defs/positive", default: 20.0, description: "simulated time, s"}
+      dt: {type: number, exclusiveMinimum: 0, maximum: 0.005, default: 0.001,
+           description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
+      hold: {enum: [zoh, foh, cubic], default: foh, description: "road input hold between samples"}
+      tyre_contact: {enum: [linear, unilateral], default: unilateral,
+                     description: "tyre law: unilateral carries load only in compression (wheel lift-off, holds zoh and foh); linear is a spring that can pull the ground"}
+      gravity_roll_stiffness: {type: boolean, default: true, description: "include the destabilising weight of raised masses"}
+      settle_band: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05,
+                    description: "roll settling band after the bump, fraction of the peak"}
+      figure_fill: {$ref: "#/$defs/fill", default: 0.9, description: "fill shown in the slosh on/off figures"}
+      vehicle:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          half-car vehicle; each key defaults to the paper's Table 7 (units corrected), the one place these defaults
+          are written (print them: sloshride defaults halfcar.vehicle); VehicleParameters.from_config fills them in
+        properties:
+          sprung_mass: {$ref: "#/$defs/positive", default: 103.7, description: "half-car sprung mass m_b, kg (Table 7)"}
+          sprung_roll_inertia: {$ref: "#/$defs/positive", default: 89.7, description: "roll inertia I_b about the roll centre, kg m^2"}
+          sprung_mass_mode: {enum: [frame_plus_liquid, total], default: frame_plus_liquid,
+                             description: "frame_plus_liquid: m_b and I_b are the frame's, the liquid is added; total: they include the liquid"}
+          unsprung_mass: {$ref: "#/$defs/positive", default: 15.8, description: "unsprung mass per side, kg"}
+          suspension_stiffness: {$ref: "#/$defs/positive", default: 16000.0, description: "suspension stiffness per side, N/m"}
+          suspension_damping: {type: number, minimum: 0, default: 500.0, description: "suspension damping per side, N s/m"}
+          tyre_stiffness: {$ref: "#/$defs/positive", default: 20000.0, description: "tyre stiffness per side, N/m"}
+          track_width: {$ref: "#/$defs/positive", default: 0.75, description: "track width B, m"}
+          speed: {$ref: "#/$defs/positive", default: 1.4, description: "travel speed, m/s"}
+          frame_cog_height: {type: number, default: 0.0, description: "frame centre-of-mass height above the roll centre, m"}
+  roads:
+    type: object
+    minProperties: 1
+    description: road profiles by name (letters, digits, _ and -)
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    additionalProperties:
+      oneOf:
+        - type: object
+          additionalProperties: false
+          required: [type, shape, height, length, left_start, right_start]
+          properties:
+            type: {const: bump}
+            shape: {enum: [cosine, trapezoid, rectangle], description: "bump shape"}
+            height: {$ref: "#/$defs/positive", description: "bump height, m"}
+            length: {$ref: "#/$defs/positive", description: "bump length along the road, m"}
+            left_start: {type: number, minimum: 0, description: "time the left wheel reaches the bump, s"}
+            right_start: {type: number, minimum: 0, description: "time the right wheel reaches the bump, s"}
+        - type: object
+          additionalProperties: false
+          required: [type, class, seed]
+          properties:
+            type: {const: iso8608}
+            class: {enum: [A, B, C, D, E, F, G, H], description: "ISO 8608 road class"}
+            seed: {type: integer, minimum: 0, description: "random seed of the profile"}
+            coherence: {$ref: "#/$defs/coherence"}
+  drain:
+    type: object
+    additionalProperties: false
+    required: [scenarios]
+    properties:
+      source: {type: string, default: theory, description: "a key of halfcar.sources: the equivalent-model parameters used"}
+      window: {$ref: "#/$defs/positive", default: 10.0, description: "window of the indicators along a pass, s"}
+      segment: {$ref: "#/$defs/positive", default: 1.0,
+                description: "parameters are held constant over segments of this length, s"}
+      output_dt: {$ref: "#/$defs/positive", default: 0.01, description: "sampling of the stored time histories, s"}
+      scenarios:
+        type: object
+        description: draining passes by name (letters, digits, _ and -)
+        propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [initial_fill, flow_rate, road, speed]
+          properties:
+            initial_fill: {$ref: "#/$defs/fill", description: "fill at the start of the pass"}
+            final_fill: {$ref: "#/$defs/fill", description: "fill at the end (give this or duration)"}
+            duration: {$ref: "#/$defs/positive", description: "length of the pass, s (give this or final_fill)"}
+            flow_rate: {type: number, minimum: 0, description: "spray flow rate, L/min (0 = frozen fill)"}
+            road: {type: string, description: "a key of roads"}
+            speed: {$ref: "#/$defs/positive", description: "travel speed, m/s"}
+            seed: {type: integer, minimum: 0, description: "overrides the road's seed"}
+  theory:
+    type: object
+    additionalProperties: false
+    required: [grid]
+    properties:
+      n_modes: {type: integer, minimum: 1, maximum: 12, default: 4, description: "sloshing modes computed per symmetry"}
+      resolution: {type: integer, minimum: 2, maximum: 32, default: 8, description: "finite-element refinement level"}
+      viscosity: {$ref: "#/$defs/positive", default: 1.0e-6, description: "kinematic viscosity of the liquid, m^2/s"}
+      grid:
+        type: object
+        additionalProperties: false
+        description: regular fill grid added to `fills` for the theory plots and parameter source
+        properties:
+          start: {$ref: "#/$defs/fill", default: 0.05, description: "first fill"}
+          stop: {$ref: "#/$defs/fill", default: 0.95, description: "last fill"}
+          step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: "fill step"}
+  sweep:
+    type: object
+    description: >-
+      ride sweeps by name (optional; `snakemake sweep` runs them into results/sweep/<name>.nc): every fill x
+      ISO 8608 road class x speed x seed, slosh off and on, metrics only
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [source, fills, road_classes, speeds, seeds, duration, dt, batches]
+      properties:
+        source: {type: string, description: "a key of halfcar.sources: where the equivalent-model parameters come from"}
+        fills:
+          type: array
+          items: {$ref: "#/$defs/fill"}
+          minItems: 1
+          uniqueItems: true
+          description: fills simulated; interpolated (PCHIP, flagged) between the source's identified fills
+        road_classes:
+          type: array
+          items: {enum: [A, B, C, D, E, F, G, H]}
+          minItems: 1
+          uniqueItems: true
+          description: ISO 8608 road classes
+        speeds:
+          type: array
+          items: {$ref: "#/$defs/positive"}
+          minItems: 1
+          uniqueItems: true
+          description: travel speeds, m/s
+        seeds:
+          type: array
+          items: {type: integer, minimum: 0}
+          minItems: 1
+          uniqueItems: true
+          description: road seeds; one seed gives the same normal draws at every class and speed
+        coherence: {$ref: "#/$defs/coherence"}
+        duration: {type: number, minimum: 2, description: "simulated time, s (at least 2: the roll lag searches +-1 s)"}
+        dt: {type: number, exclusiveMinimum: 0, maximum: 0.005,
+             description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
+        batches: {type: integer, minimum: 1,
+                  description: "jobs per sweep, each a contiguous slice of the road cases; at most classes x speeds x seeds"}
+        vehicle:
+          type: object
+          additionalProperties: false
+          description: >-
+            vehicle parameters to vary (optional): each a list of values replacing halfcar.vehicle's; every
+            combination is simulated and each varied parameter is a dimension of the sweep's NetCDF
+          properties:
+            suspension_stiffness: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                                   description: "suspension stiffness, each side, N/m"}
+            suspension_damping: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                                 description: "suspension damping, each side, N s/m"}
+            track_width: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                          description: "track width, m"}
+  coupled:
+    type: object
+    additionalProperties: false
+    description: coupled CFD-vehicle reference (issue 17); `snakemake coupled` needs OpenFOAM, the default run reads data_dir
+    properties:
+      fills: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1,
+              default: [0.1, 0.5, 0.9], description: "fills of the coupled cases (each a configured fill)"}
+      roads: {type: array, items: {type: string}, minItems: 1, default: [bump, iso_E],
+              description: "roads of the coupled cases (keys of roads)"}
+      motion_source: {type: string, default: theory, description: "halfcar.sources key of the one-way motion"}
+      sources: {type: array, items: {type: string}, minItems: 1, default: [theory, openfoam, paper_table4],
+                description: "halfcar.sources keys of the equivalent models compared"}
+      bump_duration: {$ref: "#/$defs/positive", default: 8.0, description: "s, span of a bump road"}
+      window: {$ref: "#/$defs/positive", default: 10.0, description: "s, window of a random road"}
+      ramp: {$ref: "#/$defs/positive", default: 1.0, description: "s, fade-in of a window"}
+      two_way: {type: array, items: {type: string, pattern: "^[A-Za-z0-9_]+/fill_0\\.\\d{3}$"}, default: [],
+                description: "cases <road>/fill_<F> iterated to the coupled solution; others one-way only"}
+      tolerance: {$ref: "#/$defs/positive", default: 0.01, description: "roll residual at convergence"}
+      max_iterations: {type: integer, minimum: 1, default: 5, description: "iterations of a two-way case"}
+      relaxation: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "first relaxation"}
+      scheme: {enum: [aitken, constant], default: aitken, description: "relaxation scheme"}
+      max_roll_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0,
+                       description: "deg, admissible roll of a tank motion"}
+      output_dir: {type: string, pattern: "^(?!data/raw)", default: results/coupled_cfd,
+                   description: "where the coupled target writes (not under data/raw)"}
+      work_dir: {type: string, default: results/coupled_cases, description: "scratch OpenFOAM cases"}
+      data_dir: {type: string, default: data/raw/coupled, description: "committed CFD histories the default run reads"}
+      runtime_min: {type: integer, minimum: 1, default: 30, description: "resources.runtime per case, min"}
+  cfd:
+    type: object
+    additionalProperties: false
+    required: [settings]
+    description: the OpenFOAM stage (`snakemake cfd`); optional, the default run does not use it
+    properties:
+      output_dir: {type: string, pattern: "^(?!data/raw)", default: results/cfd/openfoam,
+                   description: "where the cfd target writes the dataset files; not under data/raw"}
+      work_dir: {type: string, default: results/cfd_cases, description: "scratch case directories"}
+      foam_bashrc: {type: string, default: /usr/share/openfoam/etc/bashrc, description: "OpenFOAM environment script"}
+      niceness: {type: integer, minimum: 0, maximum: 19, default: 10, description: "nice level of the solver"}
+      n_procs: {type: integer, minimum: 1, default: 1,
+                description: "MPI ranks per case: 1 runs interFoam serially, more decompose the case (the cfd_run rule's threads)"}
+      runtime_min: {type: integer, minimum: 1, default: 20, description: "resources.runtime per case, min"}
+      mem_mb: {type: integer, minimum: 100, default: 1000, description: "resources.mem_mb per case"}
+      settings:
+        type: object
+        additionalProperties: false
+        description: sloshride.cfd.case.CaseSettings, physical units
+        properties:
+          scale: {$ref: "#/$defs/positive", default: 20.0, description: "geometric scale of the run"}
+          cell_size: {$ref: "#/$defs/positive", default: 0.01, description: "physical cell edge, m"}
+          end_time: {$ref: "#/$defs/positive", default: 5.0, description: "simulated physical time, s"}
+          write_interval: {$ref: "#/$defs/positive", default: 0.1, description: "write interval, s"}
+          max_courant: {$ref: "#/$defs/positive", default: 1.0, description: "maxCo"}
+          max_alpha_courant: {$ref: "#/$defs/positive", default: 0.5, description: "maxAlphaCo"}
+          max_delta_t: {$ref: "#/$defs/positive", default: 0.01, description: "largest physical time step, s"}
+          n_correctors: {type: integer, minimum: 1, default: 3, description: "PIMPLE pressure correctors"}
+          n_non_orth_correctors: {type: integer, minimum: 0, default: 1, description: "non-orthogonal correctors"}
+          n_alpha_subcycles: {type: integer, minimum: 1, default: 2, description: "MULES sub-cycles"}
+          c_alpha: {type: number, minimum: 0, default: 1.0, description: "interface compression"}
+          water_viscosity: {$ref: "#/$defs/positive", default: 1.0e-6, description: "water kinematic viscosity, m^2/s"}
+          air_density: {$ref: "#/$defs/positive", default: 1.2, description: "air density, kg/m^3"}
+          air_viscosity: {$ref: "#/$defs/positive", default: 1.48e-5, description: "air kinematic viscosity, m^2/s"}
+          monitoring_times: {type: array, items: {$ref: "#/$defs/positive"}, default: [0.3, 0.6, 0.9, 1.2, 1.5, 1.8],
+                             description: "free-surface output times, s"}
+          surface_lines: {type: integer, minimum: 3, default: 41, description: "vertical sampling lines"}
+          surface_points: {type: integer, minimum: 10, default: 200, description: "samples per line"}
+          step_spacing: {$ref: "#/$defs/positive", default: 1.0e-4, description: "acceleration-table spacing at the step, s"}
+          points_per_period: {type: integer, minimum: 8, default: 200, description: "table nodes per harmonic period"}
