@@ -18,7 +18,6 @@ import pytest
 
 from sloshride import GRAVITY
 from sloshride.cfd.case import (
-    CaseSettings,
     CaseSpec,
     Similarity,
     acceleration_table,
@@ -56,7 +55,7 @@ def _spec(*, scale: float = 20.0, excitation: str = "step", fill: float = 0.5, *
     params = STEP if excitation == "step" else HARMONIC if excitation == "harmonic" else {}
     return CaseSpec(radius=TANK.radius, length=TANK.length, density=TANK.density, fill=fill,
                     excitation=excitation, excitation_params=params,
-                    settings=CaseSettings(scale=scale, **settings))
+                    settings=settings_from_config(scale=scale, **settings))
 
 
 # --------------------------------------------------------------------------- similarity
@@ -276,7 +275,7 @@ def test_acceleration_table_rejects_bad_arguments():
 
 def test_settings_from_config_rejects_unknown_key():
     assert settings_from_config({"monitoring_times": [0.3]}).monitoring_times == (0.3,)
-    with pytest.raises(ValueError, match="unknown keys \\['meshsize'\\]"):
+    with pytest.raises(ValueError, match=r"cfd.settings: unknown key\(s\) meshsize; allowed: scale, cell_size"):
         settings_from_config({"meshsize": 1})
 
 

@@ -433,9 +433,9 @@ def fake_openfoam(loads_of_motion, *, stop: float | None = None, calls: list | N
 
 
 def _openfoam_fluid(tmp_path, lq, runner, fill=0.5):
-    from sloshride.cfd.case import CaseSettings
+    from sloshride.cfd.case import settings_from_config
     return OpenFOAMFluid(tank_radius=TANK.radius, tank_length=TANK.length, density=TANK.density, fill=fill,
-                         settings=CaseSettings(), work_dir=tmp_path / "cases", case=f"fill {fill} / bump",
+                         settings=settings_from_config(), work_dir=tmp_path / "cases", case=f"fill {fill} / bump",
                          runner=runner)
 
 

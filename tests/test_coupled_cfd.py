@@ -23,13 +23,13 @@ import pytest
 
 from sloshride import GRAVITY as G
 from sloshride.cfd.case import (
-    CaseSettings,
     CaseSpec,
     Similarity,
     cell_polygons,
     clip_below,
     motion_rows,
     polygon_area,
+    settings_from_config,
     write_case,
     write_initial_alpha,
 )
@@ -55,7 +55,7 @@ def _spec(excitation: str = "step", fill: float = 0.5, params: dict | None = Non
     if params is None:
         params = STEP if excitation == "step" else HARMONIC if excitation == "harmonic" else {}
     return CaseSpec(radius=TANK.radius, length=TANK.length, density=TANK.density, fill=fill, excitation=excitation,
-                    excitation_params=params, settings=CaseSettings(**settings))
+                    excitation_params=params, settings=settings_from_config(**settings))
 
 
 def _files(case: Path) -> dict[str, bytes]:

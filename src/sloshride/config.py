@@ -16,10 +16,11 @@ value and what is allowed (the schema's own description), e.g.::
 from __future__ import annotations
 
 import copy
+import dataclasses
 import functools
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import yaml
 
@@ -109,6 +110,29 @@ def defaults(key: str, schema: Mapping | None = None) -> dict:
     E.g. ``defaults("halfcar.vehicle")["sprung_mass"]`` is the schema's sprung mass (the paper's Table 7).
     """
     return with_defaults({}, block_schema(key, schema))
+
+
+_Settings = TypeVar("_Settings")
+
+
+def from_block(cls: type[_Settings], key: str, settings: Mapping[str, object] | None = None,
+               **overrides: object) -> _Settings:
+    """The dataclass `cls` built from `settings` (the config block `key`, any key may be left out) and `overrides`.
+
+    Each field neither gives takes the schema's default for ``key.<field>`` (:func:`defaults`): a dataclass of
+    settings declares its fields without literal defaults, so a default is written once, in the schema. A key
+    that is not a field is a ``ValueError`` naming it and the fields; so is a field the schema has no default for.
+    """
+    given = {**(settings or {}), **overrides}
+    names = [f.name for f in dataclasses.fields(cls)]
+    unknown = sorted(set(given) - set(names))
+    if unknown:
+        raise ValueError(f"{key}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(names)}")
+    values = {**defaults(key), **given}
+    missing = [name for name in names if name not in values]
+    if missing:
+        raise ValueError(f"{key}: no value given and no default in {SCHEMA_PATH} for {', '.join(missing)}")
+    return cls(**{name: values[name] for name in names})
 
 
 def validate(config: Mapping, schema: Mapping, *, source: str = "config.yaml") -> None:

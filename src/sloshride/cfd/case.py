@@ -31,13 +31,14 @@ import os
 import shutil
 import subprocess
 import time
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from sloshride import GRAVITY
+from sloshride import GRAVITY, config
 from sloshride.slosh.excitation import harmonic_acceleration, step_acceleration
 from sloshride.tank import check_fill
 
@@ -182,7 +183,10 @@ def acceleration_table(excitation: str, *, end_time: float, acceleration: float 
 # --------------------------------------------------------------------------- case spec
 @dataclass(frozen=True)
 class CaseSettings:
-    """Numerical settings of a case (the ``cfd`` config block, physical units).
+    """Numerical settings of a case (the ``cfd.settings`` config block, physical units).
+
+    Build with :func:`settings_from_config`: the fields have no defaults here, the defaults are written once,
+    in the config schema's ``cfd.settings`` (``sloshride defaults cfd.settings`` prints them).
 
     ``cell_size`` is the nominal cell edge in m at physical scale; the mesh
     has ``n = round(1.21 R / cell_size)`` cells along each side of the
@@ -190,25 +194,25 @@ class CaseSettings:
     radially, ``n^2 + 4 n m`` cells in all.
     """
 
-    scale: float = 20.0
-    cell_size: float = 0.01
-    end_time: float = 5.0
-    write_interval: float = 0.1
-    max_courant: float = 1.0
-    max_alpha_courant: float = 0.5
-    max_delta_t: float = 0.01
-    n_correctors: int = 3
-    n_non_orth_correctors: int = 1
-    n_alpha_subcycles: int = 2
-    c_alpha: float = 1.0
-    water_viscosity: float = 1.0e-6
-    air_density: float = 1.2
-    air_viscosity: float = 1.48e-5
-    monitoring_times: tuple[float, ...] = (0.3, 0.6, 0.9, 1.2, 1.5, 1.8)
-    surface_lines: int = 41
-    surface_points: int = 200
-    step_spacing: float = 1e-4
-    points_per_period: int = 200
+    scale: float
+    cell_size: float
+    end_time: float
+    write_interval: float
+    max_courant: float
+    max_alpha_courant: float
+    max_delta_t: float
+    n_correctors: int
+    n_non_orth_correctors: int
+    n_alpha_subcycles: int
+    c_alpha: float
+    water_viscosity: float
+    air_density: float
+    air_viscosity: float
+    monitoring_times: tuple[float, ...]
+    surface_lines: int
+    surface_points: int
+    step_spacing: float
+    points_per_period: int
 
     def __post_init__(self) -> None:
         positive = ("scale", "cell_size", "end_time", "write_interval", "max_courant",
@@ -243,7 +247,7 @@ class CaseSpec:
     fill: float
     excitation: str
     excitation_params: dict = field(default_factory=dict)
-    settings: CaseSettings = field(default_factory=CaseSettings)
+    settings: CaseSettings = field(default_factory=lambda: settings_from_config({}))
 
     def __post_init__(self) -> None:
         check_fill(self.fill)
@@ -326,19 +330,12 @@ def motion_rows(table: np.ndarray, similarity: Similarity) -> np.ndarray:
     return out
 
 
-def settings_from_config(block: dict) -> CaseSettings:
-    """`CaseSettings` from the ``cfd.settings`` config block (missing keys take the defaults).
-
-    Raises ``ValueError`` naming unknown keys.
+def settings_from_config(block: Mapping | None = None, /, **overrides) -> CaseSettings:
+    """`CaseSettings` from the ``cfd.settings`` config block and `overrides`; missing keys take the schema's
+    defaults (:func:`sloshride.config.from_block`). Raises ``ValueError`` naming unknown keys.
     """
-    known = set(CaseSettings.__dataclass_fields__)
-    unknown = sorted(set(block) - known)
-    if unknown:
-        raise ValueError(f"cfd.settings has unknown keys {unknown}; allowed keys: {sorted(known)}")
-    values = dict(block)
-    if "monitoring_times" in values:
-        values["monitoring_times"] = tuple(float(t) for t in values["monitoring_times"])
-    return CaseSettings(**values)
+    settings = config.from_block(CaseSettings, "cfd.settings", block, **overrides)
+    return replace(settings, monitoring_times=tuple(float(t) for t in settings.monitoring_times))
 
 
 def _is_multiple(x: float, unit: float) -> bool:

@@ -38,7 +38,7 @@ outputs with units.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -113,15 +113,15 @@ class VehicleParameters:
     unsprung_mass : float
         ``m_wL = m_wR``, kg (Table 7: 15.8).
     suspension_stiffness, suspension_damping : float
-        ``k_s`` N/m (16 000, printed "kg m^-1") and ``c_s`` N s/m (500), each side.
+        ``k_s`` N/m (Table 7: 16 000, printed "kg m^-1") and ``c_s`` N s/m (Table 7: 500), each side.
     tyre_stiffness : float
-        ``k_t``, N/m (20 000). Table 7 gives no tyre damping; the tyre is a spring.
+        ``k_t``, N/m (Table 7: 20 000). Table 7 gives no tyre damping; the tyre is a spring.
     track_width : float
-        ``B``, m (0.75, printed "wheelbase").
+        ``B``, m (Table 7: 0.75, printed "wheelbase").
     speed : float
-        Travel speed, m/s (1.4); used to build roads, not by the dynamics.
+        Travel speed, m/s; used to build roads, not by the dynamics.
     frame_cog_height : float
-        Height of the frame's centre of mass above O, m (the paper is silent; 0).
+        Height of the frame's centre of mass above O, m (the paper is silent).
     sprung_mass_mode : {"frame_plus_liquid", "total"}
         ``"frame_plus_liquid"``: `sprung_mass` and `sprung_roll_inertia` are the
         frame's, the liquid is added per fill. ``"total"``: they are the whole
@@ -143,21 +143,11 @@ class VehicleParameters:
     def from_config(cls, settings: Mapping[str, object] | None = None, /, **overrides: object) -> VehicleParameters:
         """The vehicle of `settings` (config ``halfcar.vehicle``, any key may be left out) and `overrides`.
 
-        Every key neither gives is the schema's default (:func:`sloshride.config.defaults`); so
+        Every key neither gives is the schema's default (:func:`sloshride.config.from_block`); so
         ``from_config()`` is the paper's Table 7 vehicle and ``from_config(suspension_damping=0.0)`` the
         same vehicle undamped. An unknown key is a ``ValueError`` naming it and the known ones.
         """
-        given = {**(settings or {}), **overrides}
-        names = [f.name for f in fields(cls)]
-        unknown = sorted(set(given) - set(names))
-        if unknown:
-            raise ValueError(f"halfcar.vehicle: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(names)}")
-        values = {**config.defaults("halfcar.vehicle"), **given}
-        missing = [name for name in names if name not in values]
-        if missing:
-            raise ValueError(f"halfcar.vehicle: no value given and no default in {config.SCHEMA_PATH} for "
-                             f"{', '.join(missing)}")
-        return cls(**{name: values[name] for name in names})
+        return config.from_block(cls, "halfcar.vehicle", settings, **overrides)
 
     def __post_init__(self) -> None:
         for name in ("sprung_mass", "sprung_roll_inertia", "unsprung_mass", "suspension_stiffness",
