@@ -14,7 +14,7 @@ DT = 2e-3
 
 
 def tracks(duration, seed=5):
-    return road.two_track_profiles("E", 1.4, duration, DT, seed)
+    return road.two_track_profiles("E", 1.4, duration, DT, seed, track_width=VEHICLE.track_width)
 
 
 def test_zero_flow_reproduces_fixed_fill_simulation():

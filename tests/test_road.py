@@ -105,7 +105,7 @@ def test_time_grid_and_shape():
     t = road.time_grid(2.0, 0.01)
     assert t.size == 201 and t[-1] == pytest.approx(2.0)
     assert road.iso8608_profile("E", SPEED, 2.0, 0.01, seed=0).shape == (201,)
-    assert road.two_track_profiles("E", SPEED, 2.0, 0.01, seed=0).shape == (2, 201)
+    assert road.two_track_profiles("E", SPEED, 2.0, 0.01, seed=0, track_width=0.75).shape == (2, 201)
 
 
 def test_reproducible_by_seed_and_scales_with_class():
@@ -255,9 +255,12 @@ def test_isotropic_left_track_is_the_iso8608_profile():
     z = road.two_track_profiles("E", SPEED, 30.0, 0.001, seed=9, coherence="isotropic", track_width=1.2)
     np.testing.assert_array_equal(z[0], road.iso8608_profile("E", SPEED, 30.0, 0.001, seed=9))
     assert not np.allclose(z[0], z[1])
-    default = road.two_track_profiles("E", SPEED, 30.0, 0.001, seed=9)
+    default = road.two_track_profiles("E", SPEED, 30.0, 0.001, seed=9, track_width=0.75)
     np.testing.assert_array_equal(default, road.two_track_profiles("E", SPEED, 30.0, 0.001, 9, track_width=0.75,
                                                                    coherence="isotropic"))
+    with pytest.raises(ValueError, match=r"coherence='isotropic' needs track_width .*halfcar.vehicle.track_width"):
+        road.two_track_profiles("E", SPEED, 1.0, 0.01, seed=9)  # no default: the vehicle's width is in the schema
+    road.two_track_profiles("E", SPEED, 1.0, 0.01, seed=9, coherence="independent")  # needs no width
 
 
 @pytest.mark.parametrize("coherence, rho", [("independent", 0.0), (0.0, 0.0), (0, 0.0), (0.6, 0.6), (1.0, 1.0)])

@@ -78,9 +78,11 @@ def test_resampling_onto_the_overlap_of_different_grids():
 
 def test_resampling_rejects_disjoint_or_unsorted_curves():
     with pytest.raises(ValueError, match="do not overlap"):
-        validation_bench.resample_pair(np.array([0.0, 1.0]), np.zeros(2), np.array([2.0, 3.0]), np.zeros(2))
+        validation_bench.resample_pair(np.array([0.0, 1.0]), np.zeros(2), np.array([2.0, 3.0]), np.zeros(2),
+                                       n_points=11)
     with pytest.raises(ValueError, match="strictly increasing"):
-        validation_bench.resample_pair(np.array([0.0, 0.0, 1.0]), np.zeros(3), np.array([0.0, 1.0]), np.zeros(2))
+        validation_bench.resample_pair(np.array([0.0, 0.0, 1.0]), np.zeros(3), np.array([0.0, 1.0]), np.zeros(2),
+                                       n_points=11)
 
 
 # --- the free-surface reader --------------------------------------------------------------------------------

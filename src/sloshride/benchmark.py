@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import GRAVITY
+from . import GRAVITY, config
 from .stages import extraction, ride, sweep
 from .tank import Tank
 from .vehicle import simulate as simulate_module
@@ -65,9 +65,11 @@ COMPARED = ("body_acceleration", "roll_angle")
 GD0_E, N0 = 4096e-6, 0.1
 
 
-def scenarios(*, tank: Tank = Tank(0.3, 1.0, 1000.0), vehicle: VehicleParameters | None = None,
+def scenarios(*, tank: Tank | None = None, vehicle: VehicleParameters | None = None,
               g: float = GRAVITY) -> tuple[list[HalfCarSystem], list[int]]:
-    """The 18 benchmark systems and the road seed of each (default vehicle: the paper's Table 7)."""
+    """The 18 benchmark systems and the road seed of each (default tank and vehicle: the config schema's, the
+    paper's Table 1 and Table 7)."""
+    tank = config.from_block(Tank, "tank") if tank is None else tank
     vehicle = VehicleParameters.from_config() if vehicle is None else vehicle
     systems, seeds = [], []
     for fill, omega, share in zip(FILLS, OMEGA1, MASS_SHARE):
@@ -228,7 +230,7 @@ def time_sweep_batch(spec: dict, *, batch: int = 0, table4: Path = TABLE4) -> di
     :func:`sloshride.stages.ride.indicators` (both wrapped for the call), the rest is everything else in
     :func:`sloshride.stages.sweep.simulate_batch`.
     """
-    tank = Tank(0.3, 1.0, 1000.0)
+    tank, stage = config.from_block(Tank, "tank"), config.defaults("halfcar")  # the default run's tank and half-car
     params = ride.select_parameters(extraction.table4_parameters(extraction.paper_table(table4), tank=tank, attrs={}),
                                     method="paper_table4", fills=spec["fills"], tank=tank, allow_flagged=True,
                                     source=spec["source"])
@@ -238,7 +240,8 @@ def time_sweep_batch(spec: dict, *, batch: int = 0, table4: Path = TABLE4) -> di
     try:
         start, start_cpu = time.perf_counter(), time.process_time()
         ds = sweep.simulate_batch(params, spec, batch=batch, tank=tank, vehicle=VehicleParameters.from_config(),
-                                  hold="foh", gravity_roll_stiffness=True, settle_band=0.05)
+                                  hold=stage["hold"], gravity_roll_stiffness=stage["gravity_roll_stiffness"],
+                                  settle_band=stage["settle_band"])
         wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
     finally:
         simulate_module._simulate_chunk, ride.indicators = chunk, indicators

@@ -44,7 +44,7 @@ def overlap_grid(x1: np.ndarray, x2: np.ndarray, *, n_points: int) -> np.ndarray
 
 
 def resample_pair(x1: np.ndarray, y1: np.ndarray, x2: np.ndarray, y2: np.ndarray, *,
-                  n_points: int = 201) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                  n_points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Both curves linearly interpolated onto one uniform grid over their overlapping span.
 
     Eq. 13 sums products of paired samples, but a digitised bench trace and a

@@ -222,7 +222,7 @@ def cross_level_variance(road_class: str, track_width: float, *, coherence: str 
 
 def two_track_profiles(road_class: str, speed: float, duration: float, dt: float,
                        seed: int | np.random.Generator, *, coherence: str | float = "isotropic",
-                       track_width: float = 0.75, n00: float = DEFAULT_N00,
+                       track_width: float | None = None, n00: float = DEFAULT_N00,
                        n0: float = ISO8608_N0) -> np.ndarray:
     """Left and right wheel-track profiles, m, shape ``(2, n)`` (left, right).
 
@@ -247,11 +247,15 @@ def two_track_profiles(road_class: str, speed: float, duration: float, dt: float
     coherence : str or float
         ``"isotropic"``, ``"independent"`` or a number in [0, 1].
     track_width : float
-        Distance B between the wheel tracks, m, > 0 (used by ``"isotropic"``).
+        Distance B between the wheel tracks, m, > 0 (the vehicle's ``halfcar.vehicle.track_width``); needed by
+        ``"isotropic"`` only, unused otherwise.
     Other parameters as in :func:`iso8608_profile`.
     """
     kind, rho = _coherence_kind(coherence)
-    _check_positive(track_width, "track_width")
+    if kind == "isotropic" and track_width is None:
+        raise ValueError("coherence='isotropic' needs track_width (m, the vehicle's halfcar.vehicle.track_width)")
+    if track_width is not None:
+        _check_positive(track_width, "track_width")
     n = time_grid(duration, dt).size
     rng = np.random.default_rng(seed)
     left = _ar1_road(rng, road_class, speed, n, dt, n00=n00, n0=n0)
