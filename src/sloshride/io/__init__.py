@@ -26,18 +26,18 @@ from __future__ import annotations
 
 import logging
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from . import fluent, openfoam
-from .common import InputError, Table
+from .common import FileMetadata, InputError, Table
 from .fluent import write_fluent_out, xy_series_labels
 from .tables import read_table
 
-__all__ = ["FORMATS", "History", "InputError", "Series", "Table", "detect_format", "discover_fills", "read_history",
-           "read_series", "read_table", "write_fluent_out", "xy_series_labels"]
+__all__ = ["FORMATS", "FileMetadata", "History", "InputError", "Series", "Table", "detect_format", "discover_fills",
+           "read_history", "read_series", "read_table", "write_fluent_out", "xy_series_labels"]
 
 log = logging.getLogger(__name__)
 
@@ -65,10 +65,11 @@ class Series:
 
 
 @dataclass
-class History:
+class History(FileMetadata):
     """Every column of one file (or postProcessing directory) after runs, restarts and joins are resolved.
 
-    ``data[k]`` is the row written at ``files[source[k]]``, line ``lines[k]``.
+    ``data[k]`` is the row written at ``files[source[k]]``, line ``lines[k]``. The metadata
+    (:class:`~sloshride.io.common.FileMetadata`) is the first file's; `notes` add the resolution's decisions.
     """
 
     path: Path
@@ -78,15 +79,8 @@ class History:
     files: list[str]
     source: np.ndarray
     lines: np.ndarray
-    header: str
-    aliases: dict[str, str] = field(default_factory=dict)
-    kind: str | None = None
-    centre: tuple[float, ...] | None = None
-    generation: str = ""
-    notes: list[str] = field(default_factory=list)
     runs: int = 1
     time_index: int = 0
-    header_line: int | None = None
 
     def where(self, k: int) -> tuple[str, int]:
         """(file, line) of row k."""
@@ -199,8 +193,7 @@ def _resolve_file(path: Path, table: Table, time_column: str | None, run, index:
         raise InputError(path, "no numeric data rows")
     data = np.asarray(table.rows, dtype=float)
     hist = History(path, "", table.columns, data, [str(path)], np.full(len(data), index), np.asarray(table.lines),
-                   table.header, dict(table.aliases), table.kind, table.centre, table.generation, list(table.notes),
-                   header_line=table.header_line)
+                   **table.metadata())
     it = hist.index(time_column, _TIME_PATTERNS, "time", "time_column")
     time = hist.column(it)
     keep, notes, runs = resolve_rows(path, time, table.lines, run)
@@ -279,9 +272,8 @@ def _join(path: Path, hists: list[History]) -> History:
     files = [h.files[0] for h in hists]
     spans = ", ".join(f"{f} (t = {h.data[0, it]:g}-{h.data[-1, it]:g} s)" for f, h in zip(files, hists))
     notes.insert(0, f"joined {len(files)} files in write order, later writes winning: {spans}")
-    joined = History(path, "openfoam", first.columns, data, files, source, lines, first.header, first.aliases,
-                     first.kind, first.centre, first.generation, notes, max(h.runs for h in hists), it,
-                     first.header_line)
+    joined = History(path, "openfoam", first.columns, data, files, source, lines, runs=max(h.runs for h in hists),
+                     time_index=it, **{**first.metadata(), "notes": notes})
     centres = {h.centre for h in hists}
     if len(centres) > 1:
         raise InputError(hists[-1].files[0], f"the files of {path} name different centres of moments (CofR) "

@@ -1,8 +1,9 @@
-"""Pieces every reader shares: the error type, the parsed table, number parsing."""
+"""Pieces every reader shares: the error type, a file's metadata, the parsed table, number parsing."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import copy
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 
@@ -14,26 +15,37 @@ class InputError(ValueError):
         super().__init__(f"{where}: {problem}")
 
 
-@dataclass
-class Table:
-    """Rows of numbers read from one file, with the line number of each row.
+@dataclass(kw_only=True)
+class FileMetadata:
+    """What a file says besides its numbers; a parsed :class:`Table` and the resolved ``History`` both carry it.
 
-    `aliases` maps other accepted column names to names in `columns` (the
-    OpenFOAM readers' pre-canonical names, e.g. ``total_x``); `kind` is
-    ``"moment"``, ``"force"``, ``"forces"`` (both) or None where the format
-    does not say; `centre` the centre of moments the header names.
+    `header` is the header text and `header_line` the line naming the columns (for messages); `aliases` maps
+    other accepted column names to the file's (the OpenFOAM readers' pre-canonical names, e.g. ``total_x``);
+    `kind` is ``"moment"``, ``"force"``, ``"forces"`` (both) or None where the format does not say; `centre`
+    the centre of moments the header names; `generation` the format variant (e.g. OpenFOAM ``esi-grouped``);
+    `notes` the reader's decisions.
     """
 
-    columns: list[str]
-    rows: list[list[float]]
-    lines: list[int]
-    header: str
+    header: str = ""
     aliases: dict[str, str] = field(default_factory=dict)
     kind: str | None = None
     centre: tuple[float, ...] | None = None
     generation: str = ""
     notes: list[str] = field(default_factory=list)
     header_line: int | None = None
+
+    def metadata(self) -> dict[str, object]:
+        """The :class:`FileMetadata` fields as keyword arguments (containers copied), to pass it on."""
+        return {f.name: copy.copy(getattr(self, f.name)) for f in fields(FileMetadata)}
+
+
+@dataclass
+class Table(FileMetadata):
+    """Rows of numbers read from one file, with the line number of each row, and the file's metadata."""
+
+    columns: list[str]
+    rows: list[list[float]]
+    lines: list[int]
 
 
 def numbers(path: Path, text: str, lineno: int, expected: int | None) -> list[float]:

@@ -48,7 +48,7 @@ def read_fluent_out(path: Path, lines: list[str]) -> Table:
         raise InputError(path, "no quoted column names in the header lines; a Fluent report or monitor file "
                          'names its columns like ("Time Step" "moment-1" "flow-time") or "Flow Time" "cd"')
     head_line, names = named[-1]
-    table = Table(names, [], [], "".join(lines[:n_head]), header_line=head_line + 1)
+    table = Table(names, [], [], header="".join(lines[:n_head]), header_line=head_line + 1)
     for i, line in enumerate(lines[head_line + 1 :], start=head_line + 2):
         if line.strip() and not (i <= n_head and _is_header(line)):
             table.rows.append(numbers(path, line, i, len(names)))
@@ -77,8 +77,8 @@ def read_fluent_xy(path: Path, lines: list[str], series: str | None = None) -> T
         raise InputError(path, f"no series {series!r} in the XY file; it has {', '.join(map(repr, keys)) or 'none'}"
                          " (dataset setting `series`)", at[0] if at else None)
     wanted = series if series is not None else (keys[0] if keys else None)
-    table = Table(columns, [], [], "".join(ln for ln in lines if ln.lstrip().startswith("(") and
-                                           not ln.lstrip().startswith("((")),
+    table = Table(columns, [], [], header="".join(ln for ln in lines if ln.lstrip().startswith("(") and
+                                                  not ln.lstrip().startswith("((")),
                   header_line=next((i for i, ln in enumerate(lines, 1) if ln.lstrip().startswith("(labels")), None))
     current = None
     for i, line in enumerate(lines, start=1):

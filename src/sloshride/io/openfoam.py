@@ -91,7 +91,7 @@ def read_openfoam(path: Path, lines: list[str]) -> Table:
         generation = "esi-grouped" if "(" in header else "esi-tabbed"
         columns = _esi_columns(path, header, lineno, kind)
     centre = next((m.group(1) for ln in comments for m in [_CENTRE.search(ln)] if m), None)
-    table = Table(columns, [], [], "".join(comments), kind=kind, generation=generation, header_line=lineno,
+    table = Table(columns, [], [], header="".join(comments), kind=kind, generation=generation, header_line=lineno,
                   centre=tuple(float(v) for v in centre.split()) if centre else None)
     for i, line in enumerate(lines, start=1):
         if line.strip() and not line.lstrip().startswith("#"):

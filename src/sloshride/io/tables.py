@@ -15,7 +15,7 @@ def read_table(path: Path, lines: list[str]) -> Table:
         raise InputError(path, "no header line with column names")
     header = lines[start]
     names = [n.strip().strip('"') for n in header.split(",")] if "," in header else shlex.split(header)
-    table = Table(names, [], [], "".join(lines[: start + 1]), header_line=start + 1)
+    table = Table(names, [], [], header="".join(lines[: start + 1]), header_line=start + 1)
     for i, line in enumerate(lines[start + 1 :], start=start + 2):
         if line.strip() and not line.lstrip().startswith("#"):
             table.rows.append(numbers(path, line, i, len(names)))
