@@ -155,3 +155,25 @@ def test_cross_checks_live_in_config_validate(edit, message):
     edit(cfg)
     with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("(", r"\(")):
         config.validate(cfg, SCHEMA)
+
+
+def test_from_block_fills_a_settings_dataclass_from_the_schema_and_names_what_is_missing():
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class Tank:
+        radius: float
+        length: float
+        density: float
+
+    tank = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())["properties"]["tank"]
+    assert config.from_block(Tank, "tank", {"length": 2.0}) == Tank(tank["properties"]["radius"]["default"], 2.0,
+                                                                     tank["properties"]["density"]["default"])
+
+    @dataclass(frozen=True)
+    class Wider(Tank):
+        wall: float  # a field added to the dataclass but not to the schema
+
+    with pytest.raises(ValueError, match=r"tank: no value given and no default in .*config.schema.yaml for wall"):
+        config.from_block(Wider, "tank")
+    assert config.from_block(Wider, "tank", wall=0.01).wall == 0.01
