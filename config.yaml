@@ -233,11 +233,14 @@ coupled:
   bump_duration: 8.0         # s, first part of a bump road (the roll has decayed by ~6 s)
   window: 10.0               # s, window of a random road around its largest roll
   ramp: 1.0                  # s, fade-in of a window's road from a flat start
-  two_way: [bump/fill_0.100, bump/fill_0.500, bump/fill_0.900, iso_E/fill_0.100, iso_E/fill_0.900]   # iterated to the coupled solution; iso_E/fill_0.500 one-way only (time box of the first run)
+  two_way: [bump/fill_0.100, bump/fill_0.500, bump/fill_0.900, iso_E/fill_0.100, iso_E/fill_0.500, iso_E/fill_0.900]   # iterated to the coupled solution
   tolerance: 0.01            # roll residual (r.m.s. change / r.m.s.) at convergence
   max_iterations: 8          # the stand-in 0.6 J fluid needs 7 at F = 0.5 on the bump (relaxation 1)
   relaxation: 1.0            # first (Aitken) relaxation factor (1: with the stand-in 0.6 J fluid at F = 0.9, 4 iterations against 5 at 0.5)
   scheme: aitken
+  case_overrides:            # at F = 0.5 the CFD's roll response is oscillatory (about -1.5 x the change): Aitken stalled at 3.7 % on the bump
+    bump/fill_0.500: {scheme: constant, relaxation: 0.4}
+    iso_E/fill_0.500: {scheme: constant, relaxation: 0.4}
   max_roll_angle: 30.0       # deg, admissible roll of a tank motion
   output_dir: results/coupled_cfd   # where `snakemake coupled` writes (never data/raw)
   work_dir: results/coupled_cases   # scratch OpenFOAM cases

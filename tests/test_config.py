@@ -113,3 +113,24 @@ def test_cross_checks_live_in_config_validate(edit, message):
     edit(cfg)
     with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("(", r"\(")):
         config.validate(cfg, SCHEMA)
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda c: c["coupled"].update(fills=[0.1, 0.45]), "coupled.fills[1] = 0.45 is not a configured fill"),
+    (lambda c: c["coupled"].update(two_way=["bump/fill_0.300"]), "coupled.two_way[0] = 'bump/fill_0.300'"),
+    (lambda c: c["coupled"].update(two_way=["bump/fill_0.100"],
+                                   case_overrides={"bump/fill_0.500": {"relaxation": 0.4}}),
+     "coupled.case_overrides.bump/fill_0.500: not a two-way case"),
+])
+def test_coupled_cases_are_checked_before_any_job(edit, message):
+    cfg = copy.deepcopy(SHIPPED)
+    edit(cfg)
+    with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("[", r"\[")):
+        config.validate(cfg, SCHEMA)
+
+
+def test_coupled_case_overrides_reject_unknown_settings():
+    cfg = copy.deepcopy(SHIPPED)
+    cfg["coupled"]["case_overrides"] = {"bump/fill_0.500": {"relax": 0.4}}
+    with pytest.raises(config.ConfigError, match="coupled.case_overrides"):
+        config.validate(cfg, SCHEMA)

@@ -16,6 +16,7 @@ from conftest import circular_wall_liquid
 from sloshride import GRAVITY as G
 from sloshride.stages.coupled import EquivalentFluid
 from sloshride.stages.coupled_study import (
+    case_coupling,
     case_road,
     load_comparison,
     read_motion_table,
@@ -162,3 +163,11 @@ def test_closing_an_interrupted_case_recomputes_the_loop_residuals():
     np.testing.assert_allclose(closed.roll_residual, ds.roll_residual, rtol=1e-9)
     np.testing.assert_allclose(closed.roll_change[1:], ds.roll_change[1:], rtol=1e-9)
     assert closed.attrs["status"] == "not_converged" and "time box" in closed.attrs["message"]
+
+
+def test_case_coupling_takes_the_override_then_the_block():
+    block = {"two_way": ["bump/fill_0.500", "iso_E/fill_0.900"], "max_iterations": 8, "relaxation": 1.0,
+             "scheme": "aitken", "case_overrides": {"bump/fill_0.500": {"scheme": "constant", "relaxation": 0.4}}}
+    assert case_coupling(block, "bump/fill_0.500") == {"max_iterations": 8, "relaxation": 0.4, "scheme": "constant"}
+    assert case_coupling(block, "iso_E/fill_0.900") == {"max_iterations": 8, "relaxation": 1.0, "scheme": "aitken"}
+    assert case_coupling(block, "iso_E/fill_0.100")["max_iterations"] == 1  # not two-way: the one-way check

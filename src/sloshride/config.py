@@ -137,9 +137,31 @@ def _sweep_checks(config: Mapping, source: str) -> list[str]:
     return problems
 
 
+def _coupled_checks(config: Mapping, source: str) -> list[str]:
+    """The coupled cases' fills and roads are configured; two-way cases and their overrides are cases."""
+    from .stages.coupled import check_cases
+    from .stages.coupled_study import case_key
+
+    c = config.get("coupled")
+    if not c:
+        return []
+    try:
+        cases = check_cases(c["fills"], c["roads"], configured_fills=config["fills"],
+                            configured_roads=list(config["roads"]))
+    except ValueError as err:
+        return [f"{source}: {err}"]
+    names = [case_key(road, fill) for fill, road in cases]
+    problems = [f"{source}: coupled.two_way[{i}] = {key!r} is not a coupled case; allowed: {', '.join(names)}"
+                for i, key in enumerate(c["two_way"]) if key not in names]
+    problems += [f"{source}: coupled.case_overrides.{key}: not a two-way case; allowed (coupled.two_way): "
+                 f"{', '.join(c['two_way'])}" for key in c["case_overrides"] if key not in c["two_way"]]
+    return problems
+
+
 def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
-    problems = _validation_checks(config, source, schema) + _sweep_checks(config, source)
+    problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
+        config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

@@ -143,7 +143,7 @@ import math
 from sloshride.plotting import sweep as sweep_plots
 from sloshride.stages import sweep as sloshride_sweep
 from sloshride.vehicle.road import time_grid
-from sloshride.stages.coupled import check_cases as coupled_check_cases
+from sloshride.stages.coupled_study import case_coupling as coupled_case_coupling
 from sloshride.stages.coupled_study import case_key as coupled_case_key
 
 #: Resource model of a sweep batch job, from the 1,000-scenario sweep of config.yaml on the 2-core development
@@ -300,19 +300,9 @@ def findings_method():
 
 
 def coupled_cases():
-    """Case names <road>/fill_<F> of config `coupled` (fills and roads checked against the configured ones)."""
+    """Case names <road>/fill_<F> of config `coupled` (checked by sloshride.config.validate)."""
     c = config["coupled"]
-    cases = coupled_check_cases(
-        c["fills"],
-        c["roads"],
-        configured_fills=config["fills"],
-        configured_roads=list(config["roads"]),
-    )
-    names = [coupled_case_key(r, f) for f, r in cases]
-    for i, key in enumerate(c["two_way"]):
-        if key not in names:
-            raise ValueError(f"coupled.two_way[{i}] = {key!r} is not a coupled case; cases: {', '.join(names)}")
-    return names
+    return [coupled_case_key(r, f) for f in c["fills"] for r in c["roads"]]
 
 
 def coupled_outputs():

@@ -466,6 +466,19 @@ properties:
       max_iterations: {type: integer, minimum: 1, default: 5, description: "iterations of a two-way case"}
       relaxation: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "first relaxation"}
       scheme: {enum: [aitken, constant], default: aitken, description: "relaxation scheme"}
+      case_overrides:
+        type: object
+        default: {}
+        description: "per-case coupling settings <road>/fill_<F>: {relaxation, scheme, max_iterations} over the block's"
+        propertyNames: {pattern: "^[A-Za-z0-9_]+/fill_0\\.\\d{3}$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          minProperties: 1
+          properties:
+            relaxation: {type: number, exclusiveMinimum: 0, maximum: 1}
+            scheme: {enum: [aitken, constant]}
+            max_iterations: {type: integer, minimum: 1}
       max_roll_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0,
                        description: "deg, admissible roll of a tank motion"}
       output_dir: {type: string, pattern: "^(?!data/raw)", default: results/coupled_cfd,

@@ -1,7 +1,7 @@
 """One coupled case (road, fill) with OpenFOAM in the loop: every iteration's motion, CFD loads, residuals.
 
 Iteration 1 is the one-way check (CFD under the slosh-on half-car's motion); cases listed in
-``coupled.two_way`` are iterated to the coupled solution. Needs OpenFOAM; the default run never runs this.
+``coupled.two_way`` are iterated to the coupled solution (settings: ``coupled_study.case_coupling``). Needs OpenFOAM; the default run never runs this.
 """
 
 import json
@@ -37,7 +37,8 @@ def main(parameters: str, output: str, *, road: str, fill: float, p: dict) -> No
                           settings=settings, work_dir=f"{p['work_dir']}/{key}", case=key,
                           max_roll_angle=p["max_roll_angle"],
                           run_options={"foam_bashrc": p["foam_bashrc"], "niceness": p["niceness"]})
-    iterations = p["max_iterations"] if key in p["two_way"] else 1
+    coupling = p["coupling"]
+    iterations = coupling["max_iterations"]
     log.info("%s: window start %.3f s, lift-off of the unilateral half-car %.3f s, %d iteration(s) at most",
              key, t0, lift, iterations)
     start = time.perf_counter()
@@ -48,7 +49,7 @@ def main(parameters: str, output: str, *, road: str, fill: float, p: dict) -> No
              "settings": json.dumps({k: v for k, v in p.items() if k != "road_spec"} | {"road_spec": p["road_spec"]},
                                     sort_keys=True, default=str)}
     ds = cs.run_cfd_case(fluid, on, u, p["dt"], case=key, max_iterations=iterations, tolerance=p["tolerance"],
-                         relaxation=p["relaxation"], scheme=p["scheme"], attrs=attrs,
+                         relaxation=coupling["relaxation"], scheme=coupling["scheme"], attrs=attrs,
                          checkpoint=f"{p['work_dir']}/{key}/partial.nc")
     ds.attrs["total_wall_time"] = time.perf_counter() - start
     log.info("%s: %s after %d iteration(s); residuals %s; wall %.0f s", key, ds.attrs["status"],

@@ -345,6 +345,20 @@ def case_key(road: str, fill: float) -> str:
     return f"{road}/fill_{fill:.3f}"
 
 
+def case_coupling(coupled: Mapping, case: str) -> dict:
+    """Coupling settings of one case from config ``coupled``: iterations, relaxation, scheme.
+
+    A case outside ``coupled.two_way`` is the one-way check alone
+    (``max_iterations = 1``); a two-way case takes the block's
+    ``max_iterations``, ``relaxation`` and ``scheme``, each replaced by
+    ``coupled.case_overrides.<case>`` where given.
+    """
+    if case not in coupled["two_way"]:
+        return {"max_iterations": 1, "relaxation": coupled["relaxation"], "scheme": coupled["scheme"]}
+    keys = ("max_iterations", "relaxation", "scheme")
+    return {k: coupled.get("case_overrides", {}).get(case, {}).get(k, coupled[k]) for k in keys}
+
+
 
 
 # --------------------------------------------------------------------------- stage entry points
