@@ -1,7 +1,8 @@
 """One coupled case (road, fill) with OpenFOAM in the loop: every iteration's motion, CFD loads, residuals.
 
 Iteration 1 is the one-way check (CFD under the slosh-on half-car's motion); cases listed in
-``coupled.two_way`` are iterated to the coupled solution (settings: ``coupled_study.case_coupling``). Needs OpenFOAM; the default run never runs this.
+``coupled.two_way`` are iterated to the coupled solution (settings: ``coupled_study.case_coupling``).
+Needs OpenFOAM; the default run never runs this.
 """
 
 import json
