@@ -197,7 +197,8 @@ def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *
             for src, lq in liquids.items()}
 
 
-def _ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
+def linear_tyre_ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
+    """Load transfer ratio (F_zR - F_zL) / (F_zR + F_zL) of the linear tyre from the states (n, 10) on `road`."""
     kt = system.vehicle.tyre_stiffness
     static = np.asarray(system.static_tyre_load, dtype=float).reshape(-1)
     left = static[0] + kt * (road[0] - state[:, 2])
@@ -242,7 +243,7 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
 
 
 def _entry(system: HalfCarSystem, run, road: np.ndarray, loads: LiquidLoads) -> dict[str, np.ndarray]:
-    return {"roll_angle": run.motion.roll_angle, "load_transfer_ratio": _ltr(system, run.state, road),
+    return {"roll_angle": run.motion.roll_angle, "load_transfer_ratio": linear_tyre_ltr(system, run.state, road),
             "tank_lateral_force": np.asarray(loads.lateral_force), "tank_moment": np.asarray(loads.roll_moment)}
 
 

@@ -1,0 +1,73 @@
+"""Mesh/scale check of the coupled reference, with stand-in fluids whose answers are known in closed form."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from test_coupled_study import DT, VEHICLE, Stand, _case, liquid
+
+from sloshride import GRAVITY as G
+from sloshride.cfd.case import CaseSettings
+from sloshride.stages.coupled import LiquidLoads, rigid_part
+from sloshride.stages.coupled_resolution import markdown_table, run_check, variant_settings
+from sloshride.stages.coupled_study import cfd_sloshing, ride_models
+from sloshride.vehicle.metrics import rms
+
+BASE = CaseSettings()
+
+
+class Scaled:
+    """A fluid whose sloshing part is `factor` times the stand-in's (the rigid part unchanged)."""
+
+    def __init__(self, lq, factor):
+        self.stand, self.lq, self.factor, self.runs = Stand(lq), lq, factor, []
+
+    def __call__(self, motion):
+        total = self.stand(motion)
+        self.runs.append({"wall_time": 2.0})
+        rigid = rigid_part(motion, self.lq, linear=True).stack()
+        return LiquidLoads(motion.time, *(rigid + self.factor * (total.stack() - rigid)))
+
+
+def test_the_same_fluid_moves_nothing():
+    lq = liquid(0.5)
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    ds.attrs["case"] = "bump/fill_0.500"
+    rows = run_check(ds, lambda name, s: Stand(lq), BASE, {"fine": {"cell_size": 0.0066}}, VEHICLE, lq,
+                     dt=DT, g=G, period=1.0)
+    (row,) = rows
+    assert row["variant"] == "fine" and row["cell_size"] == 0.0066 and row["scale"] == BASE.scale
+    for key in ("roll_moment_nrmse", "roll_moment_peak_error", "lateral_force_nrmse", "roll_rms_change",
+                "peak_ltr_change"):
+        assert abs(row[key]) < 1e-6, key
+
+
+def test_a_ten_percent_stronger_slosh_is_measured_in_closed_form():
+    lq = liquid(0.5)
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    ds.attrs["case"] = "bump/fill_0.500"
+    (row,) = run_check(ds, lambda name, s: Scaled(lq, 1.1), BASE, {"coarse": {"scale": 40.0}}, VEHICLE, lq,
+                       dt=DT, g=G, period=1.0)
+    # the variant's sloshing moment is 1.1 x the base's: peak error +10 %, NRMSE = 0.1 rms / range
+    _, base = cfd_sloshing(ds, 1, lq, G)
+    m = np.asarray(base.roll_moment, dtype=float)
+    assert row["roll_moment_peak_error"] == pytest.approx(0.1, rel=1e-5)
+    assert row["roll_moment_nrmse"] == pytest.approx(0.1 * rms(m) / np.ptp(m), rel=1e-5)
+    # the half-car is linear in its loads: roll(1.1 S) = roll(0) + 1.1 (roll(S) - roll(0)), with roll(0) the
+    # frozen model's and roll(S) the one-way model's of ride_models (another code path)
+    models = ride_models(ds, VEHICLE, {"theory": lq}, DT, G)
+    frozen, one_way = models["frozen"]["roll_angle"], models["one_way_cfd"]["roll_angle"]
+    expected = rms(frozen + 1.1 * (one_way - frozen)) / rms(one_way) - 1
+    assert abs(expected) > 1e-3 and row["roll_rms_change"] == pytest.approx(expected, rel=1e-6)
+    assert row["wall_time_s"] == 2.0
+    assert "| bump/fill_0.500 | coarse | 10 | 40 |" in "\n".join(markdown_table([row]))
+
+
+@pytest.mark.parametrize(("variant", "message"), [
+    ({"cell": 0.005}, "allowed: one or more of cell_size, scale"),
+    ({}, "no setting"),
+    ({"cell_size": BASE.cell_size}, "changes nothing"),
+])
+def test_bad_variants_name_the_key(variant, message):
+    with pytest.raises(ValueError, match=message):
+        variant_settings(BASE, variant, name="v1")
