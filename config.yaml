@@ -241,6 +241,11 @@ coupled:
   case_overrides:            # at F = 0.5 the CFD's roll response is oscillatory (about -1.5 x the change): Aitken stalled at 3.7 % on the bump
     bump/fill_0.500: {scheme: constant, relaxation: 0.4}
     iso_E/fill_0.500: {scheme: constant, relaxation: 0.4}
+  resolution:                # mesh/scale check of the reference: the one-way run of each case again, one setting changed
+    cases: [bump/fill_0.100, bump/fill_0.900, iso_E/fill_0.100, iso_E/fill_0.900]
+    variants:
+      cell_6.6mm: {cell_size: 0.0066}   # m (cfd.settings.cell_size is 10 mm)
+      scale_40: {scale: 40.0}           # cfd.settings.scale is 20
   max_roll_angle: 30.0       # deg, admissible roll of a tank motion
   output_dir: results/coupled_cfd   # where `snakemake coupled` writes (never data/raw)
   work_dir: results/coupled_cases   # scratch OpenFOAM cases

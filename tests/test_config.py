@@ -134,3 +134,10 @@ def test_coupled_case_overrides_reject_unknown_settings():
     cfg["coupled"]["case_overrides"] = {"bump/fill_0.500": {"relax": 0.4}}
     with pytest.raises(config.ConfigError, match="coupled.case_overrides"):
         config.validate(cfg, SCHEMA)
+
+
+def test_resolution_check_cases_are_coupled_cases():
+    cfg = copy.deepcopy(SHIPPED)
+    cfg["coupled"]["resolution"]["cases"] = ["bump/fill_0.300"]
+    with pytest.raises(config.ConfigError, match=r"coupled\.resolution\.cases\[0\] = 'bump/fill_0\.300'"):
+        config.validate(cfg, SCHEMA)

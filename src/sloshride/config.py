@@ -155,6 +155,8 @@ def _coupled_checks(config: Mapping, source: str) -> list[str]:
                 for i, key in enumerate(c["two_way"]) if key not in names]
     problems += [f"{source}: coupled.case_overrides.{key}: not a two-way case; allowed (coupled.two_way): "
                  f"{', '.join(c['two_way'])}" for key in c["case_overrides"] if key not in c["two_way"]]
+    problems += [f"{source}: coupled.resolution.cases[{i}] = {key!r} is not a coupled case; allowed: "
+                 f"{', '.join(names)}" for i, key in enumerate(c["resolution"]["cases"]) if key not in names]
     return problems
 
 

@@ -10,13 +10,43 @@ rule coupled:
     input:
         expand(f"{COUPLED_OUT}/{{case}}.nc", case=coupled_cases()),
         f"{COUPLED_OUT}/exact_checks.json",
+        f"{COUPLED_OUT}/resolution.json",
         f"{COUPLED_OUT}/PROVENANCE.md",
+
+
+rule coupled_resolution:
+    input:
+        cases=expand(f"{COUPLED_OUT}/{{case}}.nc", case=config["coupled"]["resolution"]["cases"]),
+        parameters=f"results/parameters/{config['coupled']['motion_source']}.nc",
+    output:
+        f"{COUPLED_OUT}/resolution.json",
+    log:
+        "logs/coupled/resolution.log",
+    resources:
+        runtime=config["coupled"]["runtime_min"],
+        mem_mb=1500,
+    params:
+        names=config["coupled"]["resolution"]["cases"],
+        variants=config["coupled"]["resolution"]["variants"],
+        tank=config["tank"],
+        source=config["halfcar"]["sources"][config["coupled"]["motion_source"]],
+        motion_source=config["coupled"]["motion_source"],
+        vehicle=config["halfcar"]["vehicle"],
+        dt=config["halfcar"]["dt"],
+        settings=config["cfd"]["settings"],
+        max_roll_angle=config["coupled"]["max_roll_angle"],
+        work_dir=f"{config['coupled']['work_dir']}/resolution",
+        foam_bashrc=config["cfd"]["foam_bashrc"],
+        niceness=config["cfd"]["niceness"],
+    script:
+        "../scripts/coupled_resolution.py"
 
 
 rule coupled_provenance:
     input:
         cases=expand(f"{COUPLED_OUT}/{{case}}.nc", case=coupled_cases()),
         checks=f"{COUPLED_OUT}/exact_checks.json",
+        resolution=f"{COUPLED_OUT}/resolution.json",
     output:
         f"{COUPLED_OUT}/PROVENANCE.md",
     log:

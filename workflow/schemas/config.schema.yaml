@@ -479,6 +479,25 @@ properties:
             relaxation: {type: number, exclusiveMinimum: 0, maximum: 1}
             scheme: {enum: [aitken, constant]}
             max_iterations: {type: integer, minimum: 1}
+      resolution:
+        type: object
+        additionalProperties: false
+        description: "mesh/scale check of `snakemake coupled`: one-way runs of `cases` again with each variant"
+        default: {cases: [], variants: {}}
+        properties:
+          cases: {type: array, items: {type: string, pattern: "^[A-Za-z0-9_]+/fill_0\\.\\d{3}$"}, default: [],
+                  description: "coupled cases <road>/fill_<F> to run again"}
+          variants:
+            type: object
+            default: {}
+            description: "name: the cfd.settings changed (cell_size, m; scale)"
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              minProperties: 1
+              properties:
+                cell_size: {$ref: "#/$defs/positive"}
+                scale: {$ref: "#/$defs/positive"}
       max_roll_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0,
                        description: "deg, admissible roll of a tank motion"}
       output_dir: {type: string, pattern: "^(?!data/raw)", default: results/coupled_cfd,

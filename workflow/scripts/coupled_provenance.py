@@ -10,8 +10,8 @@ from sloshride import runlog
 from sloshride.stages import coupled_study as cs
 
 
-def main(cases: list[str], checks: str, output: str, *, names: list[str], work_dir: str, settings: dict,
-         coupled: dict) -> None:
+def main(cases: list[str], checks: str, resolution: str, output: str, *, names: list[str], work_dir: str,
+         settings: dict, coupled: dict) -> None:
     data = {name: xr.load_dataset(path) for name, path in zip(names, cases)}
     runs = {}
     for name, ds in data.items():
@@ -20,11 +20,11 @@ def main(cases: list[str], checks: str, output: str, *, names: list[str], work_d
                       for k in ds.iteration.values]
     date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     cs.write_provenance(output, data, runs, json.loads(Path(checks).read_text()), settings=settings,
-                        coupled=coupled, date=date)
+                        coupled=coupled, date=date, resolution=json.loads(Path(resolution).read_text()))
 
 
 if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
     p = snakemake.params  # noqa: F821
-    main(list(snakemake.input.cases), snakemake.input.checks, snakemake.output[0], names=p.names,  # noqa: F821
-         work_dir=p.work_dir, settings=p.settings, coupled=p.coupled)
+    main(list(snakemake.input.cases), snakemake.input.checks, snakemake.input.resolution,  # noqa: F821
+         snakemake.output[0], names=p.names, work_dir=p.work_dir, settings=p.settings, coupled=p.coupled)  # noqa: F821

@@ -444,11 +444,14 @@ def coupled_stage(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: Vehicl
 
 
 def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Mapping[str, list[dict]],
-                     checks: list[dict], *, settings: Mapping, coupled: Mapping, date: str) -> None:
+                     checks: list[dict], *, settings: Mapping, coupled: Mapping, date: str,
+                     resolution: list[dict] = ()) -> None:
     """``PROVENANCE.md`` of the coupled CFD histories: solver, mesh, scale, settings, exact checks, per-case runs.
 
-    `runs` maps a case name to its iterations' :func:`run_statistics` (plus ``wall_time``).
+    `runs` maps a case name to its iterations' :func:`run_statistics` (plus ``wall_time``); `resolution` is
+    the mesh/scale check's rows (:func:`sloshride.stages.coupled_resolution.run_check`).
     """
+    from .coupled_resolution import markdown_table
     first = next(iter(runs.values()))[0]
     lines = [
         "# Provenance of data/raw/coupled",
@@ -501,6 +504,11 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
             f"{max(x['acceleration_error'] for x in r):.1e} | "
             f"{', '.join(f'{w:.0f}' for w in ds.wall_time.values)} | "
             f"{float(ds.attrs.get('total_wall_time', np.nan)):.0f} |")
+    if resolution:
+        lines += ["", "## Mesh and scale check (sloshride.coupled_resolution)", "",
+                  ("Each case's one-way run (iteration 1: the same motion) again with one setting changed; errors "
+                   "of the sloshing loads against the run above, and the change they make to the one-way "
+                   "half-car's r.m.s. roll and peak |LTR|."), "", *markdown_table(list(resolution))]
     total = sum(float(ds.attrs.get("total_wall_time", 0.0)) for ds in cases.values())
     lines += ["", (f"Sum of case wall times: {total:.0f} s (two cases at a time on a shared 2-core machine, "
               "solver at nice 10).")]
