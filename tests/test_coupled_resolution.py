@@ -71,3 +71,20 @@ def test_a_ten_percent_stronger_slosh_is_measured_in_closed_form():
 def test_bad_variants_name_the_key(variant, message):
     with pytest.raises(ValueError, match=message):
         variant_settings(BASE, variant, name="v1")
+
+
+def test_provenance_carries_the_check_table(tmp_path):
+    from sloshride.stages.coupled_study import write_provenance
+    lq = liquid(0.5)
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    ds.attrs.update(case="bump/fill_0.500", total_wall_time=1.0)
+    run = {"openfoam_build": "test", "cells": 10, "steps": 5, "dt_median": 1e-3, "dt_min": 1e-4,
+           "volume_drift": 1e-7, "acceleration_error": 1e-8}
+    (row,) = run_check(ds, lambda name, s: Scaled(lq, 1.1), BASE, {"scale_40": {"scale": 40.0}}, VEHICLE, lq,
+                       dt=DT, g=G, period=1.0)
+    path = tmp_path / "PROVENANCE.md"
+    write_provenance(path, {"bump/fill_0.500": ds}, {"bump/fill_0.500": [run]}, [], settings={"scale": 20.0,
+                     "cell_size": 0.01}, coupled={}, date="today", resolution=[row])
+    text = path.read_text()
+    assert "## Mesh and scale check" in text
+    assert f"| bump/fill_0.500 | scale_40 | 10 | 40 | {100 * row['roll_moment_nrmse']:.2f} % | +10.00 % |" in text
