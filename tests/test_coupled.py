@@ -25,6 +25,7 @@ from sloshride.stages.coupled import (
     check_cases,
     compare_loads,
     couple,
+    iqn_ils_update,
     largest_roll_window,
     motion_table,
     ramped_window,
@@ -103,6 +104,44 @@ def test_constant_relaxation_reaches_the_same_solution():
     assert all(h["relaxation"] == 0.7 for h in constant.history)
 
 
+def test_iqn_ils_step_is_exact_for_an_affine_fluid():
+    """With as many independent secants as unknowns, the IQN-ILS step lands on an affine map's fixed point."""
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(size=(2, 2)), rng.normal(size=2)
+    fixed = np.linalg.solve(np.eye(2) - a, b)  # Q = A Q + b
+    qs = [rng.normal(size=(1, 2)) for _ in range(3)]
+    answers = [(a @ q.ravel() + b).reshape(1, 2) for q in qs]
+    residuals = [s - q for s, q in zip(answers, qs)]
+    np.testing.assert_allclose(iqn_ils_update(residuals, answers).ravel(), fixed, rtol=1e-12, atol=1e-12)
+
+
+def strong_fluid(lq: LiquidParameters, gain: float):
+    """The equivalent model with its sloshing part `gain` times larger: a strongly coupled stand-in."""
+    base = EquivalentFluid(lq)
+
+    def fluid(motion: TankMotion) -> LiquidLoads:
+        total, rigid = base(motion).stack(), rigid_part(motion, lq, linear=True).stack()
+        return LiquidLoads(motion.time, *(rigid + gain * (total - rigid)))
+    return fluid
+
+
+def test_iqn_ils_reaches_the_same_solution_in_fewer_iterations_when_strongly_coupled():
+    dt, lq = 1e-3, liquid(0.5, omega=9.0, share=0.6)
+    off = build_system(VEHICLE, lq, slosh=False)
+    runs = {scheme: couple(off, bump(dt), dt, strong_fluid(lq, 4.0), case="strong", scheme=scheme, relaxation=w,
+                           tolerance=1e-6, max_iterations=60) for scheme, w in (("aitken", 1.0), ("iqn_ils", 0.5))}
+    assert runs["iqn_ils"].iterations < runs["aitken"].iterations
+    assert rel_rms(runs["iqn_ils"].solution.motion.roll_angle, runs["aitken"].solution.motion.roll_angle) < 1e-5
+    assert runs["iqn_ils"].history[0]["relaxation"] == 0.5 and np.isnan(runs["iqn_ils"].history[1]["relaxation"])
+
+
+@pytest.mark.parametrize("fill", [0.1, 0.9])
+def test_iqn_ils_converges_to_the_monolithic_halfcar(fill):
+    dt = 5e-4
+    err, res = coupled_error(fill, bump(dt), dt, scheme="iqn_ils", relaxation=0.5)
+    assert err < 1e-6 and res.history[-1]["roll_residual"] < 1e-10
+
+
 def test_one_percent_criterion_and_one_way_start():
     """At the issue's 1 % the loop stops early; started from the equivalent model's own loads it is done at once."""
     dt = 1e-3
@@ -154,7 +193,7 @@ def test_too_few_iterations_raise_with_history():
     ("relaxation", 1.5, r"coupled.relaxation=1.5"),
     ("max_iterations", 0, r"coupled.max_iterations=0"),
     ("tolerance", -1.0, r"coupled.tolerance=-1.0"),
-    ("scheme", "newton", r"coupled.scheme='newton' is not known; allowed: aitken, constant"),
+    ("scheme", "newton", r"coupled.scheme='newton' is not known; allowed: aitken, constant, iqn_ils"),
 ])
 def test_bad_coupling_settings(key, value, match):
     dt, lq = 1e-3, liquid(0.5)

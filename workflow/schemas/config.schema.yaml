@@ -465,7 +465,7 @@ properties:
       tolerance: {$ref: "#/$defs/positive", default: 0.01, description: "roll residual at convergence"}
       max_iterations: {type: integer, minimum: 1, default: 5, description: "iterations of a two-way case"}
       relaxation: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "first relaxation"}
-      scheme: {enum: [aitken, constant], default: aitken, description: "relaxation scheme"}
+      scheme: {enum: [aitken, constant, iqn_ils], default: aitken, description: "relaxation scheme"}
       case_overrides:
         type: object
         default: {}
@@ -477,7 +477,7 @@ properties:
           minProperties: 1
           properties:
             relaxation: {type: number, exclusiveMinimum: 0, maximum: 1}
-            scheme: {enum: [aitken, constant]}
+            scheme: {enum: [aitken, constant, iqn_ils]}
             max_iterations: {type: integer, minimum: 1}
       resolution:
         type: object

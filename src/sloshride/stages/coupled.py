@@ -42,6 +42,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -58,7 +59,7 @@ from .validation import compare_moments
 #: Default admissible roll range of a tank motion, degrees (config key ``coupled.max_roll_angle``).
 MAX_ROLL_ANGLE = 30.0
 #: Relaxation schemes of :func:`couple`.
-SCHEMES = ("aitken", "constant")
+SCHEMES = ("aitken", "constant", "iqn_ils")
 #: Load components, tank frame (``roll_moment`` about O, about +x).
 LOAD_NAMES = ("lateral_force", "vertical_force", "roll_moment")
 #: Generalised-force channels of the half-car's external input, in this order.
@@ -427,6 +428,24 @@ def _relative_rms(change: np.ndarray, reference: np.ndarray) -> float:
     return float(rms(change)) / scale if scale > 0 else float(rms(change))
 
 
+#: Relative singular-value cut-off of the IQN-ILS least squares (directions weaker than this are not used).
+IQN_RCOND = 1e-3
+
+
+def iqn_ils_update(residuals: Sequence[np.ndarray], answers: Sequence[np.ndarray]) -> np.ndarray:
+    """Next loads of the IQN-ILS method from every iteration's (scaled) residual and answer.
+
+    ``V = [r_2 - r_1, ..., r_k - r_(k-1)]``, ``W = [S_2 - S_1, ..., S_k - S_(k-1)]``;
+    ``c = argmin |V c + r_k|`` (:func:`numpy.linalg.lstsq`, ``rcond = IQN_RCOND``);
+    returns ``S_k + W c``. For an affine fluid map it is the secant (Broyden-like)
+    step: exact once ``V`` spans the residual's changes.
+    """
+    v = np.stack([(b - a).ravel() for a, b in pairwise(residuals)], axis=1)
+    w = np.stack([(b - a).ravel() for a, b in pairwise(answers)], axis=1)
+    c, *_ = np.linalg.lstsq(v, -residuals[-1].ravel(), rcond=IQN_RCOND)
+    return answers[-1] + (w @ c).reshape(answers[-1].shape)
+
+
 def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[TankMotion], LiquidLoads], *,
            case: str, tolerance: float = 0.01, max_iterations: int = 20, relaxation: float = 0.5,
            scheme: str = "aitken", initial: np.ndarray | None = None) -> CoupledResult:
@@ -446,9 +465,16 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     tolerance``; the result is then the pair (motion of ``Q_k``, loads).
     Update ``Q_(k+1) = Q_k + w_k r_k`` with ``w_k = relaxation`` (``constant``)
     or Aitken's dynamic factor ``w_k = -w_(k-1) r_(k-1).(r_k - r_(k-1)) /
-    |r_k - r_(k-1)|^2`` (``aitken``, first ``w_1 = relaxation``; force and moment
-    columns scaled by the liquid's weight ``m g`` and ``m g B / 2``). `initial` is ``Q_1`` (default 0: the
-    frozen liquid).
+    |r_k - r_(k-1)|^2`` (``aitken``, first ``w_1 = relaxation``), or
+    (``iqn_ils``, the interface quasi-Newton method with a least-squares
+    model of the inverse Jacobian, Degroote et al. 2009) from the second
+    iteration on ``Q_(k+1) = S_k + W c`` with ``c`` minimising
+    ``|V c + r_k|``, the columns of ``V`` and ``W`` the changes of ``r`` and
+    of ``S`` between successive iterations (singular values below
+    :data:`IQN_RCOND` of the largest dropped: their directions are CFD noise),
+    first step as ``constant``. Force and moment columns are scaled by the
+    liquid's weight ``m g`` and ``m g B / 2`` in Aitken's products and in
+    ``V``. `initial` is ``Q_1`` (default 0: the frozen liquid).
 
     Raises :class:`CouplingError` naming `case` when ``max_iterations`` pass
     without convergence or a history turns non-finite, with the history.
@@ -463,6 +489,7 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
         raise ValueError(f"coupled case {case!r}: initial loads have shape {q.shape}; expected ({n_time}, 2)")
     history: list[dict] = []
     previous_roll, previous_residual, weight = None, None, relaxation
+    residuals, answers = [], []  # scaled residuals and answers of every iteration (iqn_ils)
     # Aitken's dot products in comparable units: the liquid's weight and its moment at half-track (a
     # column scaled by its own size would let the solver noise of a near-zero vertical force dominate)
     weight_force = max(system.liquid.liquid_mass, 1.0) * system.g
@@ -486,6 +513,12 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
         if record["roll_residual"] < tolerance:
             return CoupledResult(solution=run, loads=loads, external=q, history=history)
         r = residual / scale
+        if scheme == "iqn_ils":
+            residuals.append(r)
+            answers.append(answer)
+            q = q + relaxation * residual if k == 1 else iqn_ils_update(residuals, answers)
+            previous_roll, weight = roll, float("nan")  # from Q_3 on no relaxation factor is used
+            continue
         if scheme == "aitken" and previous_residual is not None:
             dr = r - previous_residual
             denom = float(np.sum(dr * dr))
