@@ -469,7 +469,39 @@ properties:
       tolerance: {$ref: "#/$defs/positive", default: 0.01, description: "roll residual at convergence"}
       max_iterations: {type: integer, minimum: 1, default: 5, description: "iterations of a two-way case"}
       relaxation: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "first relaxation"}
-      scheme: {enum: [aitken, constant], default: aitken, description: "relaxation scheme"}
+      scheme: {enum: [aitken, constant, iqn_ils], default: aitken, description: "relaxation scheme"}
+      case_overrides:
+        type: object
+        default: {}
+        description: "per-case coupling settings <road>/fill_<F>: {relaxation, scheme, max_iterations} over the block's"
+        propertyNames: {pattern: "^[A-Za-z0-9_]+/fill_0\\.\\d{3}$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          minProperties: 1
+          properties:
+            relaxation: {type: number, exclusiveMinimum: 0, maximum: 1}
+            scheme: {enum: [aitken, constant, iqn_ils]}
+            max_iterations: {type: integer, minimum: 1}
+      resolution:
+        type: object
+        additionalProperties: false
+        description: "mesh/scale check of `snakemake coupled`: one-way runs of `cases` again with each variant"
+        default: {cases: [], variants: {}}
+        properties:
+          cases: {type: array, items: {type: string, pattern: "^[A-Za-z0-9_]+/fill_0\\.\\d{3}$"}, default: [],
+                  description: "coupled cases <road>/fill_<F> to run again"}
+          variants:
+            type: object
+            default: {}
+            description: "name: the cfd.settings changed (cell_size, m; scale)"
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              minProperties: 1
+              properties:
+                cell_size: {$ref: "#/$defs/positive"}
+                scale: {$ref: "#/$defs/positive"}
       max_roll_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0,
                        description: "deg, admissible roll of a tank motion"}
       output_dir: {type: string, pattern: "^(?!data/raw)", default: results/coupled_cfd,

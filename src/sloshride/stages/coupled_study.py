@@ -197,7 +197,8 @@ def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *
             for src, lq in liquids.items()}
 
 
-def _ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
+def linear_tyre_ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
+    """Load transfer ratio (F_zR - F_zL) / (F_zR + F_zL) of the linear tyre from the states (n, 10) on `road`."""
     kt = system.vehicle.tyre_stiffness
     static = np.asarray(system.static_tyre_load, dtype=float).reshape(-1)
     left = static[0] + kt * (road[0] - state[:, 2])
@@ -242,7 +243,7 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
 
 
 def _entry(system: HalfCarSystem, run, road: np.ndarray, loads: LiquidLoads) -> dict[str, np.ndarray]:
-    return {"roll_angle": run.motion.roll_angle, "load_transfer_ratio": _ltr(system, run.state, road),
+    return {"roll_angle": run.motion.roll_angle, "load_transfer_ratio": linear_tyre_ltr(system, run.state, road),
             "tank_lateral_force": np.asarray(loads.lateral_force), "tank_moment": np.asarray(loads.roll_moment)}
 
 
@@ -345,6 +346,20 @@ def case_key(road: str, fill: float) -> str:
     return f"{road}/fill_{fill:.3f}"
 
 
+def case_coupling(coupled: Mapping, case: str) -> dict:
+    """Coupling settings of one case from config ``coupled``: iterations, relaxation, scheme.
+
+    A case outside ``coupled.two_way`` is the one-way check alone
+    (``max_iterations = 1``); a two-way case takes the block's
+    ``max_iterations``, ``relaxation`` and ``scheme``, each replaced by
+    ``coupled.case_overrides.<case>`` where given.
+    """
+    if case not in coupled["two_way"]:
+        return {"max_iterations": 1, "relaxation": coupled["relaxation"], "scheme": coupled["scheme"]}
+    keys = ("max_iterations", "relaxation", "scheme")
+    return {k: coupled.get("case_overrides", {}).get(case, {}).get(k, coupled[k]) for k in keys}
+
+
 
 
 # --------------------------------------------------------------------------- stage entry points
@@ -429,11 +444,14 @@ def coupled_stage(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: Vehicl
 
 
 def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Mapping[str, list[dict]],
-                     checks: list[dict], *, settings: Mapping, coupled: Mapping, date: str) -> None:
+                     checks: list[dict], *, settings: Mapping, coupled: Mapping, date: str,
+                     resolution: list[dict] = ()) -> None:
     """``PROVENANCE.md`` of the coupled CFD histories: solver, mesh, scale, settings, exact checks, per-case runs.
 
-    `runs` maps a case name to its iterations' :func:`run_statistics` (plus ``wall_time``).
+    `runs` maps a case name to its iterations' :func:`run_statistics` (plus ``wall_time``); `resolution` is
+    the mesh/scale check's rows (:func:`sloshride.stages.coupled_resolution.run_check`).
     """
+    from .coupled_resolution import markdown_table
     first = next(iter(runs.values()))[0]
     lines = [
         "# Provenance of data/raw/coupled",
@@ -486,6 +504,11 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
             f"{max(x['acceleration_error'] for x in r):.1e} | "
             f"{', '.join(f'{w:.0f}' for w in ds.wall_time.values)} | "
             f"{float(ds.attrs.get('total_wall_time', np.nan)):.0f} |")
+    if resolution:
+        lines += ["", "## Mesh and scale check (sloshride.coupled_resolution)", "",
+                  ("Each case's one-way run (iteration 1: the same motion) again with one setting changed; errors "
+                   "of the sloshing loads against the run above, and the change they make to the one-way "
+                   "half-car's r.m.s. roll and peak |LTR|."), "", *markdown_table(list(resolution))]
     total = sum(float(ds.attrs.get("total_wall_time", 0.0)) for ds in cases.values())
     lines += ["", (f"Sum of case wall times: {total:.0f} s (two cases at a time on a shared 2-core machine, "
               "solver at nice 10).")]
