@@ -241,6 +241,7 @@ coupled:
     variants:
       cell_6.6mm: {cell_size: 0.0066}   # m (cfd.settings.cell_size is 10 mm)
       scale_40: {scale: 40.0}           # cfd.settings.scale is 20
+      motion_x1.0001: {motion_scale: 1.0001, cases: [bump/fill_0.500]}   # smoothness probe of the half-fill bump case
   max_roll_angle: 30.0       # deg, admissible roll of a tank motion
   output_dir: results/coupled_cfd   # where `snakemake coupled` writes (never data/raw)
   work_dir: results/coupled_cases   # scratch OpenFOAM cases

@@ -9,7 +9,13 @@ from test_coupled_study import DT, VEHICLE, Stand, _case, liquid
 from sloshride import GRAVITY as G
 from sloshride.cfd.case import settings_from_config
 from sloshride.stages.coupled import LiquidLoads, rigid_part
-from sloshride.stages.coupled_resolution import markdown_table, run_check, variant_settings
+from sloshride.stages.coupled_resolution import (
+    check_cases,
+    markdown_table,
+    run_check,
+    variant_settings,
+    variants_for,
+)
 from sloshride.stages.coupled_study import cfd_sloshing, ride_models
 from sloshride.vehicle.metrics import rms
 
@@ -60,12 +66,31 @@ def test_a_ten_percent_stronger_slosh_is_measured_in_closed_form():
     expected = rms(frozen + 1.1 * (one_way - frozen)) / rms(one_way) - 1
     assert abs(expected) > 1e-3 and row["roll_rms_change"] == pytest.approx(expected, rel=1e-6)
     assert row["wall_time_s"] == 2.0
-    assert "| bump/fill_0.500 | coarse | 10 | 40 |" in "\n".join(markdown_table([row]))
+    assert "| bump/fill_0.500 | coarse | 10 | 40 | 1 |" in "\n".join(markdown_table([row]))
+
+
+def test_a_scaled_motion_probes_smoothness():
+    """A linear fluid answers the motion x (1 + eps) with loads x (1 + eps): peak error eps, roll change ~eps."""
+    lq, eps = liquid(0.5), 1e-3
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    ds.attrs["case"] = "bump/fill_0.500"
+    resolution = {"cases": ["iso_E/fill_0.100"], "variants": {"x1.001": {"motion_scale": 1 + eps, "cases": [
+        "bump/fill_0.500"]}, "coarse": {"scale": 40.0}}}
+    assert check_cases(resolution) == ["iso_E/fill_0.100", "bump/fill_0.500"]
+    assert list(variants_for(resolution, "iso_E/fill_0.100")) == ["coarse"]
+    variants = variants_for(resolution, "bump/fill_0.500")
+    (row,) = run_check(ds, lambda name, s: Stand(lq), BASE, variants, VEHICLE, lq, dt=DT, g=G, period=1.0)
+    assert row["variant"] == "x1.001" and row["motion_scale"] == 1 + eps and row["scale"] == BASE.scale
+    # the linearised (C3) rigid part is linear in the motion and so is the equivalent model: the sloshing part too
+    assert row["roll_moment_peak_error"] == pytest.approx(eps, rel=1e-6)
+    assert row["lateral_force_peak_error"] == pytest.approx(eps, rel=1e-6)
 
 
 @pytest.mark.parametrize(("variant", "message"), [
-    ({"cell": 0.005}, "allowed: one or more of cell_size, scale"),
+    ({"cell": 0.005}, "allowed: one or more of cell_size, scale, motion_scale, cases"),
     ({}, "no setting"),
+    ({"cases": ["bump/fill_0.500"]}, "no setting"),
+    ({"motion_scale": 1.0}, "changes nothing"),
     ({"cell_size": BASE.cell_size}, "changes nothing"),
 ])
 def test_bad_variants_name_the_key(variant, message):
@@ -87,4 +112,4 @@ def test_provenance_carries_the_check_table(tmp_path):
                      "cell_size": 0.01}, coupled={}, date="today", resolution=[row])
     text = path.read_text()
     assert "## Mesh and scale check" in text
-    assert f"| bump/fill_0.500 | scale_40 | 10 | 40 | {100 * row['roll_moment_nrmse']:.2f} % | +10.00 % |" in text
+    assert f"| bump/fill_0.500 | scale_40 | 10 | 40 | 1 | {100 * row['roll_moment_nrmse']:.2f} % | +10.00 % |" in text

@@ -227,6 +227,9 @@ def _coupled_checks(config: Mapping, source: str) -> list[str]:
                  f"{', '.join(c['two_way'])}" for key in c["case_overrides"] if key not in c["two_way"]]
     problems += [f"{source}: coupled.resolution.cases[{i}] = {key!r} is not a coupled case; allowed: "
                  f"{', '.join(names)}" for i, key in enumerate(c["resolution"]["cases"]) if key not in names]
+    problems += [f"{source}: coupled.resolution.variants.{v}.cases[{i}] = {key!r} is not a coupled case; "
+                 f"allowed: {', '.join(names)}" for v, spec in c["resolution"]["variants"].items()
+                 for i, key in enumerate(spec.get("cases", [])) if key not in names]
     return problems
 
 

@@ -143,6 +143,7 @@ import math
 from sloshride.plotting import sweep as sweep_plots
 from sloshride.stages import sweep as sloshride_sweep
 from sloshride.vehicle.road import time_grid
+from sloshride.stages.coupled_resolution import check_cases as coupled_resolution_cases
 from sloshride.stages.coupled_study import case_coupling as coupled_case_coupling
 from sloshride.stages.coupled_study import case_key as coupled_case_key
 

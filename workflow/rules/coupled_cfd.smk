@@ -16,7 +16,7 @@ rule coupled:
 
 rule coupled_resolution:
     input:
-        cases=expand(f"{COUPLED_OUT}/{{case}}.nc", case=config["coupled"]["resolution"]["cases"]),
+        cases=expand(f"{COUPLED_OUT}/{{case}}.nc", case=coupled_resolution_cases(config["coupled"]["resolution"])),
         parameters=f"results/parameters/{config['coupled']['motion_source']}.nc",
     output:
         f"{COUPLED_OUT}/resolution.json",
@@ -26,8 +26,8 @@ rule coupled_resolution:
         runtime=config["coupled"]["runtime_min"],
         mem_mb=1500,
     params:
-        names=config["coupled"]["resolution"]["cases"],
-        variants=config["coupled"]["resolution"]["variants"],
+        names=coupled_resolution_cases(config["coupled"]["resolution"]),
+        resolution=config["coupled"]["resolution"],
         tank=config["tank"],
         source=config["halfcar"]["sources"][config["coupled"]["motion_source"]],
         motion_source=config["coupled"]["motion_source"],

@@ -502,6 +502,8 @@ properties:
               properties:
                 cell_size: {$ref: "#/$defs/positive"}
                 scale: {$ref: "#/$defs/positive"}
+                motion_scale: {$ref: "#/$defs/positive", description: "factor on the whole motion (smoothness probe)"}
+                cases: {type: array, minItems: 1, items: {type: string}, description: "cases of this variant"}
       max_roll_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0,
                        description: "deg, admissible roll of a tank motion"}
       output_dir: {type: string, pattern: "^(?!data/raw)", default: results/coupled_cfd,

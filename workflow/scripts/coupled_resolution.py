@@ -10,7 +10,7 @@ from sloshride import GRAVITY, runlog
 from sloshride.cfd.case import settings_from_config
 from sloshride.stages import coupled_study as cs
 from sloshride.stages.coupled import OpenFOAMFluid
-from sloshride.stages.coupled_resolution import run_check
+from sloshride.stages.coupled_resolution import run_check, variants_for
 from sloshride.tank import Tank
 from sloshride.vehicle.halfcar import VehicleParameters
 
@@ -35,7 +35,8 @@ def main(cases: list[str], parameters: str, output: str, *, p: dict) -> None:
 
         period = 2 * np.pi / np.sqrt(liquid.stiffness / liquid.sloshing_mass)
         case.attrs["case"] = name
-        new = run_check(case, fluid_for, base, p["variants"], vehicle, liquid, dt=p["dt"], g=GRAVITY, period=period)
+        new = run_check(case, fluid_for, base, variants_for(p["resolution"], name), vehicle, liquid, dt=p["dt"],
+                        g=GRAVITY, period=period)
         for row in new:
             log.info("%s", row)
         rows += new

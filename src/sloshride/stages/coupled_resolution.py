@@ -31,23 +31,38 @@ import xarray as xr
 from ..cfd.case import CaseSettings
 from ..vehicle.halfcar import LiquidParameters, VehicleParameters, build_system
 from ..vehicle.metrics import rms
-from .coupled import LiquidLoads, compare_loads, simulate_with_loads, sloshing_part
+from .coupled import LiquidLoads, TankMotion, compare_loads, simulate_with_loads, sloshing_part
 from .coupled_study import cfd_sloshing, external_from, linear_tyre_ltr
 
 #: Settings a variant may change (the rest of ``cfd.settings`` stays the base run's).
 VARIANT_KEYS = ("cell_size", "scale")
+#: Other keys of a variant: the factor on the whole motion (a smoothness probe: a map that is smooth at the
+#: coupling's tolerance answers a 1e-4 change of the motion with a change of about 1e-4) and the cases it runs on.
+VARIANT_OPTIONS = ("motion_scale", "cases")
 
 
-def variant_settings(base: CaseSettings, variant: Mapping, *, name: str) -> CaseSettings:
-    """`base` with the keys of `variant` replaced; a key outside :data:`VARIANT_KEYS` or no change is an error."""
-    unknown = sorted(set(variant) - set(VARIANT_KEYS))
-    if unknown or not variant:
+def variant_settings(base: CaseSettings, variant: Mapping, *, name: str) -> tuple[CaseSettings, float]:
+    """`base` with the settings of `variant` replaced, and the variant's motion factor (default 1).
+
+    A key outside :data:`VARIANT_KEYS` and :data:`VARIANT_OPTIONS`, or a variant that changes nothing, is an error.
+    """
+    allowed = (*VARIANT_KEYS, *VARIANT_OPTIONS)
+    unknown = sorted(set(variant) - set(allowed))
+    if unknown or not set(variant) - {"cases"}:
         raise ValueError(f"coupled.resolution.variants.{name}: {unknown or 'no setting'} given; allowed: one or more "
-                         f"of {', '.join(VARIANT_KEYS)}")
-    new = replace(base, **{k: float(v) for k, v in variant.items()})
-    if new == base:
+                         f"of {', '.join(allowed)}")
+    new = replace(base, **{k: float(v) for k, v in variant.items() if k in VARIANT_KEYS})
+    factor = float(variant.get("motion_scale", 1.0))
+    if new == base and factor == 1.0:
         raise ValueError(f"coupled.resolution.variants.{name} = {dict(variant)} changes nothing from cfd.settings")
-    return new
+    return new, factor
+
+
+def scaled_motion(motion: TankMotion, factor: float) -> TankMotion:
+    """`motion` with every history (roll angle, rate, acceleration; heave and lateral acceleration) x `factor`."""
+    keys = ("roll_angle", "roll_rate", "roll_acceleration", "heave_acceleration", "lateral_acceleration")
+    return replace(motion, **{k: None if getattr(motion, k) is None else factor * np.asarray(getattr(motion, k))
+                              for k in keys})
 
 
 def ride_summary(case: xr.Dataset, slosh: LiquidLoads, vehicle: VehicleParameters, liquid: LiquidParameters,
@@ -61,10 +76,13 @@ def ride_summary(case: xr.Dataset, slosh: LiquidLoads, vehicle: VehicleParameter
 
 
 def compare_run(case: xr.Dataset, loads: LiquidLoads, vehicle: VehicleParameters, liquid: LiquidParameters, *,
-                dt: float, g: float, period: float) -> dict[str, float]:
-    """Errors of a variant's one-way `loads` against the case's own iteration 1, in loads and in ride."""
+                dt: float, g: float, period: float, motion_scale: float = 1.0) -> dict[str, float]:
+    """Errors of a variant's one-way `loads` against the case's own iteration 1, in loads and in ride.
+
+    `loads` answer iteration 1's motion times `motion_scale`; their sloshing part is taken against that motion.
+    """
     motion, base = cfd_sloshing(case, 1, liquid, g)
-    variant = sloshing_part(loads, motion, liquid)
+    variant = sloshing_part(loads, scaled_motion(motion, motion_scale), liquid)
     comp = compare_loads(motion.time, variant, base, period=period)
     ride_base = ride_summary(case, base, vehicle, liquid, dt, g)
     ride_variant = ride_summary(case, variant, vehicle, liquid, dt, g)
@@ -72,6 +90,19 @@ def compare_run(case: xr.Dataset, loads: LiquidLoads, vehicle: VehicleParameters
            for stat in ("nrmse", "peak_error")}
     out |= {f"{k}_change": (ride_variant[k] - ride_base[k]) / ride_base[k] for k in ride_base}
     return out
+
+
+def check_cases(resolution: Mapping) -> list[str]:
+    """Every case the check runs (config ``coupled.resolution``): its ``cases`` and each variant's own ``cases``."""
+    names = list(resolution["cases"])
+    for variant in resolution["variants"].values():
+        names += [c for c in variant.get("cases", []) if c not in names]
+    return names
+
+
+def variants_for(resolution: Mapping, case: str) -> dict[str, Mapping]:
+    """The variants run on `case`: those with `case` in their own ``cases``, or (without) in ``resolution.cases``."""
+    return {name: v for name, v in resolution["variants"].items() if case in v.get("cases", resolution["cases"])}
 
 
 def run_check(case: xr.Dataset, fluid_for: Callable[[str, CaseSettings], Callable], base: CaseSettings,
@@ -86,21 +117,23 @@ def run_check(case: xr.Dataset, fluid_for: Callable[[str, CaseSettings], Callabl
     motion, _ = cfd_sloshing(case, 1, liquid, g)
     rows = []
     for name, variant in variants.items():
-        settings = variant_settings(base, variant, name=name)
+        settings, factor = variant_settings(base, variant, name=name)
         fluid = fluid_for(name, settings)
-        loads = fluid(motion)
+        loads = fluid(scaled_motion(motion, factor) if factor != 1.0 else motion)
         runs = getattr(fluid, "runs", [])
         rows.append({"case": case.attrs["case"], "variant": name, "cell_size": settings.cell_size,
-                     "scale": settings.scale, "wall_time_s": float(runs[-1]["wall_time"]) if runs else float("nan"),
-                     **compare_run(case, loads, vehicle, liquid, dt=dt, g=g, period=period)})
+                     "scale": settings.scale, "motion_scale": factor,
+                     "wall_time_s": float(runs[-1]["wall_time"]) if runs else float("nan"),
+                     **compare_run(case, loads, vehicle, liquid, dt=dt, g=g, period=period, motion_scale=factor)})
     return rows
 
 
 def markdown_table(rows: list[dict]) -> list[str]:
     """PROVENANCE.md rows of the check (relative numbers as %)."""
-    head = ["| case | variant | cell (mm) | scale | moment NRMSE | moment peak error | force NRMSE | "
-            "r.m.s. roll change | peak LTR change | wall (s) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    head = ["| case | variant | cell (mm) | scale | motion factor | moment NRMSE | moment peak error | force NRMSE | "
+            "r.m.s. roll change | peak LTR change | wall (s) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     return head + [f"| {r['case']} | {r['variant']} | {1000 * r['cell_size']:g} | {r['scale']:g} | "
+                   f"{r.get('motion_scale', 1.0):g} | "
                    f"{100 * r['roll_moment_nrmse']:.2f} % | {100 * r['roll_moment_peak_error']:+.2f} % | "
                    f"{100 * r['lateral_force_nrmse']:.2f} % | {100 * r['roll_rms_change']:+.2f} % | "
                    f"{100 * r['peak_ltr_change']:+.2f} % | {r['wall_time_s']:.0f} |" for r in rows]
