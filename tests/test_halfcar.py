@@ -384,3 +384,181 @@ def test_bad_parameters_raise_clear_errors():
     with pytest.raises(ValueError, match="initial='rest' is not known"):
         sim.simulate(system, np.zeros((1, 2, 10)), DT, initial="rest")
     assert len(STATE_NAMES) == 10
+
+
+# --------------------------------------------------------------------------- tank above the roll axis
+
+
+def _positions(q: np.ndarray, points: np.ndarray, *, slosh_point: float | None = None) -> np.ndarray:
+    """Exact positions (N, 2) of body points ``(y, h)`` (h above the roll axis) for ``q = (Z_b, theta, y1)``.
+
+    ``(y cos(theta) - h sin(theta), Z_b + y sin(theta) + h cos(theta))`` (docs/model/halfcar.md); with
+    `slosh_point` the last row is the sloshing mass at ``(y1, slosh_point)`` in the body.
+    """
+    zb, th, y1 = q
+    pts = points if slosh_point is None else np.vstack([points, [y1, slosh_point]])
+    y, h = pts[:, 0], pts[:, 1]
+    return np.stack([y * np.cos(th) - h * np.sin(th), zb + y * np.sin(th) + h * np.cos(th)], axis=1)
+
+
+def _lagrangian_matrices(masses: np.ndarray, points: np.ndarray, *, slosh_point: float | None = None,
+                         m1: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Mass matrix and gravity Hessian over ``(Z_b, theta, y1)`` by finite differences of the exact energies.
+
+    ``T = 1/2 sum m |dp/dq q'|^2`` gives ``M = sum m J^T J`` (central differences, step 1e-6);
+    ``V = g sum m z(q)``, Hessian by central second differences (step 1e-4).
+    """
+    mass = masses if slosh_point is None else np.append(masses, m1)
+
+    def jac(q):
+        cols = []
+        for k in range(3):
+            dq = np.zeros(3)
+            dq[k] = 1e-6
+            cols.append((_positions(q + dq, points, slosh_point=slosh_point)
+                         - _positions(q - dq, points, slosh_point=slosh_point)) / 2e-6)
+        return np.stack(cols, axis=-1)  # (N, 2, 3)
+
+    j = jac(np.zeros(3))
+    m_matrix = np.einsum("n,nia,nib->ab", mass, j, j)
+
+    def potential(q):
+        return G * float(mass @ _positions(q, points, slosh_point=slosh_point)[:, 1])
+
+    step, hess = 1e-4, np.zeros((3, 3))
+    for a in range(3):
+        for b in range(3):
+            da, db = np.eye(3)[a] * step, np.eye(3)[b] * step
+            hess[a, b] = (potential(da + db) - potential(da - db) - potential(db - da) + potential(-da - db)) / (
+                4 * step**2)
+    return m_matrix, hess
+
+
+def _two_points(mass: float, inertia: float, height: float) -> tuple[np.ndarray, np.ndarray]:
+    """Two points of mass/2 at ``(+-a, height)`` with roll inertia `inertia` about the origin: a rigid part."""
+    a2 = inertia / mass - height**2
+    assert a2 > 0, "the part cannot be two points: pick a lower height"
+    return np.full(2, mass / 2), np.array([[-np.sqrt(a2), height], [np.sqrt(a2), height]])
+
+
+@pytest.mark.parametrize("slosh", [False, True])
+def test_tank_height_zero_reproduces_the_roll_centre_model(slosh):
+    # the module docstring's matrices, written out (heights and inertias about O)
+    liquid = sloshing(0.5, share=0.4)
+    vehicle = VehicleParameters(frame_cog_height=0.05, tank_height=0.0)
+    system = build_system(vehicle, liquid, slosh=slosh)
+    m = liquid.liquid_mass
+    if slosh:
+        m0, h0, m1, h1 = liquid.fixed_mass, liquid.fixed_height, liquid.sloshing_mass, liquid.sloshing_height
+        i_rigid = vehicle.sprung_roll_inertia + liquid.rigid_roll_inertia * m0 / m
+    else:
+        m0, h0, m1, h1 = m, liquid.centroid_height, 0.0, 0.0
+        i_rigid = vehicle.sprung_roll_inertia + liquid.rigid_roll_inertia
+    ks, b = vehicle.suspension_stiffness, vehicle.track_width
+    kappa = G * (vehicle.sprung_mass * 0.05 + m0 * h0 + m1 * h1)
+    np.testing.assert_allclose(system.mass[1, [1, 4]], [i_rigid + m1 * h1**2, -m1 * h1], rtol=1e-15)
+    np.testing.assert_allclose(system.stiffness[1, [1, 4]], [ks * b**2 / 2 - kappa, m1 * G], rtol=1e-14)
+    default = build_system(VehicleParameters(frame_cog_height=0.05), liquid, slosh=slosh)
+    for name in ("mass", "stiffness", "damping", "a", "b", "c_out", "d_out", "static_tyre_load"):
+        np.testing.assert_array_equal(getattr(system, name), getattr(default, name), err_msg=name)
+
+
+@pytest.mark.parametrize("mode", ["frame_plus_liquid", "total"])
+def test_tank_height_closed_forms_of_the_frozen_liquid(mode):
+    # slosh off: the frozen liquid (m, centroid h_c, J about O) rolls about an axis e below O:
+    # J_axis = J + 2 m h_c e + m e^2 and the gravity roll stiffness g m (h_c + e); the frame stays as given
+    e, fill, hf = 0.35, 0.5, 0.05
+    liquid = LiquidParameters.from_tank(TANK, fill)
+    m, hc, j = liquid.liquid_mass, liquid.centroid_height, liquid.rigid_roll_inertia
+    sprung, inertia = (103.7, 89.7) if mode == "frame_plus_liquid" else (400.0, 150.0)
+    vehicle = VehicleParameters(sprung_mass=sprung, sprung_roll_inertia=inertia, sprung_mass_mode=mode,
+                                frame_cog_height=hf, tank_height=e)
+    system = build_system(vehicle, liquid, slosh=False)
+    ks, b = vehicle.suspension_stiffness, vehicle.track_width
+    m_frame = sprung if mode == "frame_plus_liquid" else sprung - m
+    # "total": the given inertia is the whole body's about the roll axis
+    i_body = inertia + j + 2 * m * hc * e + m * e**2 if mode == "frame_plus_liquid" else inertia
+    np.testing.assert_allclose(system.mass[1, 1], i_body, rtol=1e-14)
+    np.testing.assert_allclose(system.mass[0, 0], m_frame + m, rtol=1e-15)
+    np.testing.assert_allclose(system.stiffness[1, 1], ks * b**2 / 2 - G * (m_frame * hf + m * (hc + e)), rtol=1e-13)
+    # only the roll entries change: translation, wheels and suspension rows are those of the roll-centre model
+    ref = build_system(VehicleParameters(sprung_mass=sprung, sprung_roll_inertia=inertia, sprung_mass_mode=mode,
+                                         frame_cog_height=hf), liquid, slosh=False)
+    keep = np.ones((5, 5), bool)
+    keep[1, 1] = False
+    np.testing.assert_array_equal(system.mass[keep], ref.mass[keep])
+    np.testing.assert_array_equal(system.stiffness[keep], ref.stiffness[keep])
+    np.testing.assert_allclose(system.static_tyre_load, ref.static_tyre_load, rtol=1e-14)  # solve's round-off
+
+
+@pytest.mark.parametrize("slosh", [False, True])
+def test_tank_height_matrices_equal_a_lagrangian_of_point_masses(slosh):
+    # independent: the energies of explicit point masses in the rolled body, differentiated numerically.
+    # The frozen liquid is a mirror-symmetric random cloud of points in the tank's section (its m, h_c and J
+    # about O are the cloud's own sums); the frame is two points with its mass, inertia and centre-of-mass
+    # height about the roll axis; with slosh, the fixed part is two points with m0, h0, (m0/m) J and the
+    # sloshing mass a point.
+    e, hf = 0.4, 0.08
+    rng = np.random.default_rng(7)
+    half = rng.uniform([0.0, 0.0], [0.3, 0.3], size=(200, 2))
+    cloud = np.vstack([half, half * [-1.0, 1.0]])  # mirrored: the centroid on the vertical through O, as modelled
+    weights = np.tile(rng.uniform(0.5, 1.5, size=200), 2)
+    weights *= 150.0 / weights.sum()
+    m = float(weights.sum())
+    hc = float(weights @ cloud[:, 1]) / m
+    j = float(weights @ (cloud**2).sum(axis=1))
+    m1, h0, h1, k1 = 0.35 * m, 0.12, 0.05, 0.35 * m * 30.0
+    liquid = LiquidParameters(liquid_mass=m, rigid_roll_inertia=j, centroid_height=hc, fixed_mass=m - m1,
+                              fixed_height=h0, sloshing_mass=m1, sloshing_height=h1, stiffness=k1, damping=1.0)
+    vehicle = VehicleParameters(frame_cog_height=hf, tank_height=e)
+    system = build_system(vehicle, liquid, slosh=slosh)
+    fm, fp = _two_points(vehicle.sprung_mass, vehicle.sprung_roll_inertia, hf)
+    if slosh:
+        lm, lp = _two_points(m - m1, j * (m - m1) / m, h0)
+        lp = lp + [0.0, e]
+        masses, points = np.concatenate([fm, lm]), np.vstack([fp, lp])
+        m_ref, v_ref = _lagrangian_matrices(masses, points, slosh_point=h1 + e, m1=m1)
+        dofs = [0, 1, 4]
+    else:
+        masses, points = np.concatenate([fm, weights]), np.vstack([fp, cloud + [0.0, e]])
+        m_ref, v_ref = _lagrangian_matrices(masses, points)
+        dofs = [0, 1]
+    sub = np.ix_(dofs, dofs)
+    np.testing.assert_allclose(system.mass[sub], m_ref[np.ix_(range(len(dofs)), range(len(dofs)))],
+                               rtol=1e-9, atol=1e-9)
+    # stiffness = suspension + gravity Hessian (+ k1 on y1): remove the suspension and k1, compare gravity
+    s = np.array([[1.0, -vehicle.track_width / 2], [1.0, vehicle.track_width / 2]])
+    gravity = system.stiffness[np.ix_([0, 1], [0, 1])] - vehicle.suspension_stiffness * s.T @ s
+    # atol: round-off of second differences of a ~700 J potential at step 1e-4 (~1e-5 N m); the e terms are ~600
+    np.testing.assert_allclose(gravity, v_ref[:2, :2], rtol=1e-6, atol=1e-3)
+    if slosh:
+        np.testing.assert_allclose(system.stiffness[1, 4], v_ref[1, 2], rtol=1e-6)
+        np.testing.assert_allclose(system.stiffness[4, 4], k1 + v_ref[2, 2], rtol=1e-9, atol=1e-3)
+
+
+def test_raising_the_tank_lowers_the_roll_frequency_and_raises_the_gravity_term():
+    liquid = LiquidParameters.from_tank(TANK, 0.7)
+    heights = (0.0, 0.1, 0.2, 0.4)  # fill 0.7: roll unstable beyond e ~ 0.8 m (tyre in series)
+    systems = [build_system(VehicleParameters(tank_height=e), liquid, slosh=False) for e in heights]
+    kappa = [s.vehicle.suspension_stiffness * s.vehicle.track_width**2 / 2 - s.stiffness[1, 1] for s in systems]
+    # the destabilising term grows by g m per metre the tank is raised
+    np.testing.assert_allclose(np.diff(kappa) / np.diff(heights), G * liquid.liquid_mass, rtol=1e-12)
+    assert kappa[0] > 0
+
+    def roll_frequency(system):  # the antisymmetric (roll) modes: theta and (Z_wR - Z_wL) / sqrt 2
+        basis = np.zeros((5, 2))
+        basis[1, 0] = 1.0
+        basis[[2, 3], 1] = [-1.0 / np.sqrt(2), 1.0 / np.sqrt(2)]
+        return np.sqrt(eigh(basis.T @ system.stiffness @ basis, basis.T @ system.mass @ basis, eigvals_only=True)[0])
+
+    freqs = [roll_frequency(s) for s in systems]
+    assert all(np.diff(freqs) < 0), freqs
+    # with the slosh on the same holds, and the metacentre moves up with the tank: static roll stiffness
+    # k_s B^2 / 2 - g (m_frame h_frame + m (R + e)) for the inviscid heights (h0 = R, h1 = R - g / omega1^2)
+    on = [build_system(VehicleParameters(tank_height=e), sloshing(0.7, omega=5.5), slosh=True) for e in heights]
+    for e, system in zip(heights, on):
+        k = system.stiffness[np.ix_([1, 4], [1, 4])]
+        ks, b = system.vehicle.suspension_stiffness, system.vehicle.track_width
+        np.testing.assert_allclose(k[0, 0] - k[0, 1] ** 2 / k[1, 1],
+                                   ks * b**2 / 2 - G * liquid.liquid_mass * (TANK.radius + e), rtol=1e-12)
+    assert all(np.diff([roll_frequency(s) for s in on]) < 0)

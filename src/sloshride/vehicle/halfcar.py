@@ -2,8 +2,9 @@
 
 Derivation, sign conventions and the list of departures from the paper's
 Eqs. 22-24 are in ``docs/model/halfcar.md``. In short: the body rolls about
-the roll centre O (the tank bottom centre), ``Z_b`` is the vertical
-displacement of O, the roll angle ``theta`` is positive when the right side
+the roll centre O (the tank bottom centre; with ``vehicle.tank_height = e > 0``
+about an axis ``e`` below O, and every liquid height ``h`` below reads ``h + e``),
+``Z_b`` is the vertical displacement of O, the roll angle ``theta`` is positive when the right side
 (+y, at ``y = +B/2``) goes up, so that ``Z_L = Z_b - B theta / 2`` and
 ``Z_R = Z_b + B theta / 2`` (Eqs. 20-21). The generalised coordinates are
 
@@ -37,7 +38,7 @@ outputs with units.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -115,7 +116,9 @@ class VehicleParameters:
     speed : float
         Travel speed, m/s (1.4); used to build roads, not by the dynamics.
     frame_cog_height : float
-        Height of the frame's centre of mass above O, m (the paper is silent; 0).
+        Height of the frame's centre of mass above the roll axis, m (the paper is silent; 0).
+    tank_height : float
+        Height ``e`` of the tank bottom O above the body's roll axis, m (0: the paper's roll centre O).
     sprung_mass_mode : {"frame_plus_liquid", "total"}
         ``"frame_plus_liquid"``: `sprung_mass` and `sprung_roll_inertia` are the
         frame's, the liquid is added per fill. ``"total"``: they are the whole
@@ -132,6 +135,7 @@ class VehicleParameters:
     speed: float = 1.4
     frame_cog_height: float = 0.0
     sprung_mass_mode: str = "frame_plus_liquid"
+    tank_height: float = 0.0  # height e of the tank bottom O above the roll axis, m (build_system)
 
     def __post_init__(self) -> None:
         for name in ("sprung_mass", "sprung_roll_inertia", "unsprung_mass", "suspension_stiffness",
@@ -273,23 +277,31 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
     Slosh off: the liquid is rigid, mass ``m`` at ``h_c``, roll inertia
     ``J = liquid.rigid_roll_inertia``. Slosh on: a fixed part of mass ``m0``
     at ``h0`` with roll inertia ``(m0 / m) J`` plus the sloshing point mass
-    ``m1`` at ``h1``. With ``gravity_roll_stiffness=True`` the weight of every
-    mass at height h in the rolled body gives ``-g sum(m h) theta`` (the
+    ``m1`` at ``h1``. The body rolls about an axis ``e = vehicle.tank_height``
+    below O: every liquid height becomes ``h + e`` and every liquid inertia
+    about O moves to the axis by the parallel-axis theorem (:func:`_about_roll_axis`);
+    the frame's mass, inertia and centre-of-mass height are taken as given
+    (about the axis). With ``gravity_roll_stiffness=True`` the weight of every
+    mass at height h above the axis gives ``-g sum(m h) theta`` (the
     ``kappa`` of the module docstring); with False and ``slosh=False`` the
     model is exactly the paper's Eqs. 16-21 with ``m_b = m_frame + m`` and
     ``I_b = I_frame + J``. The terms ``m1 g`` coupling ``y1`` and ``theta``
     are part of the slosh model and always kept.
     """
-    m_frame, i_frame = vehicle.frame_mass(liquid), vehicle.frame_roll_inertia(liquid)
-    lq = liquid
+    lq, e = liquid, vehicle.tank_height
+    _require(np.isfinite(e), "vehicle.tank_height", e, "allowed: a finite height in m")
+    m_frame = vehicle.frame_mass(liquid)
+    i_frame = vehicle.frame_roll_inertia(replace(liquid, rigid_roll_inertia=_about_roll_axis(
+        lq.rigid_roll_inertia, lq.liquid_mass, lq.centroid_height, e)))  # "total": the liquid's share about the axis
     if slosh:
-        m0, m1, h1, k1, c1 = lq.fixed_mass, lq.sloshing_mass, lq.sloshing_height, lq.stiffness, lq.damping
+        m0, m1, h1, k1, c1 = lq.fixed_mass, lq.sloshing_mass, lq.sloshing_height + e, lq.stiffness, lq.damping
         i_liquid = lq.rigid_roll_inertia * m0 / lq.liquid_mass if lq.liquid_mass > 0 else 0.0
-        gravity_moment = m0 * lq.fixed_height + m1 * h1
+        i_liquid = _about_roll_axis(i_liquid, m0, lq.fixed_height, e)
+        gravity_moment = m0 * (lq.fixed_height + e) + m1 * h1
     else:
         m0, m1, h1, k1, c1 = lq.liquid_mass, 0.0, 0.0, 0.0, 0.0
-        i_liquid = lq.rigid_roll_inertia
-        gravity_moment = lq.liquid_mass * lq.centroid_height
+        i_liquid = _about_roll_axis(lq.rigid_roll_inertia, lq.liquid_mass, lq.centroid_height, e)
+        gravity_moment = lq.liquid_mass * (lq.centroid_height + e)
     i_rigid = i_frame + i_liquid
     _require(i_rigid > 0, "roll inertia of the rigid sprung parts", i_rigid,
              f"allowed: > 0 kg m^2 (frame plus fixed liquid, {lq.describe()})")
@@ -318,6 +330,15 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
     return HalfCarSystem(mass=mass, damping=damping, stiffness=stiffness, road_input=road_input, active=active,
                          a=a, b=b, c_out=c_out, d_out=d_out, static_tyre_load=static["tyre_load"], slosh=slosh,
                          gravity_roll_stiffness=gravity_roll_stiffness, g=g, vehicle=vehicle, liquid=liquid)
+
+
+def _about_roll_axis(inertia: float, mass: float, height: float, offset: float) -> float:
+    """Roll inertia about the roll axis, `offset` below O, of a part with `inertia` about O and centroid `height`.
+
+    Parallel-axis theorem (docs/model/halfcar.md, "Tank above the roll axis"):
+    ``J_axis = J_O + 2 m h e + m e^2``.
+    """
+    return inertia + 2.0 * mass * height * offset + mass * offset**2
 
 
 def _state_space(mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, road_input: np.ndarray,
