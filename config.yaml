@@ -127,6 +127,7 @@ halfcar:
     track_width: 0.75            # m (printed "wheelbase")
     speed: 1.4                   # m/s
     frame_cog_height: 0.0        # m above the roll centre; the paper is silent
+    tank_height: 0.0             # m, tank bottom O above the roll axis (0: the paper's roll centre O)
 
 roads:
   bump:                    # Fig. 17 gives no numbers: 5 cm cosine bump, 0.5 m long, left at 1.0 s, right at 1.5 s

@@ -16,6 +16,7 @@ from conftest import circular_wall_liquid
 from sloshride import GRAVITY as G
 from sloshride.stages.coupled import EquivalentFluid
 from sloshride.stages.coupled_study import (
+    case_input,
     case_road,
     load_comparison,
     read_motion_table,
@@ -162,3 +163,18 @@ def test_closing_an_interrupted_case_recomputes_the_loop_residuals():
     np.testing.assert_allclose(closed.roll_residual, ds.roll_residual, rtol=1e-9)
     np.testing.assert_allclose(closed.roll_change[1:], ds.roll_change[1:], rtol=1e-9)
     assert closed.attrs["status"] == "not_converged" and "time box" in closed.attrs["message"]
+
+
+def test_a_tank_above_the_roll_axis_is_refused_naming_the_key():
+    # the CFD rolls the tank about its bottom O: a roll axis below it is not this study's model
+    lq, raised = liquid(0.5), VehicleParameters(tank_height=0.2)
+    message = r"halfcar.vehicle.tank_height = 0.2 m is not supported by the coupled .*allowed: 0"
+    with pytest.raises(ValueError, match=message):
+        run_cfd_case(Stand(lq), build_system(raised, lq, slosh=True), bump(), DT, case="bump/fill_0.500",
+                     max_iterations=1, tolerance=0.01, relaxation=1.0, scheme="aitken", attrs={})
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    with pytest.raises(ValueError, match=message):
+        ride_models(ds, raised, {"theory": lq}, DT, G)
+    with pytest.raises(ValueError, match=message):
+        case_input(lq, raised, road="bump", road_spec={"type": "bump"}, dt=DT, duration=4.0, window=3.0, ramp=0.5,
+                   bump_duration=4.0)

@@ -323,6 +323,8 @@ properties:
           track_width: {$ref: "#/$defs/positive", default: 0.75, description: "track width B, m"}
           speed: {$ref: "#/$defs/positive", default: 1.4, description: "travel speed, m/s"}
           frame_cog_height: {type: number, default: 0.0, description: "frame centre-of-mass height above the roll centre, m"}
+          tank_height: {type: number, minimum: 0, default: 0.0,
+                        description: "height of the tank bottom O above the body's roll axis, m (0: the roll centre is O)"}
   roads:
     type: object
     minProperties: 1

@@ -119,6 +119,18 @@ class _Recorder:
         return loads
 
 
+def check_roll_axis(vehicle: VehicleParameters) -> None:
+    """``ValueError`` naming ``halfcar.vehicle.tank_height`` unless the roll axis is O (``tank_height = 0``).
+
+    The CFD's loads are moments about O and its tank motion is a roll about O
+    (:func:`sloshride.stages.coupled.motion_table`); this study has no roll axis below the tank.
+    """
+    if vehicle.tank_height != 0:
+        raise ValueError(f"halfcar.vehicle.tank_height = {vehicle.tank_height!r} m is not supported by the coupled "
+                         "CFD-vehicle study, whose tank rolls about its bottom O; allowed: 0 (set it to 0 for "
+                         "the coupled stages, or vary it in a sweep: sweep.<name>.vehicle.tank_height)")
+
+
 def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarray, dt: float, *, case: str,
                  max_iterations: int, tolerance: float, relaxation: float, scheme: str, attrs: Mapping,
                  checkpoint: str | Path | None = None) -> xr.Dataset:
@@ -131,6 +143,7 @@ def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarra
     written there after every CFD run (``status = incomplete``; residuals
     of the last run not yet known), so an interrupted case keeps its runs.
     """
+    check_roll_axis(system_on.vehicle)
     liquid = system_on.liquid
     system_off = build_system(system_on.vehicle, liquid, slosh=False, gravity_roll_stiffness=True, g=system_on.g)
     motion_on, _ = halfcar_motion(system_on, road, dt)
@@ -216,6 +229,7 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
     half-car); its tank loads are those CFD loads. ``coupled_cfd``: the same
     with the last iteration of a converged two-way case (NaN otherwise).
     """
+    check_roll_axis(vehicle)
     road = np.stack([case.road_left.values, case.road_right.values])
     ref_liquid = next(iter(liquids.values()))
     off = build_system(vehicle, ref_liquid, slosh=False, gravity_roll_stiffness=True, g=g)
@@ -362,6 +376,7 @@ def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: st
                ) -> tuple[HalfCarSystem, np.ndarray, float]:
     """Slosh-on half-car of the motion source, the case's road input and its start in the full record."""
     from .ride import road_tracks
+    check_roll_axis(vehicle)
     on = build_system(vehicle, liquid, slosh=True, gravity_roll_stiffness=True)
     tracks = road_tracks(road_spec, name=road, speed=vehicle.speed, duration=duration, dt=dt,
                          track_width=vehicle.track_width)
