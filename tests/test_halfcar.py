@@ -538,7 +538,7 @@ def test_tank_height_matrices_equal_a_lagrangian_of_point_masses(slosh):
 
 def test_raising_the_tank_lowers_the_roll_frequency_and_raises_the_gravity_term():
     liquid = LiquidParameters.from_tank(TANK, 0.7)
-    heights = (0.0, 0.1, 0.2, 0.4)  # fill 0.7: roll unstable beyond e ~ 0.8 m (tyre in series)
+    heights = (0.0, 0.1, 0.2, 0.4)  # fill 0.7: roll unstable beyond e ~ 0.97 m
     systems = [build_system(VehicleParameters(tank_height=e), liquid, slosh=False) for e in heights]
     kappa = [s.vehicle.suspension_stiffness * s.vehicle.track_width**2 / 2 - s.stiffness[1, 1] for s in systems]
     # the destabilising term grows by g m per metre the tank is raised
