@@ -241,8 +241,9 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
 @pytest.mark.parametrize("vehicle, message", [
     ({"suspension_stiffness": []}, "sweep.small.vehicle.suspension_stiffness = []: give a non-empty list"),
     ({"suspension_stiffness": [-100.0, 16000.0]}, "sweep.small.vehicle.suspension_stiffness: -100.0 is not allowed"),
-    ({"tank_height": [0.1]}, ("'tank_height' is not a vehicle parameter a sweep can vary; allowed: "
-                              "suspension_stiffness, suspension_damping, track_width")),
+    ({"wheelbase": [2.0]}, ("'wheelbase' is not a vehicle parameter a sweep can vary; allowed: "
+                            "suspension_stiffness, suspension_damping, track_width, tank_height")),
+    ({"tank_height": [0.2, -0.1]}, "sweep.small.vehicle.tank_height: -0.1 is not allowed; allowed: finite values >= 0"),
 ])
 def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
     with pytest.raises(ValueError, match=re.escape(message)):
@@ -253,10 +254,90 @@ def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
     proc = dry_run(tmp_path, yaml.safe_dump(config))
     assert proc.returncode != 0 and "sweep_batch" not in proc.stdout
     output = proc.stderr + proc.stdout
-    assert "vehicle" in output and ("tank_height" in output or "suspension_stiffness" in output), output[-2000:]
+    assert "vehicle" in output and any(k in output for k in vehicle), output[-2000:]
 
 
 def test_track_width_designs_need_roads_that_do_not_depend_on_the_track_width():
     with pytest.raises(ValueError, match="makes the road itself depend on the track width"):
         sweep.check_design({**SPEC, "coherence": "isotropic", "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
     sweep.check_design({**SPEC, "coherence": 0.5, "vehicle": {"track_width": [0.7, 0.8]}}, name="s")
+
+
+@pytest.fixture(scope="module")
+def theory_params():
+    """The `theory` source at the sweep's fills, made as the theory_parameters rule makes it (resolution 4)."""
+    from sloshride.slosh import equivalent
+    from sloshride.theory import modes as theory
+
+    p = theory.first_mode_parameters(SPEC["fills"], TANK, resolution=4, viscosity=1e-6)
+    rows = []
+    for fill in p.fill.values:
+        values = {k: float(p[k].sel(fill=fill)) for k in equivalent.PARAMETERS}
+        rows.append((values, {}, equivalent.physical_flags(values, float(TANK.liquid_mass(fill)), 2 * TANK.radius)))
+    ds = extraction.assemble_parameters({"theory": rows}, p.fill.values, tank=TANK, attrs={})
+    return ride.select_parameters(ds, method="theory", fills=SPEC["fills"], tank=TANK, allow_flagged=False,
+                                  source="theory")
+
+
+def test_a_sweep_over_parameter_sources_and_tank_height_equals_direct_runs(params, theory_params):
+    heights = [0.0, 0.3]
+    spec = {**SPEC, "source": ["paper_table4", "theory"], "road_classes": ["D"], "speeds": [2.0], "seeds": [4, 5],
+            "batches": 2, "vehicle": {"tank_height": heights}}
+    sources = {"paper_table4": params, "theory": theory_params}
+    swept = run(sources, spec)
+    assert swept.roll_angle_rms.dims == ("fill", "road_class", "speed", "seed", "parameter_source", "tank_height",
+                                         "slosh")
+    assert list(swept.parameter_source.values) == ["paper_table4", "theory"]
+    assert swept.tank_height.attrs["units"] == "m" and swept.attrs["n_scenarios"] == 2 * 2 * 2 * 2 * 2
+    assert swept.equivalent_sloshing_mass.dims == ("fill", "parameter_source")
+    roads = {"r": sweep.road_spec("D", 4, coherence=0.0)}
+    for src, p in sources.items():
+        np.testing.assert_array_equal(swept.equivalent_sloshing_mass.sel(parameter_source=src), p.sloshing_mass)
+        for e in heights:
+            vehicle = dataclasses.replace(VEHICLE, tank_height=e, speed=2.0)
+            h = ride.simulate_stage(p, tank=TANK, vehicle=vehicle, roads=roads, duration=SPEC["duration"],
+                                    dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={})
+            m = ride.metrics_dataset(h, roads=roads, speed=2.0, settle_band=0.05)
+            here = swept.sel(road_class="D", speed=2.0, seed=4, parameter_source=src, tank_height=e)
+            for name in ("body_acceleration_wk_rms", "roll_angle_rms", "load_transfer_ratio_peak", "roll_angle_lag",
+                         "slosh_displacement_peak", "roll_angle_rms_slosh_change"):
+                np.testing.assert_allclose(here[name].values, m[name].isel(road=0).values, rtol=1e-12, atol=0,
+                                           err_msg=f"{name}, {src}, tank_height {e}")
+    # the sources and the height reached the systems: theory's sloshing mass is not Table 4's, a raised tank rolls
+    # more slowly, so the two differ
+    roll = swept.roll_angle_rms.sel(road_class="D", speed=2.0, seed=4, slosh=1)
+    assert not np.allclose(roll.sel(parameter_source="theory"), roll.sel(parameter_source="paper_table4"), rtol=1e-3)
+    assert not np.allclose(roll.sel(tank_height=0.3), roll.sel(tank_height=0.0), rtol=1e-3)
+    from sloshride.plotting import sweep as plots
+
+    title = plots.design_map(swept, "roll_angle_rms", sweep="s").get_suptitle()
+    assert "parameter source: paper_table4 (first of: paper_table4, theory)" in title
+    assert "tank_height = 0 m" in title
+
+
+@pytest.mark.parametrize("source, message", [
+    ([], "sweep.small.source = []: allowed: a key of halfcar.sources (paper_table4, theory) or a non-empty list"),
+    (["theory", "nowhere"], "sweep.small.source = 'nowhere' is not a key of halfcar.sources; allowed: a key of "
+                            "halfcar.sources (paper_table4, theory)"),
+    (["theory", "theory"], "sweep.small.source = ['theory', 'theory']: a source repeats; allowed:"),
+])
+def test_bad_parameter_sources_stop_before_any_job(tmp_path, source, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        sweep.check_sources({**SPEC, "source": source}, name="small", allowed=["paper_table4", "theory"])
+    if source:  # one dry run (the empty list) is enough to show the workflow stops with the same message
+        return
+    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
+    config = yaml.safe_load(text)
+    config["sweep"]["small"]["source"] = source
+    proc = dry_run(tmp_path, yaml.safe_dump(config))
+    assert proc.returncode != 0 and "sweep_batch" not in proc.stdout
+    assert message in proc.stderr + proc.stdout, (proc.stderr + proc.stdout)[-2000:]
+
+
+def test_a_single_source_or_one_dataset_keeps_the_old_layout(params):
+    assert sweep.parameter_sources(SPEC) == ["paper_table4"] and sweep.source_dims(SPEC) == []
+    assert sweep.source_dims({**SPEC, "source": ["paper_table4"]}) == ["parameter_source"]
+    with pytest.raises(ValueError, match="one parameter Dataset given for the sources"):
+        sweep.by_source(params, {**SPEC, "source": ["paper_table4", "theory"]})
+    with pytest.raises(ValueError, match=r"expected \['paper_table4', 'theory'\]"):
+        sweep.by_source({"theory": params, "paper_table4": params}, {**SPEC, "source": ["paper_table4", "theory"]})

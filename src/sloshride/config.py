@@ -121,7 +121,7 @@ def _validation_checks(config: Mapping, source: str, schema: Mapping) -> list[st
 
 
 def _sweep_checks(config: Mapping, source: str) -> list[str]:
-    """Every sweep's batch count fits its road cases, and its vehicle design points can run."""
+    """Every sweep's batch count fits its road cases, its vehicle design points can run, its sources exist."""
     from .stages import sweep  # the simulation stack, only for configs with a sweep
 
     problems = []
@@ -132,6 +132,10 @@ def _sweep_checks(config: Mapping, source: str) -> list[str]:
             problems.append(f"{source}: sweep.{name}.batches: {err}")
         try:
             sweep.check_design(spec, name=name)
+        except ValueError as err:
+            problems.append(f"{source}: {err}")
+        try:
+            sweep.check_sources(spec, name=name, allowed=list(config["halfcar"]["sources"]))
         except ValueError as err:
             problems.append(f"{source}: {err}")
     return problems
@@ -169,10 +173,6 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
         if "final_fill" in sc and sc["final_fill"] > sc["initial_fill"]:
             problems.append(f"{source}: drain.scenarios.{name}: final_fill {sc['final_fill']} is above "
                             f"initial_fill {sc['initial_fill']}; a spraying tank only empties")
-    for name, sw in config.get("sweep", {}).items():
-        if sw["source"] not in config["halfcar"]["sources"]:
-            problems.append(f"{source}: sweep.{name}.source = {sw['source']!r} is not a key of halfcar.sources; "
-                            f"allowed: {', '.join(config['halfcar']['sources'])}")
     fit_exc = config["fit"]["excitation"]
     if fit_exc not in excitations or excitations[fit_exc]["type"] != "step":
         steps = [k for k, v in excitations.items() if v["type"] == "step"]

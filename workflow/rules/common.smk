@@ -186,7 +186,13 @@ def get_sweep_batches(wildcards):
 
 
 def sweep_parameters(wildcards):
-    return f"results/parameters/{sweep_config(wildcards.name)['source']}.nc"
+    """Parameter files of the sweep's sources, in the order of sweep.<name>.source."""
+    return [f"results/parameters/{s}.nc" for s in sloshride_sweep.parameter_sources(sweep_config(wildcards.name))]
+
+
+def sweep_sources(wildcards):
+    """halfcar.sources entry of each of the sweep's sources (a param of the sweep jobs)."""
+    return {s: halfcar_source(s) for s in sloshride_sweep.parameter_sources(sweep_config(wildcards.name))}
 
 
 def _sweep_sizes(wildcards):
@@ -195,7 +201,7 @@ def _sweep_sizes(wildcards):
     per_case = sloshride_sweep.scenarios_per_case(spec)
     n_cases = len(sloshride_sweep.road_cases(spec))
     samples = time_grid(spec["duration"], spec["dt"]).size
-    n_designs = len(sloshride_sweep.design_points(spec))
+    n_designs = len(sloshride_sweep.sweep_points(spec))
     return (
         math.ceil(n_cases / spec["batches"]) * per_case,
         sloshride_sweep.cases_per_chunk(len(spec["fills"]), n_designs) * per_case,

@@ -29,7 +29,7 @@ rule sweep_batch:
         mem_mb=sweep_batch_mem_mb,
     params:
         spec=lambda w: sweep_config(w.name),
-        source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
+        sources=sweep_sources,
         vehicle=config["halfcar"]["vehicle"],
         hold=config["halfcar"]["hold"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
@@ -56,7 +56,7 @@ rule sweep_gather:
         mem_mb=1000,
     params:
         spec=lambda w: sweep_config(w.name),
-        source=lambda w: halfcar_source(sweep_config(w.name)["source"]),
+        sources=sweep_sources,
         tank=config["tank"],
         vehicle=config["halfcar"]["vehicle"],
         hold=config["halfcar"]["hold"],

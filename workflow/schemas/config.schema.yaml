@@ -403,7 +403,12 @@ properties:
       additionalProperties: false
       required: [source, fills, road_classes, speeds, seeds, duration, dt, batches]
       properties:
-        source: {type: string, description: "a key of halfcar.sources: where the equivalent-model parameters come from"}
+        source:
+          type: [string, array]
+          items: {type: string}
+          description: >-
+            a key of halfcar.sources (where the equivalent-model parameters come from), or a non-empty list of
+            them, each once: the list becomes the dimension parameter_source of the sweep's NetCDF
         fills:
           type: array
           items: {$ref: "#/$defs/fill"}
@@ -447,6 +452,8 @@ properties:
                                  description: "suspension damping, each side, N s/m"}
             track_width: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
                           description: "track width, m"}
+            tank_height: {type: array, items: {type: number, minimum: 0}, minItems: 1, uniqueItems: true,
+                          description: "height of the tank bottom O above the roll axis, m (>= 0)"}
   coupled:
     type: object
     additionalProperties: false

@@ -2,10 +2,8 @@
 
 import logging
 
-import xarray as xr
-
 from sloshride import results, runlog
-from sloshride.stages import ride, sweep
+from sloshride.stages import sweep
 from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
 
@@ -15,23 +13,22 @@ log = logging.getLogger(__name__)
 SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "tyre_contact", "settle_band")
 
 
-def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, source: dict, settings: dict,
+def main(parameters: list[str], output: str, *, name: str, batch: int, spec: dict, sources: dict, settings: dict,
          tank: dict) -> None:
     tank_ = Tank(**tank)
-    p = ride.select_parameters(xr.open_dataset(parameters), method=source["method"], fills=spec["fills"],
-                               tank=tank_, allow_flagged=source["allow_flagged"], source=spec["source"])
+    p = sweep.select_sources(parameters, spec, sources=sources, tank=tank_)
     ds = sweep.simulate_batch(p, spec, batch=batch, tank=tank_,
                               vehicle=halfcar.VehicleParameters(**settings["vehicle"]), hold=settings["hold"],
                               gravity_roll_stiffness=settings["gravity_roll_stiffness"],
                               settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"])
     log.info("sweep %s batch %d: road cases %d..%d, %d scenarios", name, batch, ds.road_case.values[0],
-             ds.road_case.values[-1], ds.road_case.size * ds.fill.size * ds.slosh.size)
+             ds.road_case.values[-1], ds.road_case.size * ds.design.size * ds.fill.size * ds.slosh.size)
     results.write_netcdf(ds, output)
 
 
 if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
-    main(snakemake.input.parameters, snakemake.output[0], name=snakemake.wildcards.name,  # noqa: F821
+    main(list(snakemake.input.parameters), snakemake.output[0], name=snakemake.wildcards.name,  # noqa: F821
          batch=int(snakemake.wildcards.batch), spec=snakemake.params.spec,  # noqa: F821
-         source=snakemake.params.source, settings={k: getattr(snakemake.params, k) for k in SETTINGS},  # noqa: F821
+         sources=snakemake.params.sources, settings={k: getattr(snakemake.params, k) for k in SETTINGS},  # noqa: F821
          tank=snakemake.params.tank)  # noqa: F821

@@ -6,7 +6,7 @@ import logging
 import xarray as xr
 
 from sloshride import results, runlog
-from sloshride.stages import ride, sweep
+from sloshride.stages import sweep
 from sloshride.tank import Tank
 
 log = logging.getLogger(__name__)
@@ -15,14 +15,16 @@ log = logging.getLogger(__name__)
 SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "settle_band")
 
 
-def main(batches: list[str], parameters: str, output: str, *, name: str, spec: dict, source: dict,
+def main(batches: list[str], parameters: list[str], output: str, *, name: str, spec: dict, sources: dict,
          settings: dict, tank: dict) -> None:
     tank_ = Tank(**tank)
-    p = ride.select_parameters(xr.open_dataset(parameters), method=source["method"], fills=spec["fills"],
-                               tank=tank_, allow_flagged=source["allow_flagged"], source=spec["source"])
-    attrs = dict(p.attrs)
-    attrs.update(title=f"sloshride sweep {name}: parameter source {spec['source']}", stage="sweep", sweep=name,
-                 parameter_source=f"{spec['source']} ({source['method']})",
+    p = sweep.select_sources(parameters, spec, sources=sources, tank=tank_)
+    attrs = dict(next(iter(p.values())).attrs)  # provenance of the first source
+    used = ", ".join(f"{src} ({entry['method']})" for src, entry in sources.items())
+    attrs.update(title=f"sloshride sweep {name}: parameter source {used}", stage="sweep", sweep=name,
+                 parameter_source=used,
+                 source_provenance=json.dumps({src: dict(ds.attrs) for src, ds in p.items()}, sort_keys=True,
+                                              default=str),
                  settings=json.dumps({"sweep": spec, "halfcar": settings}, sort_keys=True, default=str))
     ds = sweep.gather([xr.open_dataset(b) for b in batches], spec, params=p, tank=tank_, attrs=attrs)
     log.info("sweep %s: %d scenarios from %d batches", name, ds.attrs["n_scenarios"], len(batches))
@@ -31,6 +33,6 @@ def main(batches: list[str], parameters: str, output: str, *, name: str, spec: d
 
 if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
-    main(list(snakemake.input.batches), snakemake.input.parameters, snakemake.output[0],  # noqa: F821
-         name=snakemake.wildcards.name, spec=snakemake.params.spec, source=snakemake.params.source,  # noqa: F821
+    main(list(snakemake.input.batches), list(snakemake.input.parameters), snakemake.output[0],  # noqa: F821
+         name=snakemake.wildcards.name, spec=snakemake.params.spec, sources=snakemake.params.sources,  # noqa: F821
          settings={k: getattr(snakemake.params, k) for k in SETTINGS}, tank=snakemake.params.tank)  # noqa: F821

@@ -31,8 +31,11 @@ MAPS: Mapping[str, tuple[str, str, str, float]] = {
     "body_acceleration_wk_rms": ("wk_rms", "ISO 2631-1 Wk-weighted r.m.s. body acceleration", "m/s$^2$", 1.0),
     "roll_angle_rms": ("roll_rms", "r.m.s. roll angle", "deg", float(np.degrees(1.0))),
 }
-#: Dimensions a map shows or summarises; any further (varied design parameter) is shown at its first value.
+#: Dimensions a map shows or summarises; any further (parameter source, varied design parameter) is shown at
+#: its first value, named in the title.
 MAP_DIMS = ("fill", "road_class", "speed", "seed", "slosh")
+#: The sweep dimension of a list of parameter sources (:data:`sloshride.stages.sweep.SOURCE_DIM`).
+SOURCE_DIM = "parameter_source"
 
 
 def map_names() -> list[str]:
@@ -41,12 +44,24 @@ def map_names() -> list[str]:
 
 
 def _at_first_of_other_dims(da: xr.DataArray) -> tuple[xr.DataArray, str]:
-    """`da` at the first value of every dimension not in :data:`MAP_DIMS`, and a note naming them."""
+    """`da` at the first value of every dimension not in :data:`MAP_DIMS`, and a note naming the vehicle ones.
+
+    The parameter source (a list of sources) is named by the title's "parameter source", not in the note.
+    """
     extra = [d for d in da.dims if d not in MAP_DIMS]
-    note = ", ".join(f"{d} = {da[d].values[0]:g} {da[d].attrs.get('units', '')}".rstrip() for d in extra)
-    if extra:
+    design = [d for d in extra if d != SOURCE_DIM]
+    note = ", ".join(f"{d} = {da[d].values[0]:g} {da[d].attrs.get('units', '')}".rstrip() for d in design)
+    if design:
         note += " (first value of each varied vehicle parameter)"
     return da.isel({d: 0 for d in extra}), note
+
+
+def _source_label(ds: xr.Dataset) -> str:
+    """The parameter source a map shows: the sweep's, or the first of its list of sources."""
+    if SOURCE_DIM not in ds.dims:
+        return str(ds.attrs.get("parameter_source", "?"))
+    names = [str(v) for v in ds[SOURCE_DIM].values]
+    return f"{names[0]} (first of: {', '.join(names)})" if len(names) > 1 else names[0]
 
 
 def _cells(ax, values: np.ndarray, spread: np.ndarray, *, cmap, norm, fmt: str):
@@ -84,7 +99,9 @@ def design_map(ds: xr.Dataset, variable: str, *, sweep: str) -> Figure:
 
     Medians over ``seed``; the slosh effect column is the median over seeds
     of the per-seed difference (on - off). Cells carry the median and the
-    IQR over seeds.
+    IQR over seeds. A sweep over a list of parameter sources or vehicle
+    parameters is drawn at the first source and first value of each (named
+    in the title).
     """
     _, title, unit, scale = MAPS[variable]
     da, note = _at_first_of_other_dims(scale * ds[variable])
@@ -140,7 +157,7 @@ def design_map(ds: xr.Dataset, variable: str, *, sweep: str) -> Figure:
     elif variable == "body_acceleration_wk_rms":
         threshold_note = "; colour steps: ISO 2631-1 Annex C comfort band edges " + \
             ", ".join(f"{e:g}" for e in COMFORT_EDGES) + " m/s$^2$"
-    source = ds.attrs.get("parameter_source", "?")
+    source = _source_label(ds)
     fig.suptitle(f"Sweep {sweep}: {title} ({unit}), median over {ds.seed.size} seeds (IQR over seeds in cells)\n"
                  f"parameter source: {source}{'; ' + note if note else ''}{threshold_note}", fontsize=10)
     return fig

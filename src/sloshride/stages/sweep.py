@@ -25,7 +25,10 @@ A sweep may also vary vehicle parameters (``vehicle``: lists of
 *design point* (their product), each fill and slosh state, and every varied
 parameter becomes a dimension of the gathered sweep, between ``seed`` and
 ``slosh``; the scenario order is ``(road_class, speed, seed, *design, fill,
-slosh)``.
+slosh)``. ``source`` is one key of ``halfcar.sources`` or a list of them:
+a list adds the dimension ``parameter_source`` (before the vehicle
+parameters), every source's equivalent model driving every road case and
+design point. A *sweep point* is one (parameter source, design point).
 
 The seed is the road's seed: the same seed gives the same standard normal
 draws at every class and speed (common random numbers), so two classes at
@@ -61,7 +64,13 @@ DESIGN_PARAMETERS = {
     "suspension_stiffness": {"units": "N/m", "long_name": "suspension stiffness, each side"},
     "suspension_damping": {"units": "N s/m", "long_name": "suspension damping, each side"},
     "track_width": {"units": "m", "long_name": "track width (lateral distance between the tyres)"},
+    "tank_height": {"units": "m", "long_name": "height of the tank bottom O above the body's roll axis"},
 }
+#: Design parameters that may be 0 (the others must be > 0).
+NON_NEGATIVE = ("tank_height",)
+#: Dimension of a sweep over a list of parameter sources, and its coordinate attributes.
+SOURCE_DIM = "parameter_source"
+SOURCE_ATTRS = {"long_name": "parameter source of the equivalent slosh model (a key of halfcar.sources)"}
 #: Attributes of the road-case coordinates.
 COORD_ATTRS = {
     "road_class": {"long_name": "ISO 8608 road class"},
@@ -75,6 +84,29 @@ def road_cases(spec: Mapping) -> list[tuple[str, float, int]]:
     """Road cases ``(road_class, speed, seed)`` of a sweep, in scenario-list order."""
     return list(itertools.product(spec["road_classes"], (float(v) for v in spec["speeds"]),
                                   (int(s) for s in spec["seeds"])))
+
+
+def parameter_sources(spec: Mapping) -> list[str]:
+    """Parameter sources of the sweep `spec`: ``source`` as a list (a single key is a list of one)."""
+    return [spec["source"]] if isinstance(spec["source"], str) else list(spec["source"])
+
+
+def source_dims(spec: Mapping) -> list[str]:
+    """``["parameter_source"]`` when ``source`` is a list (each list entry a coordinate value), else ``[]``."""
+    return [] if isinstance(spec["source"], str) else [SOURCE_DIM]
+
+
+def check_sources(spec: Mapping, *, name: str, allowed: Sequence[str]) -> None:
+    """``ValueError`` naming ``sweep.<name>.source`` for an empty list, a repeat or a key not in `allowed`."""
+    where, sources = f"sweep.{name}.source", spec["source"]
+    choices = f"allowed: a key of halfcar.sources ({', '.join(allowed)}) or a non-empty list of them, each once"
+    if not isinstance(sources, str | list | tuple) or not sources:
+        raise ValueError(f"{where} = {sources!r}: {choices}")
+    for key in parameter_sources(spec):
+        if key not in allowed:
+            raise ValueError(f"{where} = {key!r} is not a key of halfcar.sources; {choices}")
+    if len(set(parameter_sources(spec))) != len(parameter_sources(spec)):
+        raise ValueError(f"{where} = {list(sources)!r}: a source repeats; {choices}")
 
 
 def design_dims(spec: Mapping) -> list[str]:
@@ -93,7 +125,8 @@ def design_points(spec: Mapping) -> list[dict[str, float]]:
 
 
 def check_design(spec: Mapping, *, name: str) -> None:
-    """``ValueError`` naming ``sweep.<name>.vehicle.<parameter>`` for an unknown, empty or non-positive entry.
+    """``ValueError`` naming ``sweep.<name>.vehicle.<parameter>`` for an unknown, empty, repeated or out-of-range
+    entry (> 0; ``tank_height`` >= 0).
 
     The schema says the same; this check also serves callers that do not validate.
     """
@@ -105,10 +138,12 @@ def check_design(spec: Mapping, *, name: str) -> None:
         values = list(values) if isinstance(values, list | tuple) else None
         if not values:
             raise ValueError(f"{where} = {spec['vehicle'][key]!r}: give a non-empty list of values")
-        bad = [v for v in values if not isinstance(v, int | float) or not np.isfinite(v) or v <= 0]
+        positive = key not in NON_NEGATIVE
+        bad = [v for v in values if not isinstance(v, int | float) or not np.isfinite(v)
+               or (v <= 0 if positive else v < 0)]
         if bad:
-            raise ValueError(f"{where}: {bad[0]!r} is not allowed; allowed: finite values > 0 "
-                             f"({DESIGN_PARAMETERS[key]['units']})")
+            raise ValueError(f"{where}: {bad[0]!r} is not allowed; allowed: finite values {'>' if positive else '>='}"
+                             f" 0 ({DESIGN_PARAMETERS[key]['units']})")
         if len(set(values)) != len(values):
             raise ValueError(f"{where}: values repeat ({values}); give each once")
     if "track_width" in spec.get("vehicle", {}) and isinstance(spec.get("coherence"), str):
@@ -118,13 +153,18 @@ def check_design(spec: Mapping, *, name: str) -> None:
                          "a numeric coherence (0 independent .. 1 identical tracks) with a track-width sweep")
 
 
+def sweep_points(spec: Mapping) -> list[tuple[str, dict[str, float]]]:
+    """(parameter source, design point) of every sweep point, in scenario-list order (design fastest)."""
+    return list(itertools.product(parameter_sources(spec), design_points(spec)))
+
+
 def scenarios_per_case(spec: Mapping) -> int:
-    """Scenarios driven by one road case: design points x fills x slosh off/on."""
-    return len(design_points(spec)) * len(spec["fills"]) * len(SLOSH)
+    """Scenarios driven by one road case: sources x design points x fills x slosh off/on."""
+    return len(sweep_points(spec)) * len(spec["fills"]) * len(SLOSH)
 
 
 def scenario_count(spec: Mapping) -> int:
-    """Number of scenarios ``n_design n_fill n_class n_speed n_seed 2`` of a sweep."""
+    """Number of scenarios ``n_source n_design n_fill n_class n_speed n_seed 2`` of a sweep."""
     return scenarios_per_case(spec) * len(road_cases(spec))
 
 
@@ -140,6 +180,34 @@ def batch_slices(n_cases: int, batches: int) -> list[slice]:
     return [slice(lo, hi) for lo, hi in itertools.pairwise(edges)]
 
 
+def by_source(params: xr.Dataset | Mapping[str, xr.Dataset], spec: Mapping) -> dict[str, xr.Dataset]:
+    """Parameters per source of `spec`: a Dataset for a single source, or a mapping with exactly its sources."""
+    sources = parameter_sources(spec)
+    if isinstance(params, xr.Dataset):
+        if len(sources) != 1:
+            raise ValueError(f"one parameter Dataset given for the sources {sources}; give a mapping source -> "
+                             "Dataset")
+        return {sources[0]: params}
+    if list(params) != sources:
+        raise ValueError(f"parameters given for the sources {list(params)}; expected {sources} (in this order)")
+    return dict(params)
+
+
+def select_sources(paths: Sequence[str], spec: Mapping, *, sources: Mapping[str, Mapping],
+                   tank: Tank) -> dict[str, xr.Dataset]:
+    """Parameters of each of the sweep's sources at its fills, from results/parameters/<source>.nc `paths`.
+
+    `paths` and `sources` (each ``halfcar.sources`` entry: ``method``,
+    ``allow_flagged``) are in the order of :func:`parameter_sources`.
+    """
+    names = parameter_sources(spec)
+    if len(paths) != len(names) or list(sources) != names:
+        raise ValueError(f"{len(paths)} parameter files and sources {list(sources)} for the sweep's sources {names}")
+    return {src: ride.select_parameters(xr.open_dataset(path), method=sources[src]["method"], fills=spec["fills"],
+                                        tank=tank, allow_flagged=sources[src]["allow_flagged"], source=src)
+            for src, path in zip(names, paths)}
+
+
 def cases_per_chunk(n_fills: int, n_designs: int = 1) -> int:
     """Road cases simulated together: :data:`sloshride.vehicle.simulate.CALLABLE_CHUNK` scenarios, at least one case."""
     return max(1, simulate.CALLABLE_CHUNK // (n_designs * n_fills * len(SLOSH)))
@@ -150,16 +218,17 @@ def road_spec(road_class: str, seed: int, *, coherence: str | float) -> dict:
     return {"type": "iso8608", "class": road_class, "seed": int(seed), "coherence": coherence}
 
 
-def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
+def simulate_batch(params: xr.Dataset | Mapping[str, xr.Dataset], spec: Mapping, *, batch: int, tank: Tank,
                    vehicle: halfcar.VehicleParameters, hold: str, gravity_roll_stiffness: bool,
                    settle_band: float, tyre_contact: str = "unilateral") -> xr.Dataset:
     """Indicators of the road cases of batch `batch` of the sweep `spec`, over (road_case, fill, slosh).
 
     Parameters
     ----------
-    params : xarray.Dataset
+    params : xarray.Dataset or mapping
         Equivalent-model parameters at exactly ``spec["fills"]``, e.g. from
-        :func:`sloshride.stages.ride.select_parameters`.
+        :func:`sloshride.stages.ride.select_parameters`; with a list of
+        sources, a mapping source -> Dataset in the list's order.
     spec : mapping
         One config.yaml ``sweep`` entry: ``fills``, ``road_classes``,
         ``speeds``, ``seeds``, ``coherence``, ``duration``, ``dt``, ``batches``
@@ -178,11 +247,15 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
         and the roll lag over ``(road_case, design, fill)``); ``road_case``
         is the index into :func:`road_cases`, with ``road_class``, ``speed``,
         ``seed`` as coordinates along it, ``design`` the index into
-        :func:`design_points`, with the varied vehicle parameters along it.
+        :func:`sweep_points`, with the parameter source (for a list) and the
+        varied vehicle parameters along it.
     """
     fills = np.asarray(spec["fills"], dtype=float)
-    if not np.array_equal(params.fill.values, fills):
-        raise ValueError(f"params has fills {list(params.fill.values)}; expected the sweep's fills {list(fills)}")
+    sources = by_source(params, spec)
+    for src, p in sources.items():
+        if not np.array_equal(p.fill.values, fills):
+            raise ValueError(f"params of {src} have fills {list(p.fill.values)}; expected the sweep's fills "
+                             f"{list(fills)}")
     cases = road_cases(spec)
     slices = batch_slices(len(cases), spec["batches"])
     if not isinstance(batch, int | np.integer) or not 0 <= batch < len(slices):
@@ -191,12 +264,12 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     duration, dt, coherence = float(spec["duration"]), float(spec["dt"]), spec["coherence"]
     time = time_grid(duration, dt)
 
-    designs = design_points(spec)
-    liquids = [ride.liquid_at(tank, f, params.sel(fill=f)) for f in fills]
+    points = sweep_points(spec)
+    liquids = {src: [ride.liquid_at(tank, f, p.sel(fill=f)) for f in fills] for src, p in sources.items()}
     per_case = [halfcar.build_system(dataclasses.replace(vehicle, **design), liquid, slosh=bool(s),
                                      gravity_roll_stiffness=gravity_roll_stiffness)
-                for design in designs for liquid in liquids for s in SLOSH]
-    chunk = cases_per_chunk(fills.size, len(designs))
+                for src, design in points for liquid in liquids[src] for s in SLOSH]
+    chunk = cases_per_chunk(fills.size, len(points))
 
     def case_name(k: int) -> str:
         return f"case_{k}"
@@ -215,7 +288,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     attrs: dict[str, dict] = {}
 
     def reduce(out: Mapping[str, np.ndarray], sl: slice) -> dict[str, np.ndarray]:
-        shape = (len(chunk_cases(sl)), len(designs), fills.size, len(SLOSH), time.size)  # scenario order
+        shape = (len(chunk_cases(sl)), len(points), fills.size, len(SLOSH), time.size)  # scenario order
         hist = {name: out[name].reshape(shape) for name in ride.INDICATOR_INPUTS}
         static = out["static_tyre_load_left"].reshape(shape[:4])
         # every road of a sweep is ISO 8608: no bump, no settling time (settle_after=None)
@@ -230,11 +303,12 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
                                chunk_size=chunk * len(per_case), reduce=reduce, tyre_contact=tyre_contact)
     case_coords = {dim: ("road_case", [cases[k][i] for k in mine], COORD_ATTRS[dim])
                    for i, dim in enumerate(CASE_DIMS)}
-    design_coords = {dim: ("design", [d[dim] for d in designs], DESIGN_PARAMETERS[dim]) for dim in design_dims(spec)}
+    design_coords = {dim: ("design", [d[dim] for _, d in points], DESIGN_PARAMETERS[dim]) for dim in design_dims(spec)}
+    design_coords.update({dim: ("design", [src for src, _ in points], SOURCE_ATTRS) for dim in source_dims(spec)})
     ds = xr.Dataset(coords={"road_case": ("road_case", mine, {"long_name": "index of the road case in the sweep"}),
                             **case_coords,
-                            "design": ("design", np.arange(len(designs)),
-                                       {"long_name": "index of the vehicle design point (sweep.<name>.vehicle)"}),
+                            "design": ("design", np.arange(len(points)),
+                                       {"long_name": "index of the sweep point (parameter source, vehicle design)"}),
                             **design_coords, "fill": fill_coord(fills),
                             "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS)})
     for name, v in values.items():
@@ -242,13 +316,14 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     return ds
 
 
-def gather(batches: Sequence[xr.Dataset], spec: Mapping, *, params: xr.Dataset, tank: Tank,
-           attrs: Mapping) -> xr.Dataset:
-    """The sweep over ``(fill, road_class, speed, seed, *varied vehicle parameters, slosh)`` from its batches.
+def gather(batches: Sequence[xr.Dataset], spec: Mapping, *, params: xr.Dataset | Mapping[str, xr.Dataset],
+           tank: Tank, attrs: Mapping) -> xr.Dataset:
+    """The sweep over ``(fill, road_class, speed, seed, [parameter_source,] *vehicle parameters, slosh)``.
 
     Every road case must appear exactly once across `batches`. The
-    equivalent-model parameters used (``params`` at the sweep's fills) and
-    the liquid mass are stored per fill, as in the half-car stage.
+    equivalent-model parameters used (``params`` at the sweep's fills, per
+    source as in :func:`simulate_batch`) and the liquid mass are stored per
+    fill (and parameter source), as in the half-car stage.
     """
     cases = road_cases(spec)
     ds = xr.concat(list(batches), dim="road_case").sortby("road_case")
@@ -260,15 +335,19 @@ def gather(batches: Sequence[xr.Dataset], spec: Mapping, *, params: xr.Dataset, 
     for dim in CASE_DIMS:
         if list(ds[dim].values) != [c[CASE_DIMS.index(dim)] for c in cases]:
             raise ValueError(f"batches' {dim} coordinate does not match the sweep's road cases")
-    ddims, designs = design_dims(spec), design_points(spec)
+    ddims, points, sources = [*source_dims(spec), *design_dims(spec)], sweep_points(spec), by_source(params, spec)
+    expected = {dim: [d[dim] for _, d in points] for dim in design_dims(spec)}
+    expected.update({dim: [src for src, _ in points] for dim in source_dims(spec)})
     for dim in ddims:
-        if list(ds[dim].values) != [d[dim] for d in designs]:
-            raise ValueError(f"batches' {dim} coordinate does not match the sweep's vehicle design points")
+        if list(ds[dim].values) != expected[dim]:
+            raise ValueError(f"batches' {dim} coordinate does not match the sweep's points (source, design)")
     fills = np.asarray(spec["fills"], dtype=float)
-    design_grid = {dim: [float(v) for v in spec["vehicle"][dim]] for dim in ddims}
+    design_grid = {dim: [float(v) for v in spec["vehicle"][dim]] for dim in design_dims(spec)}
+    design_grid.update({dim: parameter_sources(spec) for dim in source_dims(spec)})
+    design_attrs = {**DESIGN_PARAMETERS, SOURCE_DIM: SOURCE_ATTRS}
     out = xr.Dataset(coords={"fill": fill_coord(fills),
                              **{dim: (dim, grid[dim], COORD_ATTRS[dim]) for dim in CASE_DIMS},
-                             **{dim: (dim, design_grid[dim], DESIGN_PARAMETERS[dim]) for dim in ddims},
+                             **{dim: (dim, design_grid[dim], design_attrs[dim]) for dim in ddims},
                              "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS)}, attrs=dict(attrs))
     dims = ("fill", *CASE_DIMS, *ddims, "slosh")
     head = tuple(len(grid[dim]) for dim in CASE_DIMS) + tuple(len(design_grid[dim]) for dim in ddims)
@@ -276,7 +355,10 @@ def gather(batches: Sequence[xr.Dataset], spec: Mapping, *, params: xr.Dataset, 
         v = var.values.reshape(head + var.shape[2:])  # (class, speed, seed, *design, fill[, slosh])
         out[name] = (dims[:v.ndim], np.moveaxis(v, len(head), 0), dict(var.attrs))
     for var in ("sloshing_mass", "natural_frequency", "damping_ratio", "interpolated", "flagged_source"):
-        out[f"equivalent_{var}"] = ("fill", params[var].values, dict(params[var].attrs))
+        values = np.stack([p[var].values for p in sources.values()], axis=-1)  # (fill, source)
+        attrs_ = dict(next(iter(sources.values()))[var].attrs)
+        out[f"equivalent_{var}"] = (("fill", *source_dims(spec)), values if source_dims(spec) else values[:, 0],
+                                    attrs_)
     out["liquid_mass"] = ("fill", tank.liquid_mass(fills), {"units": "kg", "long_name": "liquid mass"})
     out.attrs.update(n_scenarios=scenario_count(spec),
                      scenario_order=f"({', '.join([*CASE_DIMS, *ddims, 'fill', 'slosh'])})")
