@@ -6,8 +6,11 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+#: Targets of the pipeline fixture `workdir` (and of its report): the default run and the test config's sweep.
+TARGETS = ("all", "sweep")
 
 
 def circular_wall_liquid(tank, fill: float, *, share: float, omega: float, xi: float):
@@ -22,6 +25,13 @@ def circular_wall_liquid(tank, fill: float, *, share: float, omega: float, xi: f
                                       sloshing_height=tank.radius - GRAVITY / omega**2)
 
 
+def config_with_sweep(extra: str = "slurm.yaml") -> str:
+    """tests/config/test.yaml as YAML text with its `sweep` block replaced by that of tests/config/<extra>."""
+    config = yaml.safe_load((ROOT / "tests/config/test.yaml").read_text())
+    config["sweep"] = yaml.safe_load((ROOT / "tests/config" / extra).read_text())["sweep"]
+    return yaml.safe_dump(config, sort_keys=False)
+
+
 def run_snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
     """Run the repository's Snakefile in `workdir` with two cores."""
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(workdir),
@@ -31,11 +41,15 @@ def run_snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess:
 
 @pytest.fixture(scope="session")
 def workdir(tmp_path_factory):
-    """A temporary directory holding data/, the test config as config.yaml, and the results of a full run."""
+    """A temporary directory holding data/, the test config as config.yaml, and the results of a full run.
+
+    The run is the default target and the test config's tiny sweep (`all sweep`), so the report of the same
+    targets has the sweep's design maps (tests/test_report.py).
+    """
     wd = tmp_path_factory.mktemp("pipeline")
     shutil.copytree(ROOT / "data", wd / "data")
     shutil.copy(ROOT / "tests/config/test.yaml", wd / "config.yaml")
-    proc = run_snakemake(wd)
+    proc = run_snakemake(wd, *TARGETS)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return wd
 

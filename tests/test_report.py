@@ -1,6 +1,7 @@
 """The Snakemake report of the test run, opened in headless Chromium.
 
-Builds the pipeline on ``tests/config/test.yaml``, runs ``snakemake --report report.html`` and drives the
+Builds the pipeline on ``tests/config/test.yaml`` (its default target and its tiny sweep), runs
+``snakemake --report report.html all sweep`` and drives the
 page with Selenium through the system Chromium and chromedriver (Debian packages ``chromium`` and
 ``chromium-driver``; no driver or browser is downloaded). The expected results are not listed here: they
 are every figure the run wrote under ``results/`` and every result the page's own ``results`` and
@@ -21,7 +22,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import ROOT, run_snakemake  # the pipeline-run fixture `workdir` is in conftest.py
+from conftest import ROOT, TARGETS, run_snakemake  # the pipeline-run fixture `workdir` is in conftest.py
 
 webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed (pip install selenium)")
 from selenium.webdriver.chrome.service import Service  # noqa: E402
@@ -47,8 +48,8 @@ pytestmark = [
 
 @pytest.fixture(scope="module")
 def report(workdir):
-    """Path of ``report.html`` built in the pipeline's working directory."""
-    proc = run_snakemake(workdir, *REPORT_COMMAND)
+    """Path of ``report.html`` built in the pipeline's working directory, for the targets it ran (with the sweep)."""
+    proc = run_snakemake(workdir, *REPORT_COMMAND, *TARGETS)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return workdir / "report.html"
 
@@ -191,6 +192,38 @@ def test_every_figure_is_in_the_report_with_its_bytes_caption_and_category(brows
             assert "synthetic" in entry["caption"].lower(), f"{path}: data are synthetic, its caption must say so"
 
 
+def shown_caption(driver, results: dict, path: str) -> str:
+    """Text of `path`'s caption as the page shows it after its info button was clicked."""
+    caption = driver.execute_script(
+        "const d = document.createElement('div'); d.innerHTML = arguments[0]; return d.textContent.trim();",
+        results[path]["caption"])
+    shown = WebDriverWait(driver, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#app nav li.prose"))
+    assert caption in [li.get_attribute("textContent").strip() for li in shown], f"{path}: caption not shown"
+    return caption
+
+
+#: The design maps of each sweep (workflow/rules/sweep.smk) and a phrase each one's caption must carry.
+SWEEP_MAPS = {"ltr_peak": "load transfer ratio", "wk_rms": "ISO 2631-1 Wk-weighted", "roll_rms": "r.m.s. roll angle"}
+
+
+def test_each_sweep_has_its_three_design_maps_under_sweep_with_captions(browser, report, workdir):
+    sweeps = yaml.safe_load((workdir / "config.yaml").read_text())["sweep"]
+    open_report(browser, report)
+    results, categories = page_data(browser)
+    assert "Sweep" in categories, f"no Sweep category; categories: {sorted(categories)}"
+    assert sorted(categories["Sweep"]) == sorted(sweeps), "one subcategory per configured sweep"
+    for name in sweeps:
+        paths = categories["Sweep"][name]
+        assert sorted(paths) == sorted(f"results/sweep/{name}/map_{stem}.png" for stem in SWEEP_MAPS)
+        for stem, phrase in SWEEP_MAPS.items():
+            path = f"results/sweep/{name}/map_{stem}.png"
+            open_results(browser, report, categories, "Sweep", name)
+            view_figure(browser, workdir, results, paths, path).click()
+            caption = shown_caption(browser, results, path)
+            assert phrase in caption and "synthetic two-track" in caption, (path, caption[:200])
+    assert console_errors(browser) == []
+
+
 def test_every_figure_opens_from_its_category_and_shows_its_caption(browser, report, tmp_path):
     open_report(browser, report)
     results, categories = page_data(browser)
@@ -209,11 +242,7 @@ def test_every_figure_opens_from_its_category_and_shows_its_caption(browser, rep
     open_results(browser, report, categories, category, subcategory)
     info = view_figure(browser, report.parent, results, categories[category][subcategory], figure)
     info.click()
-    caption = browser.execute_script(
-        "const d = document.createElement('div'); d.innerHTML = arguments[0]; return d.textContent.trim();",
-        results[figure]["caption"])
-    shown = WebDriverWait(browser, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#app nav li.prose"))
-    assert caption in [li.get_attribute("textContent").strip() for li in shown], "caption not shown beside the figure"
+    shown_caption(browser, results, figure)
     assert console_errors(browser) == []
 
     shot = tmp_path / "report.png"

@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import ROOT, config_with_sweep
 
-ROOT = Path(__file__).resolve().parents[1]
 SLURM_CONF = Path("/etc/slurm/slurm.conf")
 MARKER = "# written by sloshride tests/test_slurm.py; removed when the test ends; pid "
 COMMANDS = ("munged", "mungekey", "munge", "slurmctld", "slurmd", "sbatch", "srun", "squeue", "sinfo", "scontrol",
@@ -158,8 +158,7 @@ def slurm(tmp_path_factory):
 def _workdir(path: Path) -> Path:
     path.mkdir()
     shutil.copytree(ROOT / "data", path / "data")
-    (path / "config.yaml").write_text((ROOT / "tests/config/test.yaml").read_text()
-                                      + (ROOT / "tests/config/slurm.yaml").read_text())
+    (path / "config.yaml").write_text(config_with_sweep())  # the test config with slurm.yaml's sweep
     return path
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import config_with_sweep
 
 from sloshride.stages import extraction, ride, sweep
 from sloshride.tank import Tank
@@ -149,7 +150,7 @@ def dry_run(tmp_path: Path, config_text: str) -> subprocess.CompletedProcess:
 
 
 def test_sweep_target_is_batches_plus_one_gather(tmp_path):
-    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
+    text = config_with_sweep()
     proc = dry_run(tmp_path, text)
     assert proc.returncode == 0, proc.stderr[-3000:]
     batches = yaml.safe_load(text)["sweep"]["small"]["batches"]
@@ -158,10 +159,13 @@ def test_sweep_target_is_batches_plus_one_gather(tmp_path):
 
 
 def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
-    proc = dry_run(tmp_path / "none", (ROOT / "tests/config/test.yaml").read_text())
+    config = yaml.safe_load((ROOT / "tests/config/test.yaml").read_text())
+    del config["sweep"]
+    proc = dry_run(tmp_path / "none", yaml.safe_dump(config))
     assert proc.returncode != 0 and "no `sweep` block" in proc.stderr + proc.stdout
-    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
-    proc = dry_run(tmp_path / "bad", text.replace("source: paper_table4\n    fills", "source: nowhere\n    fills"))
+    config = yaml.safe_load(config_with_sweep())
+    config["sweep"]["small"]["source"] = "nowhere"
+    proc = dry_run(tmp_path / "bad", yaml.safe_dump(config))
     message = "sweep.small.source = 'nowhere' is not a key of halfcar.sources"
     assert proc.returncode != 0 and message in proc.stderr + proc.stdout
 
@@ -248,7 +252,7 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
 def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         sweep.check_design({**SPEC, "vehicle": vehicle}, name="small")
-    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
+    text = config_with_sweep()
     config = yaml.safe_load(text)
     config["sweep"]["small"]["vehicle"] = vehicle
     proc = dry_run(tmp_path, yaml.safe_dump(config))
@@ -326,7 +330,7 @@ def test_bad_parameter_sources_stop_before_any_job(tmp_path, source, message):
         sweep.check_sources({**SPEC, "source": source}, name="small", allowed=["paper_table4", "theory"])
     if source:  # one dry run (the empty list) is enough to show the workflow stops with the same message
         return
-    text = (ROOT / "tests/config/test.yaml").read_text() + (ROOT / "tests/config/slurm.yaml").read_text()
+    text = config_with_sweep()
     config = yaml.safe_load(text)
     config["sweep"]["small"]["source"] = source
     proc = dry_run(tmp_path, yaml.safe_dump(config))

@@ -44,3 +44,16 @@ theory:
   resolution: 4
   viscosity: 1.0e-6
   grid: {start: 0.1, stop: 0.5, step: 0.2}
+# A tiny ride sweep (seconds; run by the pipeline fixture, tests/conftest.py) whose design maps the report test
+# checks: two parameter sources (a list: the dimension parameter_source), 2 fills x 2 classes x 2 speeds x 2 seeds.
+sweep:
+  tiny:
+    source: [paper_table4, theory]
+    fills: [0.1, 0.5]
+    road_classes: [C, E]
+    speeds: [1.4, 2.8]
+    seeds: [1, 2]
+    coherence: isotropic
+    duration: 2.0
+    dt: 0.004
+    batches: 1

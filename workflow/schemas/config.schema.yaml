@@ -299,8 +299,8 @@ properties:
         default: [0.1, 0.5, 0.9]
         description: fills simulated; interpolated (PCHIP, flagged) between identified fills, never extrapolated
       duration: {$ref: "#/$defs/positive", default: 20.0, description: "simulated time, s"}
-      dt: {type: number, exclusiveMinimum: 0, maximum: 0.005, default: 0.001,
-           description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
+      dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005, default: 0.001,
+           description: "time step, s (below 5 ms: the ISO 2631 weighting filters need their 100 Hz band limit below Nyquist)"}
       hold: {enum: [zoh, foh, cubic], default: foh, description: "road input hold between samples"}
       tyre_contact: {enum: [linear, unilateral], default: unilateral,
                      description: "tyre law: unilateral carries load only in compression (wheel lift-off, holds zoh and foh); linear is a spring that can pull the ground"}
@@ -435,8 +435,8 @@ properties:
           description: road seeds; one seed gives the same normal draws at every class and speed
         coherence: {$ref: "#/$defs/coherence"}
         duration: {type: number, minimum: 2, description: "simulated time, s (at least 2: the roll lag searches +-1 s)"}
-        dt: {type: number, exclusiveMinimum: 0, maximum: 0.005,
-             description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
+        dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005,
+             description: "time step, s (below 5 ms: the ISO 2631 weighting filters need their 100 Hz band limit below Nyquist)"}
         batches: {type: integer, minimum: 1,
                   description: "jobs per sweep, each a contiguous slice of the road cases; at most classes x speeds x seeds"}
         vehicle:

@@ -126,7 +126,8 @@ def design_map(ds: xr.Dataset, variable: str, *, sweep: str) -> Figure:
     fmt = ".2f"
 
     n = len(classes)
-    fig = Figure(figsize=(3.2 * n + 1.4, 9.0), layout="constrained")  # wide: fits a laptop window scaled to width
+    # wide (at least 16:9): fits a laptop window when the report scales it to the window's width
+    fig = Figure(figsize=(max(3.2 * n + 1.4, 16.0), 9.0), layout="constrained")
     axes = fig.subplots(3, n, squeeze=False, sharex=True, sharey=True)
     rows = (("slosh off (rigid liquid)", med[..., slosh_index.index(0)], (q3 - q1)[..., slosh_index.index(0)]),
             ("slosh on (equivalent model)", med[..., slosh_index.index(1)], (q3 - q1)[..., slosh_index.index(1)]),
