@@ -180,7 +180,7 @@ theory:
 # jobs, each a contiguous slice of its road cases (class x speed x seed).
 sweep:
   field:                   # 5 x 5 x 4 x 5 x 2 = 1,000 scenarios
-    source: theory         # a key of halfcar.sources
+    source: theory         # a key of halfcar.sources, or a list: [theory, openfoam] (dimension parameter_source)
     fills: [0.1, 0.3, 0.5, 0.7, 0.9]
     road_classes: [A, B, C, D, E]
     speeds: [1.0, 1.4, 2.0, 3.0]   # m/s
@@ -191,6 +191,7 @@ sweep:
     batches: 4
     # vehicle:               # optional design sweep: lists replacing halfcar.vehicle values; one NetCDF dimension each
     #   suspension_stiffness: [12000.0, 16000.0, 24000.0]   # N/m (also suspension_damping, N s/m; track_width, m)
+    #   tank_height: [0.0, 0.5]    # m, the tank bottom above the roll axis
 
 # Open CFD stage (`snakemake -j2 cfd`, needs OpenFOAM: apt-get install openfoam): regenerates the openfoam dataset
 # in `output_dir`; data/raw/openfoam is the committed copy (point datasets.openfoam.moments/surfaces at output_dir
