@@ -1,5 +1,6 @@
 """One batch of a ride sweep: results/sweep/<name>/batch_<b>.nc, the indicators of a slice of its road cases."""
 
+import json
 import logging
 
 from sloshride import results, runlog
@@ -21,6 +22,10 @@ def main(parameters: list[str], output: str, *, name: str, batch: int, spec: dic
                               vehicle=halfcar.VehicleParameters(**settings["vehicle"]), hold=settings["hold"],
                               gravity_roll_stiffness=settings["gravity_roll_stiffness"],
                               settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"])
+    ds.attrs.update(title=f"sloshride sweep {name}, batch {batch} of {spec['batches']} (gathered into "
+                          f"results/sweep/{name}.nc)", stage="sweep", sweep=name, batch=batch,
+                    parameter_source=", ".join(sources),
+                    settings=json.dumps({"sweep": spec, "halfcar": settings}, sort_keys=True, default=str))
     log.info("sweep %s batch %d: road cases %d..%d, %d scenarios", name, batch, ds.road_case.values[0],
              ds.road_case.values[-1], ds.road_case.size * ds.design.size * ds.fill.size * ds.slosh.size)
     results.write_netcdf(ds, output)
