@@ -17,6 +17,7 @@ from sloshride import GRAVITY as G
 from sloshride.stages.coupled import EquivalentFluid
 from sloshride.stages.coupled_study import (
     case_coupling,
+    case_input,
     case_road,
     load_comparison,
     read_motion_table,
@@ -171,3 +172,18 @@ def test_case_coupling_takes_the_override_then_the_block():
     assert case_coupling(block, "bump/fill_0.500") == {"max_iterations": 8, "relaxation": 0.4, "scheme": "constant"}
     assert case_coupling(block, "iso_E/fill_0.900") == {"max_iterations": 8, "relaxation": 1.0, "scheme": "aitken"}
     assert case_coupling(block, "iso_E/fill_0.100")["max_iterations"] == 1  # not two-way: the one-way check
+
+
+def test_a_tank_above_the_roll_axis_is_refused_naming_the_key():
+    # the CFD rolls the tank about its bottom O: a roll axis below it is not this study's model
+    lq, raised = liquid(0.5), VehicleParameters.from_config(tank_height=0.2)
+    message = r"halfcar.vehicle.tank_height = 0.2 m is not supported by the coupled .*allowed: 0"
+    with pytest.raises(ValueError, match=message):
+        run_cfd_case(Stand(lq), build_system(raised, lq, slosh=True), bump(), DT, case="bump/fill_0.500",
+                     max_iterations=1, tolerance=0.01, relaxation=1.0, scheme="aitken", attrs={})
+    _, ds = _case(lq, Stand(lq), max_iterations=1)
+    with pytest.raises(ValueError, match=message):
+        ride_models(ds, raised, {"theory": lq}, DT, G)
+    with pytest.raises(ValueError, match=message):
+        case_input(lq, raised, road="bump", road_spec={"type": "bump"}, dt=DT, duration=4.0, window=3.0, ramp=0.5,
+                   bump_duration=4.0)

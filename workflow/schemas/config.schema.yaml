@@ -299,8 +299,8 @@ properties:
         default: [0.1, 0.5, 0.9]
         description: fills simulated; interpolated (PCHIP, flagged) between identified fills, never extrapolated
       duration: {$ref: "#/$defs/positive", default: 20.0, description: "simulated time, s"}
-      dt: {type: number, exclusiveMinimum: 0, maximum: 0.005, default: 0.001,
-           description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
+      dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005, default: 0.001,
+           description: "time step, s (below 5 ms: the ISO 2631 weighting filters need their 100 Hz band limit below Nyquist)"}
       hold: {enum: [zoh, foh, cubic], default: foh, description: "road input hold between samples"}
       tyre_contact: {enum: [linear, unilateral], default: unilateral,
                      description: "tyre law: unilateral carries load only in compression (wheel lift-off, holds zoh and foh); linear is a spring that can pull the ground"}
@@ -327,6 +327,8 @@ properties:
           track_width: {$ref: "#/$defs/positive", default: 0.75, description: "track width B, m"}
           speed: {$ref: "#/$defs/positive", default: 1.4, description: "travel speed, m/s"}
           frame_cog_height: {type: number, default: 0.0, description: "frame centre-of-mass height above the roll centre, m"}
+          tank_height: {type: number, minimum: 0, default: 0.0,
+                        description: "height of the tank bottom O above the body's roll axis, m (0: the roll centre is O)"}
   roads:
     type: object
     minProperties: 1
@@ -405,7 +407,12 @@ properties:
       additionalProperties: false
       required: [source, fills, road_classes, speeds, seeds, duration, dt, batches]
       properties:
-        source: {type: string, description: "a key of halfcar.sources: where the equivalent-model parameters come from"}
+        source:
+          type: [string, array]
+          items: {type: string}
+          description: >-
+            a key of halfcar.sources (where the equivalent-model parameters come from), or a non-empty list of
+            them, each once: the list becomes the dimension parameter_source of the sweep's NetCDF
         fills:
           type: array
           items: {$ref: "#/$defs/fill"}
@@ -432,8 +439,8 @@ properties:
           description: road seeds; one seed gives the same normal draws at every class and speed
         coherence: {$ref: "#/$defs/coherence"}
         duration: {type: number, minimum: 2, description: "simulated time, s (at least 2: the roll lag searches +-1 s)"}
-        dt: {type: number, exclusiveMinimum: 0, maximum: 0.005,
-             description: "time step, s (at most 5 ms so the ISO 2631 weighting filters are valid)"}
+        dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005,
+             description: "time step, s (below 5 ms: the ISO 2631 weighting filters need their 100 Hz band limit below Nyquist)"}
         batches: {type: integer, minimum: 1,
                   description: "jobs per sweep, each a contiguous slice of the road cases; at most classes x speeds x seeds"}
         vehicle:
@@ -449,6 +456,8 @@ properties:
                                  description: "suspension damping, each side, N s/m"}
             track_width: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
                           description: "track width, m"}
+            tank_height: {type: array, items: {type: number, minimum: 0}, minItems: 1, uniqueItems: true,
+                          description: "height of the tank bottom O above the roll axis, m (>= 0)"}
   coupled:
     type: object
     additionalProperties: false
