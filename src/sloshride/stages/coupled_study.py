@@ -531,7 +531,7 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
 
 
 def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[Path]:
-    """Copy the case files `names` (``<road>/fill_<F>``) and PROVENANCE.md / exact_checks.json to `dst_dir`.
+    """Copy the case files `names` (``<road>/fill_<F>``) and the PROVENANCE.md and JSON checks to `dst_dir`.
 
     The (iteration, time) histories are stored as float32 with zlib (about 7 significant digits: far below
     the CFD's own noise); done by hand after the checks pass (no rule writes data/raw).
@@ -547,7 +547,7 @@ def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[
         out.parent.mkdir(parents=True, exist_ok=True)
         ds.to_netcdf(out, encoding=enc)
         written.append(out)
-    for extra in ("PROVENANCE.md", "exact_checks.json"):
+    for extra in ("PROVENANCE.md", "exact_checks.json", "resolution.json"):
         shutil.copy(src / extra, dst / extra)
         written.append(dst / extra)
     return written
