@@ -113,6 +113,7 @@ halfcar:
   dt: 0.001                # s, the paper's step
   hold: foh                # road held linearly between samples (exact for the discretised road)
   gravity_roll_stiffness: true   # weight of the raised masses destabilises roll; false = the paper's Eqs. 16-21
+  fixed_liquid_inertia: point_mass   # fixed mass m0 as a point at h0 (m0 R^2: what the CFD shows); proportional = (m0/m) J
   tyre_contact: unilateral # tyres carry load only in compression (wheel lift-off); linear = a tyre that can pull
   settle_band: 0.05        # roll settling band after the bump, fraction of the peak
   figure_fill: 0.9         # fill of the slosh on/off figures (Figs. 18-19)

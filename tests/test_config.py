@@ -30,12 +30,23 @@ def test_shipped_and_test_configs_are_valid():
     (lambda c: c["datasets"]["paper"].__setitem__("provenance", "guess"), r"'guess' is not one of"),
     (lambda c: c["halfcar"].__setitem__("tyre_contact", "unilaterel"),
      r"halfcar.tyre_contact = 'unilaterel': 'unilaterel' is not one of \['linear', 'unilateral'\]"),
+    (lambda c: c["halfcar"].__setitem__("fixed_liquid_inertia", "spin"),
+     r"halfcar.fixed_liquid_inertia = 'spin': 'spin' is not one of \['proportional', 'point_mass'\]"),
 ])
 def test_bad_values_name_the_key(edit, match):
     cfg = copy.deepcopy(SHIPPED)
     edit(cfg)
     with pytest.raises(config.ConfigError, match=match):
         config.validate(cfg, SCHEMA)
+
+
+def test_fixed_liquid_inertia_default_and_values_are_the_libraries():
+    from sloshride.vehicle import halfcar
+    cfg = copy.deepcopy(SHIPPED)
+    del cfg["halfcar"]["fixed_liquid_inertia"]
+    assert config.with_defaults(cfg, SCHEMA)["halfcar"]["fixed_liquid_inertia"] == halfcar.DEFAULT_FIXED_LIQUID_INERTIA
+    entry = SCHEMA["properties"]["halfcar"]["properties"]["fixed_liquid_inertia"]
+    assert tuple(entry["enum"]) == halfcar.FIXED_LIQUID_INERTIAS
 
 
 def test_defaults_are_filled():

@@ -66,10 +66,15 @@ def rel_rms(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.sqrt(np.mean((a - b) ** 2)) / np.sqrt(np.mean(b**2)))
 
 
-def coupled_error(fill: float, road: np.ndarray, dt: float, **kw) -> tuple[float, object]:
+def coupled_error(fill: float, road: np.ndarray, dt: float, *, fluid_inertia: str = "proportional",
+                  halfcar_inertia: str | None = None, **kw) -> tuple[float, object]:
+    """Roll error of the coupled solution with an `fluid_inertia` stand-in against the monolithic half-car
+    with `halfcar_inertia` (default: the same option)."""
     lq = liquid(fill)
-    reference = sim.simulate(build_system(VEHICLE, lq, slosh=True), road[None], dt, outputs=["roll_angle"])
-    res = couple(build_system(VEHICLE, lq, slosh=False), road, dt, EquivalentFluid(lq), case=f"fill {fill}",
+    reference = sim.simulate(build_system(VEHICLE, lq, slosh=True, fixed_liquid_inertia=halfcar_inertia or fluid_inertia),
+                             road[None], dt, outputs=["roll_angle"])
+    res = couple(build_system(VEHICLE, lq, slosh=False), road, dt,
+                 EquivalentFluid(lq, fixed_liquid_inertia=fluid_inertia), case=f"fill {fill}",
                  **{"tolerance": 1e-10, "max_iterations": 60, **kw})
     return rel_rms(res.solution.motion.roll_angle, reference["roll_angle"][0]), res
 
@@ -84,6 +89,17 @@ def test_coupling_converges_to_monolithic_halfcar(fill, road_name):
     assert err < 1e-6  # the issue's criterion, r.m.s. relative in roll
     assert res.history[-1]["roll_residual"] < 1e-10
     assert np.isnan(res.history[0]["roll_change"]) and all(np.isfinite(h["roll_change"]) for h in res.history[1:])
+
+
+@pytest.mark.parametrize("fill", [0.5, 0.9])
+def test_point_mass_fluid_converges_to_the_point_mass_halfcar(fill):
+    """A stand-in whose fixed part is the point mass m0 h0^2 (what the CFD's circular wall transmits): the loop
+    reaches the monolithic half-car with fixed_liquid_inertia='point_mass', not the proportional one."""
+    dt = 5e-4
+    err, _ = coupled_error(fill, bump(dt), dt, fluid_inertia="point_mass")
+    assert err < 1e-6
+    wrong, _ = coupled_error(fill, bump(dt), dt, fluid_inertia="point_mass", halfcar_inertia="proportional")
+    assert wrong > 1e-3  # the two options differ by far more than the loop's error
 
 
 def test_coupled_error_is_the_time_discretisation():

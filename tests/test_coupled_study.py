@@ -42,11 +42,15 @@ def bump(duration: float = 4.0) -> np.ndarray:
                                 shape="cosine")
 
 
+#: Fixed-part inertia of the stand-ins and of the motion-source half-car here (that of the committed CFD runs).
+INERTIA = "proportional"
+
+
 class Stand:
     """A "CFD" that is an equivalent model (optionally with another fixed-part inertia); records runs."""
 
     def __init__(self, lq: LiquidParameters, fixed_inertia: float | None = None):
-        self.fluid, self.runs = EquivalentFluid(lq, fixed_inertia=fixed_inertia), []
+        self.fluid, self.runs = EquivalentFluid(lq, fixed_inertia=fixed_inertia, fixed_liquid_inertia=INERTIA), []
 
     def __call__(self, motion):
         self.runs.append({"wall_time": 0.5})
@@ -54,7 +58,7 @@ class Stand:
 
 
 def _case(lq, fluid, *, max_iterations=8, checkpoint=None):
-    on = build_system(VEHICLE, lq, slosh=True)
+    on = build_system(VEHICLE, lq, slosh=True, fixed_liquid_inertia=INERTIA)
     ds = run_cfd_case(fluid, on, bump(), DT, case="bump/fill_0.500", max_iterations=max_iterations, tolerance=0.01,
                       relaxation=1.0, scheme="aitken", attrs={"fill": lq.fill, "road": "bump"}, checkpoint=checkpoint)
     return on, ds
@@ -65,7 +69,7 @@ def test_equivalent_fluid_case_is_the_monolithic_halfcar():
     on, ds = _case(lq, Stand(lq))
     assert ds.attrs["status"] == "converged" and ds.sizes["iteration"] == 1
     ref = sim.simulate(on, bump()[None], DT, outputs=["roll_angle", "load_transfer_ratio"])
-    models = ride_models(ds, VEHICLE, {"theory": lq}, DT, G)
+    models = ride_models(ds, VEHICLE, {"theory": lq}, DT, G, INERTIA)
     for name in ("one_way_cfd", "coupled_cfd", "theory"):
         roll = models[name]["roll_angle"]
         assert np.sqrt(np.mean((roll - ref["roll_angle"][0]) ** 2) / np.mean(ref["roll_angle"][0] ** 2)) < 1e-4
@@ -92,14 +96,19 @@ def test_frozen_ltr_from_states_matches_the_output_matrices():
 def test_one_way_comparison_of_the_model_with_itself_and_with_another_inertia():
     lq = liquid(0.5)
     _, ds = _case(lq, Stand(lq), max_iterations=1)
-    same = load_comparison(ds, {"theory": lq}, period=1.0, g=G)["theory"]
+    same = load_comparison(ds, {"theory": lq}, period=1.0, g=G, fixed_liquid_inertia=INERTIA)["theory"]
     for load in ("lateral_force", "roll_moment"):
         assert same[load]["nrmse"] < 1e-9 and same[load]["lag"] == 0.0
     other = LiquidParameters.from_tank(TANK, 0.5, sloshing_mass=lq.sloshing_mass, stiffness=lq.stiffness * 1.3,
                                        damping=lq.damping, fixed_height=lq.fixed_height,
                                        sloshing_height=lq.sloshing_height)
-    differ = load_comparison(ds, {"theory": lq, "stiffer": other}, period=1.0, g=G)["stiffer"]
+    differ = load_comparison(ds, {"theory": lq, "stiffer": other}, period=1.0, g=G,
+                             fixed_liquid_inertia=INERTIA)["stiffer"]
     assert differ["lateral_force"]["nrmse"] > 0.01
+    # the point-mass model's sloshing part carries its inertia defect -(m0 h0^2 - (m0/m) J) theta'': the moment
+    # differs from the proportional stand-in's, the lateral force (no inertia in it) does not
+    point = load_comparison(ds, {"theory": lq}, period=1.0, g=G, fixed_liquid_inertia="point_mass")["theory"]
+    assert point["lateral_force"]["nrmse"] < 1e-9 and point["roll_moment"]["nrmse"] > 0.01
 
 
 def test_a_case_that_does_not_converge_is_kept_and_named(tmp_path):
@@ -141,8 +150,11 @@ def test_stage_datasets_name_every_model_and_the_reference_errors():
     lq = liquid(0.5)
     _, ds = _case(lq, Stand(lq))
     ds.attrs["data_provenance"] = "stand-in (equivalent model), not CFD"
-    ride, metrics = coupled_stage({(0.5, "bump"): ds}, VEHICLE, {0.5: {"theory": lq}}, dt=DT, g=G, settings={})
-    assert list(ride.model.values) == ["frozen", "theory", "one_way_cfd", "coupled_cfd"]
+    ride, metrics = coupled_stage({(0.5, "bump"): ds}, VEHICLE, {0.5: {"theory": lq}}, dt=DT, g=G, settings={},
+                                  fixed_liquid_inertia=INERTIA)
+    assert list(ride.model.values) == ["frozen", "theory", "theory_point_mass", "one_way_cfd", "coupled_cfd"]
+    assert ride.attrs["fixed_liquid_inertia"] == INERTIA and metrics.attrs["fixed_liquid_inertia"] == INERTIA
+    assert ride.attrs["motion_fixed_liquid_inertia"] == "proportional"  # the case records none: the old model
     for var in ("roll_angle", "load_transfer_ratio", "tank_lateral_force", "tank_moment"):
         assert ride[var].dims == ("model", "fill", "road", "time") and "units" in ride[var].attrs
     assert ride.convergence.dims == ("fill", "road", "iteration")
@@ -150,6 +162,7 @@ def test_stage_datasets_name_every_model_and_the_reference_errors():
     assert err.sel(model="coupled_cfd", reference="coupled_cfd") == 0.0
     assert abs(float(err.sel(model="theory", reference="coupled_cfd"))) < 1e-4  # the stand-in is the theory model
     assert abs(float(err.sel(model="frozen", reference="coupled_cfd"))) > 1e-3
+    assert abs(float(err.sel(model="theory_point_mass", reference="coupled_cfd"))) > 1e-3  # the other option
     assert "stand-in" in metrics.attrs["data_provenance"]
 
 

@@ -100,16 +100,24 @@ def test_slosh_off_without_gravity_stiffness_is_paper_eqs_16_21():
     assert rel(foh["body_acceleration"][0], acc) < 2e-4
 
 
-def test_slosh_coupling_matches_newton_euler_form_of_the_conventions():
+def fixed_inertia(liquid: LiquidParameters, option: str) -> float:
+    """J0 of the fixed mass, written out: its share (m0/m) J of the frozen inertia, or m0 h0^2 (a point at h0)."""
+    m0 = liquid.fixed_mass
+    return {"proportional": liquid.rigid_roll_inertia * m0 / liquid.liquid_mass,
+            "point_mass": m0 * liquid.fixed_height**2}[option]
+
+
+@pytest.mark.parametrize("option", ["proportional", "point_mass"])
+def test_slosh_coupling_matches_newton_euler_form_of_the_conventions(option):
     """Body with the liquid moment M = -m0 h0 a + h1 (k1 y1 + c1 y1') + m1 g y1 and m1 (y1'' + a) + ... = 0."""
     fill = 0.5
     liquid = sloshing(fill, share=0.6, omega=5.0, xi=0.08)
-    system = build_system(VEHICLE, liquid, slosh=True, gravity_roll_stiffness=True)
+    system = build_system(VEHICLE, liquid, slosh=True, gravity_roll_stiffness=True, fixed_liquid_inertia=option)
     m0, h0, m1, h1 = liquid.fixed_mass, liquid.fixed_height, liquid.sloshing_mass, liquid.sloshing_height
     k1, c1 = liquid.stiffness, liquid.damping
     mb = VEHICLE.sprung_mass + liquid.liquid_mass
-    # rigid parts about O: frame + fixed liquid (the fixed mass carries (m0/m) of the frozen inertia)
-    i_rigid = VEHICLE.sprung_roll_inertia + liquid.rigid_roll_inertia * m0 / liquid.liquid_mass
+    # rigid parts about O: frame + fixed liquid (its inertia J0 per the option)
+    i_rigid = VEHICLE.sprung_roll_inertia + fixed_inertia(liquid, option)
     mw, ks, cs, kt, b = 15.8, 16000.0, 500.0, 20000.0, 0.75
 
     def newton_euler(t, x):
@@ -140,6 +148,7 @@ def test_slosh_coupling_matches_newton_euler_form_of_the_conventions():
 
 
 def test_vanishing_sloshing_mass_converges_to_slosh_off():
+    """With the proportional inertia (m0/m) J the slosh-on model tends to the frozen liquid as m1 -> 0."""
     fill = 0.5
     t = np.arange(3001) * DT
     u = road(t)[None]
@@ -148,12 +157,49 @@ def test_vanishing_sloshing_mass_converges_to_slosh_off():
     diffs = []
     for eps in (1e-2, 1e-3, 1e-4, 0.0):
         liquid = sloshing(fill, share=eps, fixed_height=hc, sloshing_height=0.1)
-        on = sim.simulate(build_system(VEHICLE, liquid, slosh=True), u, DT)
+        on = sim.simulate(build_system(VEHICLE, liquid, slosh=True, fixed_liquid_inertia="proportional"), u, DT)
         diffs.append(max(rel(on[k][0], off[k][0]) for k in ("roll_angle", "body_acceleration", "load_transfer_ratio")))
     # every coupling term is proportional to m1: first-order convergence, ratio 0.1 per decade
     assert 0.05 < diffs[1] / diffs[0] < 0.2 and 0.05 < diffs[2] / diffs[1] < 0.2
     assert diffs[2] < 1e-3
     assert diffs[3] < 1e-12  # m1 = 0 exactly with h0 = centroid: the rigid liquid, to round-off
+
+
+@pytest.mark.parametrize("fill", [0.1, 0.5, 0.9])
+def test_fixed_liquid_inertia_mass_matrix_entries(fill):
+    """M[theta, theta] = I_frame + J0 + m1 h1^2 with J0 = (m0/m) J or m0 h0^2; slosh off: I_frame + J."""
+    liquid = sloshing(fill, share=0.4)
+    m, m0, m1, h1 = liquid.liquid_mass, liquid.fixed_mass, liquid.sloshing_mass, liquid.sloshing_height
+    j, r, frame = float(TANK.rigid_roll_inertia(fill)), TANK.radius, VEHICLE.sprung_roll_inertia
+    prop = build_system(VEHICLE, liquid, slosh=True, fixed_liquid_inertia="proportional").mass
+    point = build_system(VEHICLE, liquid, slosh=True, fixed_liquid_inertia="point_mass").mass
+    assert prop[1, 1] == pytest.approx(frame + j * m0 / m + m1 * h1**2, rel=1e-14)
+    assert point[1, 1] == pytest.approx(frame + m0 * r**2 + m1 * h1**2, rel=1e-14)  # h0 = R here
+    assert prop[1, 4] == point[1, 4] == -m1 * h1
+    for option in ("proportional", "point_mass"):  # the frozen liquid keeps J whatever the option
+        off = build_system(VEHICLE, liquid, slosh=False, fixed_liquid_inertia=option).mass
+        assert off[1, 1] == pytest.approx(frame + j, rel=1e-14)
+
+
+def test_point_mass_of_a_full_tank_is_m_r_squared_not_j():
+    """m1 -> 0 at F -> 1 with the circular-wall height h0 = R: the fixed part's inertia is m R^2 (the wall
+    does not spin an inviscid liquid), against the frozen disc's J = 3/2 m R^2 about its bottom point O."""
+    fill, r = 1.0, TANK.radius
+    liquid = LiquidParameters.from_tank(TANK, fill, fixed_height=r)
+    m, j = liquid.liquid_mass, liquid.rigid_roll_inertia
+    assert j == pytest.approx(1.5 * m * r**2, rel=1e-6)  # disc about a rim point: m R^2 / 2 + m R^2
+    point = build_system(VEHICLE, liquid, slosh=True, fixed_liquid_inertia="point_mass").mass
+    prop = build_system(VEHICLE, liquid, slosh=True, fixed_liquid_inertia="proportional").mass
+    assert point[1, 1] - VEHICLE.sprung_roll_inertia == pytest.approx(m * r**2, rel=1e-12)
+    assert prop[1, 1] - VEHICLE.sprung_roll_inertia == pytest.approx(j, rel=1e-12)
+
+
+def test_unknown_fixed_liquid_inertia_is_a_clear_error():
+    with pytest.raises(ValueError, match=r"halfcar.fixed_liquid_inertia='spinning'.*allowed: proportional, "
+                                         r"point_mass"):
+        build_system(VEHICLE, sloshing(0.5), slosh=True, fixed_liquid_inertia="spinning")
+    with pytest.raises(ValueError, match="halfcar.fixed_liquid_inertia=.spinning."):  # slosh off too: no silent typo
+        build_system(VEHICLE, sloshing(0.5), slosh=False, fixed_liquid_inertia="spinning")
 
 
 def test_identical_roads_give_no_roll_and_no_slosh():
@@ -169,11 +215,11 @@ def test_identical_roads_give_no_roll_and_no_slosh():
         1e-10 * np.max(np.abs(out["suspension_deflection_left"]))
 
 
-@pytest.mark.parametrize("slosh", [True, False])
-def test_exact_discretisation_conserves_energy_without_damping(slosh):
+@pytest.mark.parametrize(("slosh", "option"), [(True, "proportional"), (True, "point_mass"), (False, "point_mass")])
+def test_exact_discretisation_conserves_energy_without_damping(slosh, option):
     vehicle = VehicleParameters(suspension_damping=0.0)
     liquid = sloshing(0.5, share=0.5, xi=0.0)
-    system = build_system(vehicle, liquid, slosh=slosh, gravity_roll_stiffness=True)
+    system = build_system(vehicle, liquid, slosh=slosh, gravity_roll_stiffness=True, fixed_liquid_inertia=option)
     n_time = 20001
     x0 = np.random.default_rng(3).normal(scale=[0.01, 0.01, 0.005, 0.005, 0.02, 0.1, 0.1, 0.1, 0.1, 0.1])
     if not slosh:
@@ -185,7 +231,7 @@ def test_exact_discretisation_conserves_energy_without_damping(slosh):
     m = liquid.liquid_mass
     if slosh:
         m0, h0, m1, h1 = liquid.fixed_mass, liquid.fixed_height, liquid.sloshing_mass, liquid.sloshing_height
-        i_rigid = vehicle.sprung_roll_inertia + liquid.rigid_roll_inertia * m0 / m
+        i_rigid = vehicle.sprung_roll_inertia + fixed_inertia(liquid, option)
     else:
         m0, h0, m1, h1 = m, liquid.centroid_height, 0.0, 0.0
         i_rigid = vehicle.sprung_roll_inertia + liquid.rigid_roll_inertia

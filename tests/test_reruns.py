@@ -47,6 +47,9 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
         # or validation job
         ("halfcar.vehicle.suspension_stiffness", 17000.0,
          {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings"}),
+        # the fixed liquid's roll inertia: every half-car and drain simulation (each builds a half-car) and readers
+        ("halfcar.fixed_liquid_inertia", "proportional",
+         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings"}),
         # the number of theory modes: the mode table and its figure, not the first-mode parameter source
         ("theory.n_modes", 3, {"theory_modes", "plot_theory"}),
     ],
@@ -54,7 +57,7 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
 def test_one_key_reruns_only_its_readers(workdir, tmp_path, key, value, expected):
     jobs = scheduled(workdir, tmp_path, key, value)
     assert set(jobs) - {"all"} == expected, jobs
-    if key.startswith("halfcar.vehicle."):  # every parameter source and every drain scenario, not some
+    if key.startswith("halfcar.vehicle.") or key == "halfcar.fixed_liquid_inertia":  # every parameter source and every drain scenario, not some
         config = yaml.safe_load((workdir / "config.yaml").read_text())
         assert jobs["simulate_halfcar"] == len(config["halfcar"]["sources"])
         assert jobs["simulate_drain"] == len(config["drain"]["scenarios"])

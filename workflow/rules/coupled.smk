@@ -39,6 +39,7 @@ rule coupled_ride:
         halfcar_sources=config["halfcar"]["sources"],
         roads=config["coupled"]["roads"],
         vehicle=config["halfcar"]["vehicle"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         dt=config["halfcar"]["dt"],
         g=9.81,
     script:

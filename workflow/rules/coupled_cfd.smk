@@ -70,6 +70,7 @@ rule coupled_cfd_case:
         source=config["halfcar"]["sources"][config["coupled"]["motion_source"]],
         motion_source=config["coupled"]["motion_source"],
         vehicle=config["halfcar"]["vehicle"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         dt=config["halfcar"]["dt"],
         duration=config["halfcar"]["duration"],
         road_spec=lambda w: config["roads"][w.road],

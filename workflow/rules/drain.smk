@@ -31,6 +31,7 @@ rule simulate_drain:
         dt=config["halfcar"]["dt"],
         hold=config["halfcar"]["hold"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         tyre_contact=config["halfcar"]["tyre_contact"],
         tank=config["tank"],
     script:

@@ -43,6 +43,7 @@ rule simulate_halfcar:
         dt=config["halfcar"]["dt"],
         hold=config["halfcar"]["hold"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         tyre_contact=config["halfcar"]["tyre_contact"],
         settle_band=config["halfcar"]["settle_band"],
         vehicle=config["halfcar"]["vehicle"],

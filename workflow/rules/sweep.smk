@@ -33,6 +33,7 @@ rule sweep_batch:
         vehicle=config["halfcar"]["vehicle"],
         hold=config["halfcar"]["hold"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         tyre_contact=config["halfcar"]["tyre_contact"],
         settle_band=config["halfcar"]["settle_band"],
         tank=config["tank"],
@@ -61,6 +62,7 @@ rule sweep_gather:
         vehicle=config["halfcar"]["vehicle"],
         hold=config["halfcar"]["hold"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         settle_band=config["halfcar"]["settle_band"],
     script:
         "../scripts/sweep_gather.py"

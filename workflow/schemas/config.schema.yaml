@@ -305,6 +305,8 @@ properties:
       tyre_contact: {enum: [linear, unilateral], default: unilateral,
                      description: "tyre law: unilateral carries load only in compression (wheel lift-off, holds zoh and foh); linear is a spring that can pull the ground"}
       gravity_roll_stiffness: {type: boolean, default: true, description: "include the destabilising weight of raised masses"}
+      fixed_liquid_inertia: {enum: [proportional, point_mass], default: point_mass,
+                             description: "roll inertia of the equivalent model's fixed mass (slosh on): point_mass m0 h0^2 (m0 R^2 with the circular-wall heights: the wall does not spin the liquid), proportional (m0/m) J of the frozen liquid's J"}
       settle_band: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05,
                     description: "roll settling band after the bump, fraction of the peak"}
       figure_fill: {$ref: "#/$defs/fill", default: 0.9, description: "fill shown in the slosh on/off figures"}

@@ -29,7 +29,7 @@ def main(parameters: str, output: str, *, road: str, fill: float, p: dict) -> No
     vehicle = VehicleParameters(**p["vehicle"])
     on, u, t0 = cs.case_input(liquid, vehicle, road=road, road_spec=p["road_spec"], dt=p["dt"],
                               duration=p["duration"], window=p["window"], ramp=p["ramp"],
-                              bump_duration=p["bump_duration"])
+                              bump_duration=p["bump_duration"], fixed_liquid_inertia=p["fixed_liquid_inertia"])
     lift = cs.lift_off_time(on, u, p["dt"])
     key = cs.case_key(road, fill)
     settings = settings_from_config(dict(p["settings"]))

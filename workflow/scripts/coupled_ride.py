@@ -21,7 +21,7 @@ def main(inp, out, *, p: dict) -> None:
                                           allow_flagged=p["halfcar_sources"][src]["allow_flagged"], source=src)
                       for src in p["sources"]} for fill in sorted({f for f, _ in cases})}
     ride, metrics = cs.coupled_stage(cases, VehicleParameters(**p["vehicle"]), liquids, dt=p["dt"], g=p["g"],
-                                     settings=p)
+                                     settings=p, fixed_liquid_inertia=p["fixed_liquid_inertia"])
     write_netcdf(ride, out.ride)
     write_netcdf(metrics, out.metrics)
     for road, fig in zip(p["roads"], out.histories):

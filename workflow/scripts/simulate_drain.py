@@ -11,7 +11,7 @@ from sloshride.vehicle import halfcar
 
 #: The drain and halfcar config keys this stage reads (rule simulate_drain passes each as its own param).
 DRAIN_SETTINGS = ("window", "segment", "output_dt")
-HALFCAR_SETTINGS = ("vehicle", "dt", "hold", "gravity_roll_stiffness", "tyre_contact")
+HALFCAR_SETTINGS = ("vehicle", "dt", "hold", "gravity_roll_stiffness", "fixed_liquid_inertia", "tyre_contact")
 
 
 def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict, road: dict, source: dict,
@@ -29,7 +29,7 @@ def main(parameters: str, output: str, figure: str, *, name: str, scenario: dict
         vehicle=halfcar.VehicleParameters(**halfcar_settings["vehicle"]), dt=halfcar_settings["dt"],
         window=settings["window"], segment=settings["segment"], output_dt=settings["output_dt"],
         hold=halfcar_settings["hold"], gravity_roll_stiffness=halfcar_settings["gravity_roll_stiffness"],
-        tyre_contact=halfcar_settings["tyre_contact"])
+        tyre_contact=halfcar_settings["tyre_contact"], fixed_liquid_inertia=halfcar_settings["fixed_liquid_inertia"])
     out.attrs.update(results.provenance(dataset=source_name, stage="drain", settings={"scenario": scenario, **settings,
                                                                                    **halfcar_settings},
                                         dataset_config={"provenance": params.attrs.get("data_provenance", "?"),

@@ -13,7 +13,8 @@ from sloshride.vehicle import halfcar
 log = logging.getLogger(__name__)
 
 #: The halfcar config keys this stage reads (rule simulate_halfcar passes each as its own param).
-SETTINGS = ("fills", "duration", "dt", "hold", "gravity_roll_stiffness", "tyre_contact", "settle_band", "vehicle")
+SETTINGS = ("fills", "duration", "dt", "hold", "gravity_roll_stiffness", "fixed_liquid_inertia", "tyre_contact",
+            "settle_band", "vehicle")
 
 
 def main(parameters: str, histories: str, metrics: str, figure: str, *, name: str, source: dict, settings: dict,
@@ -30,7 +31,8 @@ def main(parameters: str, histories: str, metrics: str, figure: str, *, name: st
     h = ride.simulate_stage(p, tank=tank_, vehicle=halfcar.VehicleParameters(**settings["vehicle"]), roads=roads,
                             duration=settings["duration"], dt=settings["dt"], hold=settings["hold"],
                             gravity_roll_stiffness=settings["gravity_roll_stiffness"], attrs=attrs,
-                            tyre_contact=settings["tyre_contact"])
+                            tyre_contact=settings["tyre_contact"],
+                            fixed_liquid_inertia=settings["fixed_liquid_inertia"])
     m = ride.metrics_dataset(h, roads=roads, speed=settings["vehicle"]["speed"], settle_band=settings["settle_band"])
     results.write_netcdf(h, histories)
     results.write_netcdf(m, metrics)

@@ -12,7 +12,7 @@ from sloshride.vehicle import halfcar
 log = logging.getLogger(__name__)
 
 #: The halfcar config keys this stage reads (the rule passes each as its own param).
-SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "tyre_contact", "settle_band")
+SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "fixed_liquid_inertia", "tyre_contact", "settle_band")
 
 
 def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, source: dict, settings: dict,
@@ -23,7 +23,8 @@ def main(parameters: str, output: str, *, name: str, batch: int, spec: dict, sou
     ds = sweep.simulate_batch(p, spec, batch=batch, tank=tank_,
                               vehicle=halfcar.VehicleParameters(**settings["vehicle"]), hold=settings["hold"],
                               gravity_roll_stiffness=settings["gravity_roll_stiffness"],
-                              settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"])
+                              settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"],
+                              fixed_liquid_inertia=settings["fixed_liquid_inertia"])
     log.info("sweep %s batch %d: road cases %d..%d, %d scenarios", name, batch, ds.road_case.values[0],
              ds.road_case.values[-1], ds.road_case.size * ds.fill.size * ds.slosh.size)
     results.write_netcdf(ds, output)

@@ -12,7 +12,7 @@ from sloshride.tank import Tank
 log = logging.getLogger(__name__)
 
 #: The halfcar config keys this stage reads (the rule passes each as its own param).
-SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "settle_band")
+SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "fixed_liquid_inertia", "settle_band")
 
 
 def main(batches: list[str], parameters: str, output: str, *, name: str, spec: dict, source: dict,

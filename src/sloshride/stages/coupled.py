@@ -51,7 +51,7 @@ from ..cfd.case import CaseSettings, CaseSpec, run_case
 from ..cfd.post import read_forces_dat, to_physical_forces
 from ..tank import segment_area
 from ..vehicle import simulate
-from ..vehicle.halfcar import HalfCarSystem, LiquidParameters
+from ..vehicle.halfcar import DEFAULT_FIXED_LIQUID_INERTIA, HalfCarSystem, LiquidParameters, fixed_part_inertia
 from ..vehicle.metrics import rms
 from .validation import compare_moments
 
@@ -231,7 +231,9 @@ class EquivalentFluid:
     """The linear equivalent model as a "fluid": tank motion -> total liquid loads.
 
     Fixed part: mass ``m0`` at ``h0`` with roll inertia ``J0`` about O
-    (default ``(m0 / m) J``, the half-car's choice), loads (C3) with these
+    (`fixed_inertia` in kg m^2, else the half-car's
+    :func:`~sloshride.vehicle.halfcar.fixed_part_inertia` of
+    `fixed_liquid_inertia`: ``(m0 / m) J`` or ``m0 h0^2``), loads (C3) with these
     values. Sloshing mass ``m1`` at ``h1``:
     ``m1 (y1'' + a1) + c1 y1' + k1 y1 = 0`` with ``a1 = a_y - h1 theta'' + g theta``
     (docs/model/halfcar.md, row 5), started at its static value
@@ -242,11 +244,13 @@ class EquivalentFluid:
 
     liquid: LiquidParameters
     fixed_inertia: float | None = None
+    fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA
 
     def __call__(self, motion: TankMotion) -> LiquidLoads:
         lq, g = self.liquid, motion.g
         m0, h0, m1, h1 = lq.fixed_mass, lq.fixed_height, lq.sloshing_mass, lq.sloshing_height
-        j0 = lq.rigid_roll_inertia * m0 / lq.liquid_mass if self.fixed_inertia is None else self.fixed_inertia
+        j0 = (fixed_part_inertia(lq, self.fixed_liquid_inertia) if self.fixed_inertia is None
+              else self.fixed_inertia)
         th, dw, ay = motion.roll_angle, motion.roll_acceleration, motion.a_y
         lateral_g = -g * th - ay
         fy = m0 * (h0 * dw + lateral_g)

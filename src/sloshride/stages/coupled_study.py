@@ -28,7 +28,14 @@ import xarray as xr
 
 from ..results import TIME_ATTRS, fill_coord
 from ..vehicle import simulate
-from ..vehicle.halfcar import HalfCarSystem, LiquidParameters, VehicleParameters, build_system
+from ..vehicle.halfcar import (
+    DEFAULT_FIXED_LIQUID_INERTIA,
+    FIXED_LIQUID_INERTIAS,
+    HalfCarSystem,
+    LiquidParameters,
+    VehicleParameters,
+    build_system,
+)
 from .coupled import (
     CouplingError,
     EquivalentFluid,
@@ -93,9 +100,14 @@ def lift_off_time(system_on: HalfCarSystem, road: np.ndarray, dt: float) -> floa
     return float(np.count_nonzero(off) * dt)
 
 
-def equivalent_sloshing(motion: TankMotion, liquid: LiquidParameters) -> LiquidLoads:
-    """Sloshing part (total - C3) of the equivalent model's loads under `motion`."""
-    return sloshing_part(EquivalentFluid(liquid)(motion), motion, liquid)
+def equivalent_sloshing(motion: TankMotion, liquid: LiquidParameters,
+                        fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> LiquidLoads:
+    """Sloshing part (total - C3) of the equivalent model's loads under `motion`.
+
+    With ``point_mass`` it includes the fixed part's inertia defect ``-(m0 h0^2 - (m0/m) J) theta''``
+    relative to the frozen liquid's share (C3 carries the frozen liquid's ``J``).
+    """
+    return sloshing_part(EquivalentFluid(liquid, fixed_liquid_inertia=fixed_liquid_inertia)(motion), motion, liquid)
 
 
 def external_from(loads: LiquidLoads) -> np.ndarray:
@@ -134,7 +146,7 @@ def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarra
     liquid = system_on.liquid
     system_off = build_system(system_on.vehicle, liquid, slosh=False, gravity_roll_stiffness=True, g=system_on.g)
     motion_on, _ = halfcar_motion(system_on, road, dt)
-    initial = external_from(equivalent_sloshing(motion_on, liquid))
+    initial = external_from(equivalent_sloshing(motion_on, liquid, system_on.fixed_liquid_inertia))
     attrs = {**attrs, "case": case, "tolerance": tolerance, "max_iterations": max_iterations,
              "relaxation": relaxation, "scheme": scheme}
 
@@ -188,12 +200,12 @@ def cfd_sloshing(case: xr.Dataset, iteration: int, liquid: LiquidParameters, g: 
     return motion, sloshing_part(total, motion, liquid)
 
 
-def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *, period: float, g: float
-                    ) -> dict[str, dict[str, dict[str, float]]]:
+def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *, period: float, g: float,
+                    fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> dict[str, dict[str, dict[str, float]]]:
     """One-way check: each source's equivalent sloshing loads vs the CFD's, same motion (iteration 1)."""
     ref_liquid = next(iter(liquids.values()))
     motion, cfd = cfd_sloshing(case, 1, ref_liquid, g)
-    return {src: compare_loads(motion.time, equivalent_sloshing(motion, lq), cfd, period=period)
+    return {src: compare_loads(motion.time, equivalent_sloshing(motion, lq, fixed_liquid_inertia), cfd, period=period)
             for src, lq in liquids.items()}
 
 
@@ -206,11 +218,14 @@ def _ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarr
 
 
 def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[str, LiquidParameters],
-                dt: float, g: float) -> dict[str, dict[str, np.ndarray]]:
+                dt: float, g: float, fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA
+                ) -> dict[str, dict[str, np.ndarray]]:
     """Roll, LTR and tank loads of every model on the case's road (linear tyre).
 
     ``frozen``: liquid rigid. One entry per parameter source: the slosh-on
-    half-car with that source's equivalent model. ``one_way_cfd``: the
+    half-car with that source's equivalent model and the fixed part's inertia
+    `fixed_liquid_inertia`; then ``<source>_<option>`` with each other option
+    of ``halfcar.FIXED_LIQUID_INERTIAS`` (the comparison of the two). ``one_way_cfd``: the
     half-car with the liquid rigid plus the CFD's sloshing loads of
     iteration 1 (computed under the motion of the slosh-on ``motion_source``
     half-car); its tank loads are those CFD loads. ``coupled_cfd``: the same
@@ -223,12 +238,15 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
     out: dict[str, dict[str, np.ndarray]] = {}
     run = simulate_with_loads(off, road, dt, np.zeros((n, 2)))
     out["frozen"] = _entry(off, run, road, rigid_part(run.motion, ref_liquid, linear=True))
-    for src, lq in liquids.items():
-        on = build_system(vehicle, lq, slosh=True, gravity_roll_stiffness=True, g=g)
-        motion, ltr = halfcar_motion(on, road, dt)
-        loads = EquivalentFluid(lq)(motion)
-        out[src] = {"roll_angle": motion.roll_angle, "load_transfer_ratio": ltr,
-                    "tank_lateral_force": loads.lateral_force, "tank_moment": loads.roll_moment}
+    others = [o for o in FIXED_LIQUID_INERTIAS if o != fixed_liquid_inertia]
+    for option in (fixed_liquid_inertia, *others):
+        for src, lq in liquids.items():
+            on = build_system(vehicle, lq, slosh=True, gravity_roll_stiffness=True, g=g, fixed_liquid_inertia=option)
+            motion, ltr = halfcar_motion(on, road, dt)
+            loads = EquivalentFluid(lq, fixed_liquid_inertia=option)(motion)
+            out[src if option == fixed_liquid_inertia else f"{src}_{option}"] = {
+                "roll_angle": motion.roll_angle, "load_transfer_ratio": ltr,
+                "tank_lateral_force": loads.lateral_force, "tank_moment": loads.roll_moment}
     last = int(case.iteration.values[-1])
     for name, it in (("one_way_cfd", 1), ("coupled_cfd", last if case.attrs["status"] == "converged" else None)):
         if it is None:
@@ -255,7 +273,7 @@ REFERENCES = ("coupled_cfd", "one_way_cfd")
 
 def ride_dataset(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: VehicleParameters,
                  liquids: Mapping[float, Mapping[str, LiquidParameters]], *, dt: float, g: float,
-                 attrs: Mapping) -> xr.Dataset:
+                 attrs: Mapping, fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
     """``ride.nc``: every model's histories over (model, fill, road, time); convergence over iterations.
 
     Cases of one road share its time axis; a shorter case is padded with NaN.
@@ -272,7 +290,7 @@ def ride_dataset(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: Vehicle
     lift = np.full((len(fills), len(roads)), np.nan)
     for (fill, road), case in cases.items():
         i, j = fills.index(fill), roads.index(road)
-        res = ride_models(case, vehicle, liquids[fill], dt, g)
+        res = ride_models(case, vehicle, liquids[fill], dt, g, fixed_liquid_inertia)
         if models is None:
             models = list(res)
             data = {k: np.full((len(models), len(fills), len(roads), n_time), np.nan) for k in RIDE_ATTRS}
@@ -358,11 +376,12 @@ def case_liquid(parameters: xr.Dataset, *, tank, fill: float, method: str, allow
 
 
 def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: str, road_spec: Mapping, dt: float,
-               duration: float, window: float, ramp: float, bump_duration: float
-               ) -> tuple[HalfCarSystem, np.ndarray, float]:
+               duration: float, window: float, ramp: float, bump_duration: float,
+               fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> tuple[HalfCarSystem, np.ndarray, float]:
     """Slosh-on half-car of the motion source, the case's road input and its start in the full record."""
     from .ride import road_tracks
-    on = build_system(vehicle, liquid, slosh=True, gravity_roll_stiffness=True)
+    on = build_system(vehicle, liquid, slosh=True, gravity_roll_stiffness=True,
+                      fixed_liquid_inertia=fixed_liquid_inertia)
     tracks = road_tracks(road_spec, name=road, speed=vehicle.speed, duration=duration, dt=dt,
                          track_width=vehicle.track_width)
     u, t0 = case_road(tracks, on, road_type=road_spec["type"], dt=dt, window=window, ramp=ramp,
@@ -410,21 +429,39 @@ def reference_note(case: xr.Dataset) -> str:
             "half-car with the CFD's sloshing loads under the slosh-on motion, coupled_cfd = converged two-way")
 
 
+def motion_inertia(case: xr.Dataset) -> str:
+    """Fixed-liquid inertia of the motion-source half-car of a CFD case (its ``settings`` attr).
+
+    Cases run before ``halfcar.fixed_liquid_inertia`` existed (the committed data/raw/coupled of
+    2026-12-14) do not record it: their half-car had ``proportional``, the only model then.
+    """
+    import json
+    return str(json.loads(case.attrs.get("settings", "{}")).get("fixed_liquid_inertia", "proportional"))
+
+
 def coupled_stage(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: VehicleParameters,
                   liquids: Mapping[float, Mapping[str, LiquidParameters]], *, dt: float, g: float,
-                  settings: Mapping) -> tuple[xr.Dataset, xr.Dataset]:
-    """``ride.nc`` and ``ride_metrics.nc`` of the committed CFD cases (lag window: the first source's period)."""
+                  settings: Mapping, fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA
+                  ) -> tuple[xr.Dataset, xr.Dataset]:
+    """``ride.nc`` and ``ride_metrics.nc`` of the committed CFD cases (lag window: the first source's period).
+
+    The source entries use `fixed_liquid_inertia` (attr ``fixed_liquid_inertia``); the attr
+    ``motion_fixed_liquid_inertia`` says which inertia the half-car that gave the one-way motion had.
+    """
     import json
     first = next(iter(cases.values()))
     attrs = {"title": "sloshride coupled CFD-vehicle reference (issue 17)", "stage": "coupled",
              "cfd_reference_note": reference_note(first), "data_provenance": first.attrs.get("data_provenance", ""),
+             "fixed_liquid_inertia": fixed_liquid_inertia,
+             "motion_fixed_liquid_inertia": ", ".join(sorted({motion_inertia(c) for c in cases.values()})),
              "settings": json.dumps(dict(settings), sort_keys=True, default=str)}
-    ride = ride_dataset(cases, vehicle, liquids, dt=dt, g=g, attrs=attrs)
+    ride = ride_dataset(cases, vehicle, liquids, dt=dt, g=g, attrs=attrs, fixed_liquid_inertia=fixed_liquid_inertia)
     comparisons = {}
     for (fill, road), case in cases.items():
         lq = next(iter(liquids[fill].values()))
         period = 2 * np.pi / np.sqrt(lq.stiffness / lq.sloshing_mass)
-        comparisons[(fill, road)] = load_comparison(case, liquids[fill], period=period, g=g)
+        comparisons[(fill, road)] = load_comparison(case, liquids[fill], period=period, g=g,
+                                                    fixed_liquid_inertia=fixed_liquid_inertia)
     return ride, metrics_dataset(ride, comparisons, attrs=attrs)
 
 

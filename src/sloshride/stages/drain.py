@@ -67,8 +67,8 @@ def _check_range(fills: np.ndarray, times: np.ndarray, known: np.ndarray) -> Non
 
 def simulate_drain(params: xr.Dataset, *, method: str, tank: Tank, vehicle: halfcar.VehicleParameters,
                    tracks: np.ndarray, dt: float, initial_fill: float, flow_rate: float, segment: float,
-                   hold: str = "foh", gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral"
-                   ) -> xr.Dataset:
+                   hold: str = "foh", gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral",
+                   fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
     """Time histories (time) of a draining pass over the road `tracks` (2, n), with the fill."""
     n = tracks.shape[-1]
     time = np.arange(n) * dt
@@ -85,7 +85,8 @@ def simulate_drain(params: xr.Dataset, *, method: str, tank: Tank, vehicle: half
     x0, q_prev = None, None
     for i, (a, b) in enumerate(zip(starts, stops)):
         system = halfcar.build_system(vehicle, liquid_at(tank, mid_fill[i], p.isel(fill=i)), slosh=True,
-                                      gravity_roll_stiffness=gravity_roll_stiffness)
+                                      gravity_roll_stiffness=gravity_roll_stiffness,
+                                      fixed_liquid_inertia=fixed_liquid_inertia)
         q_static = halfcar.static_deflection(system)["q"]
         if x0 is None:
             initial: str | np.ndarray = "equilibrium"
@@ -155,7 +156,8 @@ def window_metrics(h: xr.Dataset, *, window: float) -> xr.Dataset:
 
 def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicle: halfcar.VehicleParameters,
                           tracks: np.ndarray, dt: float, windows: xr.Dataset, hold: str = "foh",
-                          gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral") -> xr.Dataset:
+                          gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral",
+                          fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
     """Each window again, with the fill frozen at the window's mean fill over the whole pass so far.
 
     Window i's frozen run drives the same road from t = 0 (from static equilibrium, like the drain), so
@@ -168,7 +170,8 @@ def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicl
     n_win = fills.size
     p = equivalent.interpolate(params, method, fills, tank.liquid_mass(fills))
     systems = [halfcar.build_system(vehicle, liquid_at(tank, fill, p.isel(fill=i)), slosh=True,
-                                    gravity_roll_stiffness=gravity_roll_stiffness) for i, fill in enumerate(fills)]
+                                    gravity_roll_stiffness=gravity_roll_stiffness,
+                                    fixed_liquid_inertia=fixed_liquid_inertia) for i, fill in enumerate(fills)]
     length = n_win * size + 1
 
     def reduce(out: dict[str, np.ndarray], sl: slice) -> dict[str, np.ndarray]:
@@ -188,8 +191,8 @@ def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicl
 
 def run_scenario(params: xr.Dataset, *, method: str, scenario: Mapping, road_spec: Mapping, road_name: str,
                  tank: Tank, vehicle: halfcar.VehicleParameters, dt: float, window: float, segment: float,
-                 output_dt: float, hold: str, gravity_roll_stiffness: bool, tyre_contact: str = "unilateral"
-                 ) -> xr.Dataset:
+                 output_dt: float, hold: str, gravity_roll_stiffness: bool, tyre_contact: str = "unilateral",
+                 fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
     """One draining pass: stored histories (every `output_dt`), window indicators, frozen-fill indicators."""
     flow = float(scenario["flow_rate"])
     if "duration" in scenario:
@@ -205,7 +208,8 @@ def run_scenario(params: xr.Dataset, *, method: str, scenario: Mapping, road_spe
     tracks = road_tracks(spec, name=road_name, speed=vehicle.speed, duration=duration, dt=dt,
                          track_width=vehicle.track_width)
     common = dict(method=method, tank=tank, vehicle=vehicle, tracks=tracks, dt=dt, hold=hold,
-                  gravity_roll_stiffness=gravity_roll_stiffness, tyre_contact=tyre_contact)
+                  gravity_roll_stiffness=gravity_roll_stiffness, tyre_contact=tyre_contact,
+                  fixed_liquid_inertia=fixed_liquid_inertia)
     h = simulate_drain(params, initial_fill=scenario["initial_fill"], flow_rate=flow, segment=segment, **common)
     windows = window_metrics(h, window=window)
     frozen = frozen_window_metrics(params, windows=windows, **common)

@@ -91,10 +91,12 @@ def liquid_at(tank: Tank, fill: float, p: xr.Dataset) -> halfcar.LiquidParameter
 
 def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehicleParameters,
                    roads: Mapping[str, Mapping], duration: float, dt: float, hold: str,
-                   gravity_roll_stiffness: bool, attrs: Mapping, tyre_contact: str = "unilateral") -> xr.Dataset:
+                   gravity_roll_stiffness: bool, attrs: Mapping, tyre_contact: str = "unilateral",
+                   fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
     """Time histories over (fill, road, slosh, time) for every scenario, simulated in one batch.
 
-    `tyre_contact` is the tyre law of :func:`sloshride.vehicle.simulate.simulate` (``unilateral``: lift-off).
+    `tyre_contact` is the tyre law of :func:`sloshride.vehicle.simulate.simulate` (``unilateral``: lift-off);
+    `fixed_liquid_inertia` that of :func:`sloshride.vehicle.halfcar.build_system`.
     """
     fills, names, sloshes = params.fill.values, list(roads), [0, 1]
     tracks = {n: road_tracks(roads[n], name=n, speed=vehicle.speed, duration=duration, dt=dt,
@@ -105,7 +107,8 @@ def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
         for n in names:
             for s in sloshes:
                 systems.append(halfcar.build_system(vehicle, liquid, slosh=bool(s),
-                                                    gravity_roll_stiffness=gravity_roll_stiffness))
+                                                    gravity_roll_stiffness=gravity_roll_stiffness,
+                                                    fixed_liquid_inertia=fixed_liquid_inertia))
                 inputs.append(tracks[n])
     out = simulate.simulate(systems, np.stack(inputs), dt, hold=hold, outputs=[*HISTORIES, "static_tyre_load_left"],
                             tyre_contact=tyre_contact)

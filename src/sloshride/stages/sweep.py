@@ -152,7 +152,8 @@ def road_spec(road_class: str, seed: int, *, coherence: str | float) -> dict:
 
 def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
                    vehicle: halfcar.VehicleParameters, hold: str, gravity_roll_stiffness: bool,
-                   settle_band: float, tyre_contact: str = "unilateral") -> xr.Dataset:
+                   settle_band: float, tyre_contact: str = "unilateral",
+                   fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
     """Indicators of the road cases of batch `batch` of the sweep `spec`, over (road_case, fill, slosh).
 
     Parameters
@@ -166,7 +167,7 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
         and optionally ``vehicle`` (lists of vehicle parameter values).
     batch : int
         Batch index, ``0 <= batch < spec["batches"]``.
-    tank, vehicle, hold, gravity_roll_stiffness, settle_band, tyre_contact
+    tank, vehicle, hold, gravity_roll_stiffness, settle_band, tyre_contact, fixed_liquid_inertia
         As in the half-car stage (:func:`sloshride.stages.ride.simulate_stage`,
         :func:`sloshride.stages.ride.metrics_dataset`). The vehicle's own speed is
         not used: speed only builds the road, and each road case has its own.
@@ -194,7 +195,8 @@ def simulate_batch(params: xr.Dataset, spec: Mapping, *, batch: int, tank: Tank,
     designs = design_points(spec)
     liquids = [ride.liquid_at(tank, f, params.sel(fill=f)) for f in fills]
     per_case = [halfcar.build_system(dataclasses.replace(vehicle, **design), liquid, slosh=bool(s),
-                                     gravity_roll_stiffness=gravity_roll_stiffness)
+                                     gravity_roll_stiffness=gravity_roll_stiffness,
+                                     fixed_liquid_inertia=fixed_liquid_inertia)
                 for design in designs for liquid in liquids for s in SLOSH]
     chunk = cases_per_chunk(fills.size, len(designs))
 

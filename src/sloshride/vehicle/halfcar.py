@@ -48,6 +48,11 @@ from ..tank import Tank, check_fill
 SPRUNG_MASS_MODES = ("frame_plus_liquid", "total")
 #: Tyre contact laws: a spring that can pull (``linear``) or one that carries load only in compression.
 TYRE_CONTACTS = ("linear", "unilateral")
+#: Roll inertia of the equivalent model's fixed mass (config ``halfcar.fixed_liquid_inertia``): its share
+#: ``(m0 / m) J`` of the frozen liquid's inertia, or the point mass ``m0 h0^2`` (docs/model/halfcar.md).
+FIXED_LIQUID_INERTIAS = ("proportional", "point_mass")
+#: Library default of the fixed part's inertia; equals the config schema's default (tested).
+DEFAULT_FIXED_LIQUID_INERTIA = "point_mass"
 
 #: Generalised coordinates, in the order of the mass, damping and stiffness matrices.
 DOF_NAMES = ("body_displacement", "roll_angle", "wheel_displacement_left", "wheel_displacement_right",
@@ -262,18 +267,39 @@ class HalfCarSystem:
     slosh: bool
     gravity_roll_stiffness: bool
     g: float
+    fixed_liquid_inertia: str
     vehicle: VehicleParameters = field(repr=False)
     liquid: LiquidParameters = field(repr=False)
 
 
+def fixed_part_inertia(liquid: LiquidParameters, fixed_liquid_inertia: str) -> float:
+    """Roll inertia ``J0`` about O of the equivalent model's fixed mass, kg m^2 (docs/model/halfcar.md).
+
+    ``"proportional"``: ``J0 = (m0 / m) J`` (its mass share of the frozen
+    liquid's inertia ``J``; 0 for an empty tank). ``"point_mass"``:
+    ``J0 = m0 h0^2``, the fixed mass as a point at ``h0`` (Abramson/Dodge);
+    with the circular-wall heights ``h0 = R`` this is ``m0 R^2``, what an
+    inviscid liquid in a circular tank transmits (its moment about O is
+    ``-R F_y``: the wall does not spin it).
+    """
+    _require(fixed_liquid_inertia in FIXED_LIQUID_INERTIAS, "halfcar.fixed_liquid_inertia", fixed_liquid_inertia,
+             f"allowed: {', '.join(FIXED_LIQUID_INERTIAS)}")
+    lq = liquid
+    if fixed_liquid_inertia == "point_mass":
+        return lq.fixed_mass * lq.fixed_height**2
+    return lq.rigid_roll_inertia * lq.fixed_mass / lq.liquid_mass if lq.liquid_mass > 0 else 0.0
+
+
 def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh: bool,
-                 gravity_roll_stiffness: bool = True, g: float = GRAVITY) -> HalfCarSystem:
+                 gravity_roll_stiffness: bool = True, g: float = GRAVITY,
+                 fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> HalfCarSystem:
     """Assemble the linearised half-car with the liquid rigid (``slosh=False``) or sloshing.
 
     Slosh off: the liquid is rigid, mass ``m`` at ``h_c``, roll inertia
     ``J = liquid.rigid_roll_inertia``. Slosh on: a fixed part of mass ``m0``
-    at ``h0`` with roll inertia ``(m0 / m) J`` plus the sloshing point mass
-    ``m1`` at ``h1``. With ``gravity_roll_stiffness=True`` the weight of every
+    at ``h0`` with roll inertia ``J0`` (:func:`fixed_part_inertia` of
+    `fixed_liquid_inertia`: ``(m0 / m) J`` or ``m0 h0^2``) plus the sloshing
+    point mass ``m1`` at ``h1``. With ``gravity_roll_stiffness=True`` the weight of every
     mass at height h in the rolled body gives ``-g sum(m h) theta`` (the
     ``kappa`` of the module docstring); with False and ``slosh=False`` the
     model is exactly the paper's Eqs. 16-21 with ``m_b = m_frame + m`` and
@@ -282,9 +308,10 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
     """
     m_frame, i_frame = vehicle.frame_mass(liquid), vehicle.frame_roll_inertia(liquid)
     lq = liquid
+    j0 = fixed_part_inertia(lq, fixed_liquid_inertia)  # checks the option whatever `slosh` is
     if slosh:
         m0, m1, h1, k1, c1 = lq.fixed_mass, lq.sloshing_mass, lq.sloshing_height, lq.stiffness, lq.damping
-        i_liquid = lq.rigid_roll_inertia * m0 / lq.liquid_mass if lq.liquid_mass > 0 else 0.0
+        i_liquid = j0
         gravity_moment = m0 * lq.fixed_height + m1 * h1
     else:
         m0, m1, h1, k1, c1 = lq.liquid_mass, 0.0, 0.0, 0.0, 0.0
@@ -317,7 +344,8 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
     static = _static_equilibrium(stiffness, active, vehicle, m_b, g)
     return HalfCarSystem(mass=mass, damping=damping, stiffness=stiffness, road_input=road_input, active=active,
                          a=a, b=b, c_out=c_out, d_out=d_out, static_tyre_load=static["tyre_load"], slosh=slosh,
-                         gravity_roll_stiffness=gravity_roll_stiffness, g=g, vehicle=vehicle, liquid=liquid)
+                         gravity_roll_stiffness=gravity_roll_stiffness, g=g, vehicle=vehicle, liquid=liquid,
+                         fixed_liquid_inertia=fixed_liquid_inertia)
 
 
 def _state_space(mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, road_input: np.ndarray,
