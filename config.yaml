@@ -244,3 +244,5 @@ coupled:
   work_dir: results/coupled_cases   # scratch OpenFOAM cases
   data_dir: data/raw/coupled        # committed copy read by the default run
   runtime_min: 30            # resources.runtime per case
+  agreement_roll_rms: 0.05   # findings: "good enough" = |r.m.s. roll error| against coupled_cfd <= 5 % ...
+  agreement_peak_ltr: 0.10   # ... and |peak |LTR| error| <= 10 %

@@ -71,8 +71,8 @@ def coupled_error(fill: float, road: np.ndarray, dt: float, *, fluid_inertia: st
     """Roll error of the coupled solution with an `fluid_inertia` stand-in against the monolithic half-car
     with `halfcar_inertia` (default: the same option)."""
     lq = liquid(fill)
-    reference = sim.simulate(build_system(VEHICLE, lq, slosh=True, fixed_liquid_inertia=halfcar_inertia or fluid_inertia),
-                             road[None], dt, outputs=["roll_angle"])
+    monolithic = build_system(VEHICLE, lq, slosh=True, fixed_liquid_inertia=halfcar_inertia or fluid_inertia)
+    reference = sim.simulate(monolithic, road[None], dt, outputs=["roll_angle"])
     res = couple(build_system(VEHICLE, lq, slosh=False), road, dt,
                  EquivalentFluid(lq, fixed_liquid_inertia=fluid_inertia), case=f"fill {fill}",
                  **{"tolerance": 1e-10, "max_iterations": 60, **kw})

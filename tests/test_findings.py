@@ -123,3 +123,37 @@ def test_road_table_reads_the_record_the_model_and_the_indicators():
     row = findings.road_table(h, m, roads, track_width=0.75).splitlines()[2]
     assert row == ("| rough | class E, isotropic | 21.2 mm, 1.62 deg (model 24.3 mm, 1.86 deg) | 0.5 | 2.00 -> 2.50 | "
                    "0.50 -> 1.00 | 0.20 -> 1.00 |")
+
+
+def test_coupled_blocks_judge_each_model_by_the_named_thresholds():
+    # two roads x two fills; one case without a coupled reference (one-way only): hand-made errors -> the verdict
+    coords = {"model": ["frozen", "theory", "theory_proportional", "one_way_cfd", "coupled_cfd"],
+              "fill": [0.1, 0.9], "road": ["bump", "iso_E"], "reference": ["coupled_cfd", "one_way_cfd"]}
+    m = xr.Dataset(coords=coords, attrs={"fixed_liquid_inertia": "point_mass", "cfd_reference_note": "CFD: test"})
+    shape = (5, 2, 2, 2)
+    roll, ltr = np.zeros(shape), np.zeros(shape)
+    roll[1, 0, 0, 0], ltr[1, 0, 0, 0] = 0.117, 0.007  # theory, bump 0.1: roll outside 5 %
+    roll[1, 1, 0, 0], ltr[1, 1, 0, 0] = -0.05, 0.10  # theory, bump 0.9: both exactly on the thresholds -> inside
+    roll[0, :, :, 0], ltr[0, 1, 1, 0] = 0.01, -0.101  # frozen: iso_E 0.9 LTR just outside
+    roll[2, 1, 1, 0] = 0.051  # theory_proportional, iso_E 0.9: roll just outside
+    roll[:, 0, 1, 0] = ltr[:, 0, 1, 0] = np.nan  # iso_E 0.1 has no coupled reference
+    m["roll_rms_error"] = (("model", "fill", "road", "reference"), roll)
+    m["peak_ltr_error"] = (("model", "fill", "road", "reference"), ltr)
+    m["roll_nrmse"] = (("model", "fill", "road", "reference"), np.full(shape, 0.0123))
+    m["cfd_status"] = (("fill", "road"), [["converged", "one_way"], ["converged", "converged"]])
+    m["lift_off_time_unilateral"] = (("fill", "road"), [[0.037, 0.0], [0.0, 0.0]])
+    verdict = findings.coupled_verdict(m, models=["theory", "theory_proportional", "frozen"], roll_rms=0.05,
+                                       peak_ltr=0.10).splitlines()
+    assert "|r.m.s. roll error| <= 5 %" in verdict[0] and "<= 10 %" in verdict[0] and "`point_mass`" in verdict[0]
+    assert verdict[2:] == [
+        "- `theory`: good enough at bump 0.9, iso_E 0.9; not at bump 0.1 (roll +11.7 %, LTR +0.7 %).",
+        "- `theory_proportional`: good enough at bump 0.1, bump 0.9; not at iso_E 0.9 (roll +5.1 %, LTR +0.0 %).",
+        "- `frozen`: good enough at bump 0.1, bump 0.9; not at iso_E 0.9 (roll +1.0 %, LTR -10.1 %).",
+        "- No coupled reference (errors n/a): iso_E 0.1 (one-way only).",
+    ]
+    table = findings.coupled_agreement(m, roll_rms=0.05, peak_ltr=0.10)
+    rows = [ln for ln in table.splitlines() if ln.startswith("| bump | 0.1") or ln.startswith("| iso_E | 0.1")]
+    assert rows == ["| bump | 0.1 | converged | 0.037 | +1.0 % / +0.0 % / 0.012 | +11.7 % / +0.7 % / 0.012 | "
+                    "+0.0 % / +0.0 % / 0.012 |",
+                    "| iso_E | 0.1 | one-way only | 0.000 | n/a | n/a | n/a |"]
+    assert "CFD: test" in table

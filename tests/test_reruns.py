@@ -57,7 +57,8 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
 def test_one_key_reruns_only_its_readers(workdir, tmp_path, key, value, expected):
     jobs = scheduled(workdir, tmp_path, key, value)
     assert set(jobs) - {"all"} == expected, jobs
-    if key.startswith("halfcar.vehicle.") or key == "halfcar.fixed_liquid_inertia":  # every parameter source and every drain scenario, not some
+    # every parameter source and every drain scenario, not some
+    if key.startswith("halfcar.vehicle.") or key == "halfcar.fixed_liquid_inertia":
         config = yaml.safe_load((workdir / "config.yaml").read_text())
         assert jobs["simulate_halfcar"] == len(config["halfcar"]["sources"])
         assert jobs["simulate_drain"] == len(config["drain"]["scenarios"])

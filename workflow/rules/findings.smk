@@ -2,6 +2,11 @@
 # README.md and docs/findings.md quote these blocks; tests/test_findings.py checks they agree.
 
 
+def coupled_setting(key):
+    """config `coupled.<key>` for the coupled blocks; None when the config has no coupled stage."""
+    return config["coupled"][key] if "coupled" in config else None
+
+
 rule findings:
     input:
         halfcar=expand("results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]),
@@ -14,6 +19,7 @@ rule findings:
         road_histories=f"results/halfcar/{findings_road_source()}.nc",
         table3="data/paper/table3_coefficients.csv",
         table4="results/parameters/paper_table4.nc",
+        coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),
     output:
         report(
             "results/summary/findings.md",
@@ -35,5 +41,8 @@ rule findings:
         road_source=findings_road_source(),
         roads=config["roads"],
         track_width=config["halfcar"]["vehicle"]["track_width"],
+        coupled_sources=coupled_setting("sources"),
+        agreement_roll_rms=coupled_setting("agreement_roll_rms"),
+        agreement_peak_ltr=coupled_setting("agreement_peak_ltr"),
     script:
         "../scripts/findings.py"

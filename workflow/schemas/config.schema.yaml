@@ -475,6 +475,10 @@ properties:
       work_dir: {type: string, default: results/coupled_cases, description: "scratch OpenFOAM cases"}
       data_dir: {type: string, default: data/raw/coupled, description: "committed CFD histories the default run reads"}
       runtime_min: {type: integer, minimum: 1, default: 30, description: "resources.runtime per case, min"}
+      agreement_roll_rms: {type: number, exclusiveMinimum: 0, default: 0.05,
+                           description: "findings: an equivalent model is good enough where |r.m.s. roll error| against coupled_cfd is at most this (fraction)"}
+      agreement_peak_ltr: {type: number, exclusiveMinimum: 0, default: 0.10,
+                           description: "findings: ... and |peak |LTR| error| against coupled_cfd at most this (fraction)"}
   cfd:
     type: object
     additionalProperties: false

@@ -9,7 +9,8 @@ from sloshride.stages import extraction, findings
 
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
-         method: str, thresholds: dict, road_source: str, roads: dict, track_width: float) -> None:
+         method: str, thresholds: dict, road_source: str, roads: dict, track_width: float,
+         coupled_sources: list[str] | None, agreement_roll_rms: float | None, agreement_peak_ltr: float | None) -> None:
     text = findings.findings_markdown(
         dataset=dataset, provenance=provenance,
         halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
@@ -19,7 +20,10 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         drains={s: xr.open_dataset(p) for s, p in zip(scenarios, inputs.drains, strict=True)},
         moments=xr.open_dataset(inputs.moments), table3=extraction.paper_table(inputs.table3),
         table4=xr.open_dataset(inputs.table4), road_source=road_source,
-        road_histories=xr.open_dataset(inputs.road_histories), roads=roads, track_width=track_width)
+        road_histories=xr.open_dataset(inputs.road_histories), roads=roads, track_width=track_width,
+        coupled=xr.open_dataset(inputs.coupled[0]) if inputs.coupled else None,
+        coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
+                          "agreement_peak_ltr": agreement_peak_ltr})
     Path(output).write_text(text)
 
 

@@ -340,6 +340,7 @@ def metrics_dataset(ride: xr.Dataset, comparisons: Mapping[tuple[float, str], Ma
     span = ref_roll.max("time") - ref_roll.min("time")
     ds["roll_nrmse"] = (np.sqrt(((roll - ref_roll) ** 2).mean("time", skipna=True)) / span).assign_attrs(
         units="1", long_name="r.m.s. roll difference / range of the reference roll")
+    ds["cfd_status"], ds["lift_off_time_unilateral"] = ride.cfd_status, ride.lift_off_time_unilateral
     sources = list(next(iter(comparisons.values())))
     stats = ("nrmse", "peak_error", "lag", "correlation")
     arr = np.full((len(sources), ride.fill.size, ride.road.size, len(COMPARED), len(stats)), np.nan)

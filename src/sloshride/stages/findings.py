@@ -122,6 +122,77 @@ def halfcar_agreement(a: xr.Dataset, b: xr.Dataset, *, names: tuple[str, str]) -
             "of r.m.s. roll, suspension deflection and dynamic tyre load (every road and fill).")
 
 
+#: Models of ``ride_metrics.nc`` that are CFD references, not models judged against them.
+CFD_REFERENCES = ("coupled_cfd", "one_way_cfd")
+#: Why a case has no coupled reference, by ``cfd_status``.
+NO_REFERENCE = {"not_converged": "not converged", "one_way": "one-way only", "incomplete": "incomplete"}
+
+
+def _coupled_judged(m: xr.Dataset, *, roll_rms: float, peak_ltr: float, reference: str):
+    """(model, road, fill, roll error, LTR error, within both thresholds) over the cases with a reference."""
+    for model in (str(x) for x in m.model.values if str(x) not in CFD_REFERENCES):
+        for road in m.road.values:
+            for fill in m.fill.values:
+                q = m.sel(model=model, road=road, fill=fill, reference=reference)
+                er, el = float(q.roll_rms_error), float(q.peak_ltr_error)
+                if np.isfinite(er) and np.isfinite(el):
+                    yield model, str(road), float(fill), er, el, abs(er) <= roll_rms and abs(el) <= peak_ltr
+
+
+def _case_label(road: str, fill: float) -> str:
+    return f"{road} {fill:g}"
+
+
+def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, peak_ltr: float,
+                    reference: str = "coupled_cfd") -> str:
+    """One sentence per model: the (road, fill) cases within both thresholds against `reference`, the others with
+    their errors, and the cases without a reference named by their CFD status (``ride_metrics.nc``)."""
+    judged = list(_coupled_judged(m, roll_rms=roll_rms, peak_ltr=peak_ltr, reference=reference))
+    lines = [f"Equivalent model against `{reference}` (converged two-way CFD-vehicle solution), good enough = "
+             f"|r.m.s. roll error| <= {100 * roll_rms:g} % and |peak abs(LTR) error| <= {100 * peak_ltr:g} %; "
+             f"half-car fixed-liquid inertia `{m.attrs.get('fixed_liquid_inertia', '?')}`:", ""]
+    for model in models:
+        rows = [r for r in judged if r[0] == model]
+        good = [_case_label(r[1], r[2]) for r in rows if r[5]]
+        bad = [f"{_case_label(r[1], r[2])} (roll {_pct(r[3])}, LTR {_pct(r[4])})" for r in rows if not r[5]]
+        lines.append(f"- `{model}`: good enough at {', '.join(good)}" if good else f"- `{model}`: good enough nowhere")
+        lines[-1] += f"; not at {', '.join(bad)}." if bad else "."
+    missing = [f"{_case_label(str(r), float(f))} ({NO_REFERENCE.get(str(s), str(s))})"
+               for r in m.road.values for f in m.fill.values
+               if (s := m.cfd_status.sel(road=r, fill=f).item()) != "converged"]
+    if missing:
+        lines.append(f"- No coupled reference (errors n/a): {', '.join(missing)}.")
+    return "\n".join(lines)
+
+
+def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
+    """Errors of every model against `reference` per (road, fill): r.m.s. roll / peak |LTR| / roll NRMSE."""
+    models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
+    rows = []
+    for road in m.road.values:
+        for fill in m.fill.values:
+            status = str(m.cfd_status.sel(road=road, fill=fill).item())
+            cells = []
+            for model in models:
+                q = m.sel(model=model, road=road, fill=fill, reference=reference)
+                er, el, nr = float(q.roll_rms_error), float(q.peak_ltr_error), float(q.roll_nrmse)
+                cells.append("n/a" if not np.isfinite(er) else f"{_pct(er)} / {_pct(el)} / {nr:.3f}")
+            rows.append([str(road), f"{fill:g}", NO_REFERENCE.get(status, status),
+                         f"{float(m.lift_off_time_unilateral.sel(road=road, fill=fill)):.3f}", *cells])
+    return _table(["road", "fill", "CFD case", "lift-off (s)", *(f"`{x}`" for x in models)], rows)
+
+
+def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float) -> str:
+    """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model."""
+    models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
+    note = ("Errors against `coupled_cfd` (model minus reference over reference), per cell r.m.s. roll / peak "
+            "abs(LTR) / roll NRMSE (r.m.s. roll difference over the reference roll's range); `lift-off` = time a "
+            "wheel of the unilateral half-car leaves the ground in the case window; `<source>_<option>` = that "
+            f"source with the other fixed-liquid inertia. {m.attrs.get('cfd_reference_note', '')}.")
+    return "\n".join([note, "", coupled_table(m), "",
+                      coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr)])
+
+
 def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str) -> str:
     """Identified first mode (``method``) against linear theory at every identified fill."""
     p = params.sel({"identification": method})
@@ -229,7 +300,8 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
                       table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
                       road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
-                      track_width: float | None = None) -> str:
+                      track_width: float | None = None, coupled: xr.Dataset | None = None,
+                      coupled_settings: Mapping | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -244,6 +316,12 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
         parts += ["## Half-car: two sources", "",
                   block("halfcar-agreement", halfcar_agreement(halfcar[dataset], halfcar["theory"],
                                                                names=(dataset, "theory"))), ""]
+    if coupled is not None:
+        c = coupled_settings
+        thresholds = {"roll_rms": c["agreement_roll_rms"], "peak_ltr": c["agreement_peak_ltr"]}
+        parts += ["## Coupled CFD-vehicle reference: the equivalent model against the CFD in the loop", "",
+                  block("coupled-agreement", coupled_agreement(coupled, **thresholds)), "",
+                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), ""]
     parts += [f"## Identification (`{method}`) vs linear theory", "",
               block("identification", identification_table(params, theory, method=method)), "",
               *(["", block("paper-method", paper_method_sentence(params))]
