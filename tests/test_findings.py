@@ -9,12 +9,14 @@ from sloshride.stages import findings
 
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
-    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement"},
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
-                        "identification", "paper-method", "validation", "frequencies", "paper-tables"},
+                        "identification", "paper-method", "validation", "frequencies", "paper-tables",
+                        "coupled-verdict"},
+    "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way"},
 }
-SYNC = ("python -m sloshride.stages.findings --sync README.md docs/results.md docs/findings.md "
-        "results/summary/findings.md")
+SYNC = ("python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md "
+        "docs/findings.md results/summary/findings.md")
 
 
 @pytest.fixture(scope="module")
@@ -60,8 +62,11 @@ def test_sync_rewrites_quoted_blocks_and_copies_generated_files(tmp_path):
     assert copy.read_text() == source.read_text()
     assert findings.sync([readme, copy], source) == []  # idempotent
     readme.write_text(findings.block("gone", "x"))
+    fresh = tmp_path / "fresh.md"
+    fresh.write_text(findings.block("a", "old A"))
     with pytest.raises(ValueError, match=r"blocks \['gone'\] are not in"):
-        findings.sync([readme], source)
+        findings.sync([fresh, readme], source)
+    assert fresh.read_text() == findings.block("a", "old A")  # nothing written when a later target is bad
 
 
 def test_halfcar_table_reads_the_indicators_it_names():

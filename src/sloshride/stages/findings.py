@@ -6,11 +6,12 @@ Each table is a named block::
     ...
     <!-- /findings:NAME -->
 
-``results/summary/findings.md`` (rule ``findings``) holds every block; README.md, docs/results.md and
-docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a quoted block differs from
+``results/summary/findings.md`` (rule ``findings``) holds every block; README.md, docs/results.md,
+docs/model/coupled.md and docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a quoted block differs from
 the generated one. After a change that moves the numbers, rewrite the quotes from a fresh run::
 
-    python -m sloshride.stages.findings --sync README.md docs/results.md docs/findings.md results/summary/findings.md
+    python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md docs/findings.md \
+        results/summary/findings.md
 
 (every argument but the last is rewritten; the last is the generated file). A target that starts with the
 generated header (docs/findings.md) becomes a copy of the whole generated file.
@@ -182,6 +183,38 @@ def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
     return _table(["road", "fill", "CFD case", "lift-off (s)", *(f"`{x}`" for x in models)], rows)
 
 
+def one_way_loads_table(m: xr.Dataset) -> str:
+    """One-way check (``one_way_sloshing_error``): each source's sloshing loads against the CFD's, same motion."""
+    e = m.one_way_sloshing_error
+    rows = []
+    for road in m.road.values:
+        for fill in m.fill.values:
+            for src in m.source.values:
+                q = e.sel(road=road, fill=fill, source=src)
+
+                def v(load, stat, q=q):
+                    return float(q.sel(load=load, statistic=stat))
+                rows.append([str(road), f"{fill:g}", str(src), f"{v('lateral_force', 'nrmse'):.3f}",
+                             f"{v('roll_moment', 'nrmse'):.3f}", _pct(v("lateral_force", "peak_error"), 0),
+                             _pct(v("roll_moment", "peak_error"), 0), f"{v('lateral_force', 'lag'):+.3f}",
+                             f"{v('lateral_force', 'correlation'):.2f}"])
+    return _table(["road", "fill", "source", "NRMSE F_y", "NRMSE M_x", "peak err F_y", "peak err M_x",
+                   "lag F_y (s)", "corr F_y"], rows)
+
+
+def coupled_one_way(m: xr.Dataset) -> str:
+    """The one-way block: ride errors against ``one_way_cfd`` and the sloshing-load comparison."""
+    return "\n".join([
+        "Ride errors against `one_way_cfd` (the half-car with the CFD's sloshing loads of the one-way run, i.e. under "
+        f"the motion of the `{m.attrs.get('motion_fixed_liquid_inertia', '?')}` motion-source half-car: one "
+        "unrelaxed iteration, not a coupled solution); cells as in `coupled-agreement`:", "",
+        coupled_table(m, reference="one_way_cfd"), "",
+        "Sloshing loads under the same motion (`one_way_sloshing_error`; model's sloshing part = its total minus "
+        "the frozen liquid's rigid part (C3), with the fixed-liquid inertia "
+        f"`{m.attrs.get('fixed_liquid_inertia', '?')}`; NRMSE over the CFD's range, peak error relative to the CFD's "
+        "peak, lag > 0 when the model is late):", "", one_way_loads_table(m)])
+
+
 def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float) -> str:
     """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model."""
     models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
@@ -321,7 +354,8 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
         thresholds = {"roll_rms": c["agreement_roll_rms"], "peak_ltr": c["agreement_peak_ltr"]}
         parts += ["## Coupled CFD-vehicle reference: the equivalent model against the CFD in the loop", "",
                   block("coupled-agreement", coupled_agreement(coupled, **thresholds)), "",
-                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), ""]
+                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), "",
+                  block("coupled-one-way", coupled_one_way(coupled)), ""]
     parts += [f"## Identification (`{method}`) vs linear theory", "",
               block("identification", identification_table(params, theory, method=method)), "",
               *(["", block("paper-method", paper_method_sentence(params))]
@@ -342,8 +376,8 @@ def sync(targets: Sequence[Path], source: Path) -> list[str]:
     """Rewrite the blocks of each target from ``source``; returns the names rewritten. See the module doc."""
     text = source.read_text()
     generated = blocks(text)
-    changed = []
-    for target in targets:
+    rewritten = {}
+    for target in targets:  # every target checked before any is written: a bad one leaves all untouched
         old = target.read_text() if target.exists() else HEADER
         if old.startswith(HEADER):
             new = text
@@ -353,9 +387,10 @@ def sync(targets: Sequence[Path], source: Path) -> list[str]:
                 raise ValueError(f"{target}: blocks {missing} are not in {source}; generated: {sorted(generated)}")
             new = BLOCK.sub(lambda m: block(m.group("name"), generated[m.group("name")]), old)
         if new != old:
-            target.write_text(new)
-            changed.append(str(target))
-    return changed
+            rewritten[target] = new
+    for target, new in rewritten.items():
+        target.write_text(new)
+    return [str(t) for t in rewritten]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
