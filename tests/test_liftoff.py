@@ -143,7 +143,10 @@ def _event_reference(system, t_eval: np.ndarray, road) -> dict[str, np.ndarray]:
 
 @pytest.mark.parametrize("height", [0.07])
 def test_switched_scheme_converges_to_the_event_driven_reference(height):
-    system = build_system(VehicleParameters(), sloshing(0.1), slosh=True)
+    # proportional fixed-liquid inertia: with point_mass (J0 0.24 kg m^2 larger of 90) this bump makes the right
+    # wheel graze the ground at t = 1.927 s, where the event-driven reference below re-triggers its event at every
+    # restart and never advances; the switched scheme does not depend on the inertia model
+    system = build_system(VehicleParameters(), sloshing(0.1), slosh=True, fixed_liquid_inertia="proportional")
     t_ref = np.arange(0, 3001) * 1e-3
 
     def road(t):

@@ -7,8 +7,9 @@ Each table is a named block::
     <!-- /findings:NAME -->
 
 ``results/summary/findings.md`` (rule ``findings``) holds every block; README.md, docs/results.md,
-docs/model/coupled.md and docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a quoted block differs from
-the generated one. After a change that moves the numbers, rewrite the quotes from a fresh run::
+docs/model/coupled.md and docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a
+quoted block differs from the generated one. After a change that moves the numbers, rewrite the quotes from a
+fresh run::
 
     python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md docs/findings.md \
         results/summary/findings.md
