@@ -11,7 +11,7 @@ from sloshride.vehicle import halfcar
 log = logging.getLogger(__name__)
 
 #: The halfcar config keys this stage reads (the rule passes each as its own param).
-SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "tyre_contact", "settle_band")
+SETTINGS = ("vehicle", "hold", "gravity_roll_stiffness", "fixed_liquid_inertia", "tyre_contact", "settle_band")
 
 
 def main(parameters: list[str], output: str, *, name: str, batch: int, spec: dict, sources: dict, settings: dict,
@@ -21,7 +21,8 @@ def main(parameters: list[str], output: str, *, name: str, batch: int, spec: dic
     ds = sweep.simulate_batch(p, spec, batch=batch, tank=tank_,
                               vehicle=halfcar.VehicleParameters.from_config(settings["vehicle"]), hold=settings["hold"],
                               gravity_roll_stiffness=settings["gravity_roll_stiffness"],
-                              settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"])
+                              settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"],
+                              fixed_liquid_inertia=settings["fixed_liquid_inertia"])
     ds.attrs.update(title=f"sloshride sweep {name}, batch {batch} of {spec['batches']} (gathered into "
                           f"results/sweep/{name}.nc)", stage="sweep", sweep=name, batch=batch,
                     parameter_source=", ".join(sources),

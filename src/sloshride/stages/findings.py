@@ -6,11 +6,13 @@ Each table is a named block::
     ...
     <!-- /findings:NAME -->
 
-``results/summary/findings.md`` (rule ``findings``) holds every block; README.md, docs/results.md and
-docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a quoted block differs from
-the generated one. After a change that moves the numbers, rewrite the quotes from a fresh run::
+``results/summary/findings.md`` (rule ``findings``) holds every block; README.md, docs/results.md,
+docs/model/coupled.md and docs/findings.md quote blocks by name, and ``tests/test_findings.py`` fails when a
+quoted block differs from the generated one. After a change that moves the numbers, rewrite the quotes from a
+fresh run::
 
-    python -m sloshride.stages.findings --sync README.md docs/results.md docs/findings.md results/summary/findings.md
+    python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md docs/findings.md \
+        results/summary/findings.md
 
 (every argument but the last is rewritten; the last is the generated file). A target that starts with the
 generated header (docs/findings.md) becomes a copy of the whole generated file.
@@ -123,6 +125,109 @@ def halfcar_agreement(a: xr.Dataset, b: xr.Dataset, *, names: tuple[str, str]) -
             "of r.m.s. roll, suspension deflection and dynamic tyre load (every road and fill).")
 
 
+#: Models of ``ride_metrics.nc`` that are CFD references, not models judged against them.
+CFD_REFERENCES = ("coupled_cfd", "one_way_cfd")
+#: Why a case has no coupled reference, by ``cfd_status``.
+NO_REFERENCE = {"not_converged": "not converged", "one_way": "one-way only", "incomplete": "incomplete"}
+
+
+def _coupled_judged(m: xr.Dataset, *, roll_rms: float, peak_ltr: float, reference: str):
+    """(model, road, fill, roll error, LTR error, within both thresholds) over the cases with a reference."""
+    for model in (str(x) for x in m.model.values if str(x) not in CFD_REFERENCES):
+        for road in m.road.values:
+            for fill in m.fill.values:
+                q = m.sel(model=model, road=road, fill=fill, reference=reference)
+                er, el = float(q.roll_rms_error), float(q.peak_ltr_error)
+                if np.isfinite(er) and np.isfinite(el):
+                    yield model, str(road), float(fill), er, el, abs(er) <= roll_rms and abs(el) <= peak_ltr
+
+
+def _case_label(road: str, fill: float) -> str:
+    return f"{road} {fill:g}"
+
+
+def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, peak_ltr: float,
+                    reference: str = "coupled_cfd") -> str:
+    """One sentence per model: the (road, fill) cases within both thresholds against `reference`, the others with
+    their errors, and the cases without a reference named by their CFD status (``ride_metrics.nc``)."""
+    judged = list(_coupled_judged(m, roll_rms=roll_rms, peak_ltr=peak_ltr, reference=reference))
+    lines = [f"Equivalent model against `{reference}` (converged two-way CFD-vehicle solution), good enough = "
+             f"|r.m.s. roll error| <= {100 * roll_rms:g} % and |peak abs(LTR) error| <= {100 * peak_ltr:g} %; "
+             f"half-car fixed-liquid inertia `{m.attrs.get('fixed_liquid_inertia', '?')}`:", ""]
+    for model in models:
+        rows = [r for r in judged if r[0] == model]
+        good = [_case_label(r[1], r[2]) for r in rows if r[5]]
+        bad = [f"{_case_label(r[1], r[2])} (roll {_pct(r[3])}, LTR {_pct(r[4])})" for r in rows if not r[5]]
+        lines.append(f"- `{model}`: good enough at {', '.join(good)}" if good else f"- `{model}`: good enough nowhere")
+        lines[-1] += f"; not at {', '.join(bad)}." if bad else "."
+    missing = [f"{_case_label(str(r), float(f))} ({NO_REFERENCE.get(str(s), str(s))})"
+               for r in m.road.values for f in m.fill.values
+               if (s := m.cfd_status.sel(road=r, fill=f).item()) != "converged"]
+    if missing:
+        lines.append(f"- No coupled reference (errors n/a): {', '.join(missing)}.")
+    return "\n".join(lines)
+
+
+def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
+    """Errors of every model against `reference` per (road, fill): r.m.s. roll / peak |LTR| / roll NRMSE."""
+    models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
+    rows = []
+    for road in m.road.values:
+        for fill in m.fill.values:
+            status = str(m.cfd_status.sel(road=road, fill=fill).item())
+            cells = []
+            for model in models:
+                q = m.sel(model=model, road=road, fill=fill, reference=reference)
+                er, el, nr = float(q.roll_rms_error), float(q.peak_ltr_error), float(q.roll_nrmse)
+                cells.append("n/a" if not np.isfinite(er) else f"{_pct(er)} / {_pct(el)} / {nr:.3f}")
+            rows.append([str(road), f"{fill:g}", NO_REFERENCE.get(status, status),
+                         f"{float(m.lift_off_time_unilateral.sel(road=road, fill=fill)):.3f}", *cells])
+    return _table(["road", "fill", "CFD case", "lift-off (s)", *(f"`{x}`" for x in models)], rows)
+
+
+def one_way_loads_table(m: xr.Dataset) -> str:
+    """One-way check (``one_way_sloshing_error``): each source's sloshing loads against the CFD's, same motion."""
+    e = m.one_way_sloshing_error
+    rows = []
+    for road in m.road.values:
+        for fill in m.fill.values:
+            for src in m.source.values:
+                q = e.sel(road=road, fill=fill, source=src)
+
+                def v(load, stat, q=q):
+                    return float(q.sel(load=load, statistic=stat))
+                rows.append([str(road), f"{fill:g}", str(src), f"{v('lateral_force', 'nrmse'):.3f}",
+                             f"{v('roll_moment', 'nrmse'):.3f}", _pct(v("lateral_force", "peak_error"), 0),
+                             _pct(v("roll_moment", "peak_error"), 0), f"{v('lateral_force', 'lag'):+.3f}",
+                             f"{v('lateral_force', 'correlation'):.2f}"])
+    return _table(["road", "fill", "source", "NRMSE F_y", "NRMSE M_x", "peak err F_y", "peak err M_x",
+                   "lag F_y (s)", "corr F_y"], rows)
+
+
+def coupled_one_way(m: xr.Dataset) -> str:
+    """The one-way block: ride errors against ``one_way_cfd`` and the sloshing-load comparison."""
+    return "\n".join([
+        "Ride errors against `one_way_cfd` (the half-car with the CFD's sloshing loads of the one-way run, i.e. under "
+        f"the motion of the `{m.attrs.get('motion_fixed_liquid_inertia', '?')}` motion-source half-car: one "
+        "unrelaxed iteration, not a coupled solution); cells as in `coupled-agreement`:", "",
+        coupled_table(m, reference="one_way_cfd"), "",
+        "Sloshing loads under the same motion (`one_way_sloshing_error`; model's sloshing part = its total minus "
+        "the frozen liquid's rigid part (C3), with the fixed-liquid inertia "
+        f"`{m.attrs.get('fixed_liquid_inertia', '?')}`; NRMSE over the CFD's range, peak error relative to the CFD's "
+        "peak, lag > 0 when the model is late):", "", one_way_loads_table(m)])
+
+
+def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float) -> str:
+    """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model."""
+    models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
+    note = ("Errors against `coupled_cfd` (model minus reference over reference), per cell r.m.s. roll / peak "
+            "abs(LTR) / roll NRMSE (r.m.s. roll difference over the reference roll's range); `lift-off` = time a "
+            "wheel of the unilateral half-car leaves the ground in the case window; `<source>_<option>` = that "
+            f"source with the other fixed-liquid inertia. {m.attrs.get('cfd_reference_note', '')}.")
+    return "\n".join([note, "", coupled_table(m), "",
+                      coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr)])
+
+
 def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str) -> str:
     """Identified first mode (``method``) against linear theory at every identified fill."""
     p = params.sel({"identification": method})
@@ -230,7 +335,8 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
                       table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
                       road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
-                      track_width: float | None = None) -> str:
+                      track_width: float | None = None, coupled: xr.Dataset | None = None,
+                      coupled_settings: Mapping | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -245,6 +351,13 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
         parts += ["## Half-car: two sources", "",
                   block("halfcar-agreement", halfcar_agreement(halfcar[dataset], halfcar["theory"],
                                                                names=(dataset, "theory"))), ""]
+    if coupled is not None:
+        c = coupled_settings
+        thresholds = {"roll_rms": c["agreement_roll_rms"], "peak_ltr": c["agreement_peak_ltr"]}
+        parts += ["## Coupled CFD-vehicle reference: the equivalent model against the CFD in the loop", "",
+                  block("coupled-agreement", coupled_agreement(coupled, **thresholds)), "",
+                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), "",
+                  block("coupled-one-way", coupled_one_way(coupled)), ""]
     parts += [f"## Identification (`{method}`) vs linear theory", "",
               block("identification", identification_table(params, theory, method=method)), "",
               *(["", block("paper-method", paper_method_sentence(params))]
@@ -265,8 +378,8 @@ def sync(targets: Sequence[Path], source: Path) -> list[str]:
     """Rewrite the blocks of each target from ``source``; returns the names rewritten. See the module doc."""
     text = source.read_text()
     generated = blocks(text)
-    changed = []
-    for target in targets:
+    rewritten = {}
+    for target in targets:  # every target checked before any is written: a bad one leaves all untouched
         old = target.read_text() if target.exists() else HEADER
         if old.startswith(HEADER):
             new = text
@@ -276,9 +389,10 @@ def sync(targets: Sequence[Path], source: Path) -> list[str]:
                 raise ValueError(f"{target}: blocks {missing} are not in {source}; generated: {sorted(generated)}")
             new = BLOCK.sub(lambda m: block(m.group("name"), generated[m.group("name")]), old)
         if new != old:
-            target.write_text(new)
-            changed.append(str(target))
-    return changed
+            rewritten[target] = new
+    for target, new in rewritten.items():
+        target.write_text(new)
+    return [str(t) for t in rewritten]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
