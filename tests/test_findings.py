@@ -9,11 +9,11 @@ from sloshride.stages import findings
 
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
-    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict"},
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
                         "coupled-verdict"},
-    "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way"},
+    "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way", "coupled-resolution"},
 }
 SYNC = ("python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md "
         "docs/findings.md results/summary/findings.md")
@@ -162,3 +162,17 @@ def test_coupled_blocks_judge_each_model_by_the_named_thresholds():
                     "+0.0 % / +0.0 % / 0.012 |",
                     "| iso_E | 0.1 | one-way only | 0.000 | n/a | n/a | n/a |"]
     assert "CFD: test" in table
+
+
+def test_coupled_resolution_block_reports_the_largest_change_per_variant():
+    rows = [{"case": "bump/fill_0.100", "variant": "fine", "cell_size": 0.0066, "scale": 20.0,
+             "roll_moment_nrmse": 0.01, "roll_rms_change": -0.02, "peak_ltr_change": 0.001},
+            {"case": "iso_E/fill_0.900", "variant": "fine", "cell_size": 0.0066, "scale": 20.0,
+             "roll_moment_nrmse": 0.03, "roll_rms_change": 0.005, "peak_ltr_change": -0.004},
+            {"case": "bump/fill_0.500", "variant": "probe", "cell_size": 0.01, "scale": 20.0, "motion_scale": 1.0001,
+             "roll_moment_nrmse": 0.0025, "roll_rms_change": 0.0, "peak_ltr_change": 0.0}]
+    text = findings.coupled_resolution(rows)
+    # the largest |change| keeps its sign: -2 % in roll (not +0.5 %), -0.4 % in LTR (not +0.1 %)
+    assert ("- `fine` (cell 6.6 mm, scale 20, motion x 1; bump/fill_0.100, iso_E/fill_0.900): sloshing moment "
+            "NRMSE <= 3.00 %, r.m.s. roll -2.00 %, peak abs(LTR) -0.40 %.") in text
+    assert "- `probe` (cell 10 mm, scale 20, motion x 1.0001; bump/fill_0.500): sloshing moment NRMSE <= 0.25 %" in text

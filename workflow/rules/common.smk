@@ -139,6 +139,7 @@ def get_final_outputs():
 
 # --- ride sweeps (workflow/rules/sweep.smk) ---
 import math
+import os
 
 from sloshride.plotting import sweep as sweep_plots
 from sloshride.stages import sweep as sloshride_sweep
@@ -310,6 +311,14 @@ def coupled_cases():
     """Case names <road>/fill_<F> of config `coupled` (checked by sloshride.config.validate)."""
     c = config["coupled"]
     return [coupled_case_key(r, f) for f in c["fills"] for r in c["roads"]]
+
+
+def coupled_resolution_file():
+    """The committed mesh/scale check of the coupled reference, if the config has one and it exists."""
+    if "coupled" not in config or not config["coupled"]["resolution"]["variants"]:
+        return []
+    path = f"{config['coupled']['data_dir']}/resolution.json"
+    return [path] if os.path.exists(path) else []
 
 
 def coupled_outputs():

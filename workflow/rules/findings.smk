@@ -20,6 +20,7 @@ rule findings:
         table3="data/paper/table3_coefficients.csv",
         table4="results/parameters/paper_table4.nc",
         coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),
+        resolution=coupled_resolution_file(),
     output:
         report(
             "results/summary/findings.md",

@@ -1,5 +1,6 @@
 """results/summary/findings.md: the findings blocks the README quotes, from the result NetCDFs."""
 
+import json
 from pathlib import Path
 
 import xarray as xr
@@ -23,7 +24,8 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         road_histories=xr.open_dataset(inputs.road_histories), roads=roads, track_width=track_width,
         coupled=xr.open_dataset(inputs.coupled[0]) if inputs.coupled else None,
         coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
-                          "agreement_peak_ltr": agreement_peak_ltr})
+                          "agreement_peak_ltr": agreement_peak_ltr},
+        resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None)
     Path(output).write_text(text)
 
 

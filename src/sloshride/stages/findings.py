@@ -228,6 +228,23 @@ def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float) -> str
                       coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr)])
 
 
+def coupled_resolution(rows: Sequence[Mapping]) -> str:
+    """Mesh/scale check of the coupled reference (``resolution.json``): per variant the largest changes."""
+    lines = ["The coupled reference's own error (`sloshride.stages.coupled_resolution`: a case's one-way run again "
+             "under the same motion with one setting changed; largest change over the cases run):", ""]
+    for name in dict.fromkeys(r["variant"] for r in rows):
+        mine = [r for r in rows if r["variant"] == name]
+        worst = {k: max(mine, key=lambda r, k=k: abs(r[k])) for k in ("roll_moment_nrmse", "roll_rms_change",
+                                                                     "peak_ltr_change")}
+        cases = ", ".join(r["case"] for r in mine)
+        lines.append(f"- `{name}` (cell {1000 * mine[0]['cell_size']:g} mm, scale {mine[0]['scale']:g}, motion x "
+                     f"{mine[0].get('motion_scale', 1.0):g}; {cases}): sloshing moment NRMSE <= "
+                     f"{100 * worst['roll_moment_nrmse']['roll_moment_nrmse']:.2f} %, r.m.s. roll "
+                     f"{_pct(worst['roll_rms_change']['roll_rms_change'], 2)}, peak abs(LTR) "
+                     f"{_pct(worst['peak_ltr_change']['peak_ltr_change'], 2)}.")
+    return "\n".join(lines)
+
+
 def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str) -> str:
     """Identified first mode (``method``) against linear theory at every identified fill."""
     p = params.sel({"identification": method})
@@ -336,7 +353,7 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
                       road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
                       track_width: float | None = None, coupled: xr.Dataset | None = None,
-                      coupled_settings: Mapping | None = None) -> str:
+                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -358,6 +375,9 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                   block("coupled-agreement", coupled_agreement(coupled, **thresholds)), "",
                   block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), "",
                   block("coupled-one-way", coupled_one_way(coupled)), ""]
+    if resolution:
+        parts += ["## Coupled reference: mesh, scale and smoothness", "",
+                  block("coupled-resolution", coupled_resolution(resolution)), ""]
     parts += [f"## Identification (`{method}`) vs linear theory", "",
               block("identification", identification_table(params, theory, method=method)), "",
               *(["", block("paper-method", paper_method_sentence(params))]
