@@ -313,6 +313,11 @@ def coupled_cases():
     return [coupled_case_key(r, f) for f in c["fills"] for r in c["roads"]]
 
 
+def coupled_setting(key):
+    """config `coupled.<key>` for the coupled blocks; None when the config has no coupled stage."""
+    return config["coupled"][key] if "coupled" in config else None
+
+
 def coupled_resolution_file():
     """The committed mesh/scale check of the coupled reference, if the config has one and it exists."""
     if "coupled" not in config or not config["coupled"]["resolution"]["variants"]:

@@ -2,11 +2,6 @@
 # README.md and docs/findings.md quote these blocks; tests/test_findings.py checks they agree.
 
 
-def coupled_setting(key):
-    """config `coupled.<key>` for the coupled blocks; None when the config has no coupled stage."""
-    return config["coupled"][key] if "coupled" in config else None
-
-
 rule findings:
     input:
         halfcar=expand("results/halfcar/{source}_metrics.nc", source=config["halfcar"]["sources"]),
