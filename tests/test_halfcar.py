@@ -484,21 +484,23 @@ def _lagrangian_matrices(masses: np.ndarray, points: np.ndarray, *, slosh_point:
 
 def _two_points(mass: float, inertia: float, height: float) -> tuple[np.ndarray, np.ndarray]:
     """Two points of mass/2 at ``(+-a, height)`` with roll inertia `inertia` about the origin: a rigid part."""
-    a2 = inertia / mass - height**2
-    assert a2 > 0, "the part cannot be two points: pick a lower height"
-    return np.full(2, mass / 2), np.array([[-np.sqrt(a2), height], [np.sqrt(a2), height]])
+    a2 = inertia / mass - height**2  # 0: a point mass (both points at the same place)
+    assert a2 >= -1e-12 * height**2, "the part cannot be two points: pick a lower height"
+    a = np.sqrt(max(a2, 0.0))
+    return np.full(2, mass / 2), np.array([[-a, height], [a, height]])
 
 
-@pytest.mark.parametrize("slosh", [False, True])
-def test_tank_height_zero_reproduces_the_roll_centre_model(slosh):
+@pytest.mark.parametrize(("slosh", "option"), [(False, "point_mass"), (True, "proportional"), (True, "point_mass")])
+def test_tank_height_zero_reproduces_the_roll_centre_model(slosh, option):
     # the module docstring's matrices, written out (heights and inertias about O)
     liquid = sloshing(0.5, share=0.4)
     vehicle = VehicleParameters.from_config(frame_cog_height=0.05, tank_height=0.0)
-    system = build_system(vehicle, liquid, slosh=slosh)
+    system = build_system(vehicle, liquid, slosh=slosh, fixed_liquid_inertia=option)
     m = liquid.liquid_mass
     if slosh:
         m0, h0, m1, h1 = liquid.fixed_mass, liquid.fixed_height, liquid.sloshing_mass, liquid.sloshing_height
-        i_rigid = vehicle.sprung_roll_inertia + liquid.rigid_roll_inertia * m0 / m
+        j0 = liquid.rigid_roll_inertia * m0 / m if option == "proportional" else m0 * h0**2
+        i_rigid = vehicle.sprung_roll_inertia + j0
     else:
         m0, h0, m1, h1 = m, liquid.centroid_height, 0.0, 0.0
         i_rigid = vehicle.sprung_roll_inertia + liquid.rigid_roll_inertia
@@ -506,7 +508,8 @@ def test_tank_height_zero_reproduces_the_roll_centre_model(slosh):
     kappa = G * (vehicle.sprung_mass * 0.05 + m0 * h0 + m1 * h1)
     np.testing.assert_allclose(system.mass[1, [1, 4]], [i_rigid + m1 * h1**2, -m1 * h1], rtol=1e-15)
     np.testing.assert_allclose(system.stiffness[1, [1, 4]], [ks * b**2 / 2 - kappa, m1 * G], rtol=1e-14)
-    default = build_system(VehicleParameters.from_config(frame_cog_height=0.05), liquid, slosh=slosh)
+    default = build_system(VehicleParameters.from_config(frame_cog_height=0.05), liquid, slosh=slosh,
+                           fixed_liquid_inertia=option)
     for name in ("mass", "stiffness", "damping", "a", "b", "c_out", "d_out", "static_tyre_load"):
         np.testing.assert_array_equal(getattr(system, name), getattr(default, name), err_msg=name)
 
@@ -539,13 +542,13 @@ def test_tank_height_closed_forms_of_the_frozen_liquid(mode):
     np.testing.assert_allclose(system.static_tyre_load, ref.static_tyre_load, rtol=1e-14)  # solve's round-off
 
 
-@pytest.mark.parametrize("slosh", [False, True])
-def test_tank_height_matrices_equal_a_lagrangian_of_point_masses(slosh):
+@pytest.mark.parametrize(("slosh", "option"), [(False, "point_mass"), (True, "proportional"), (True, "point_mass")])
+def test_tank_height_matrices_equal_a_lagrangian_of_point_masses(slosh, option):
     # independent: the energies of explicit point masses in the rolled body, differentiated numerically.
     # The frozen liquid is a mirror-symmetric random cloud of points in the tank's section (its m, h_c and J
     # about O are the cloud's own sums); the frame is two points with its mass, inertia and centre-of-mass
     # height about the roll axis; with slosh, the fixed part is two points with m0, h0, (m0/m) J and the
-    # sloshing mass a point.
+    # sloshing mass a point (inertia of the fixed part about O: (m0/m) J, or m0 h0^2 for `point_mass`).
     e, hf = 0.4, 0.08
     rng = np.random.default_rng(7)
     half = rng.uniform([0.0, 0.0], [0.3, 0.3], size=(200, 2))
@@ -559,10 +562,10 @@ def test_tank_height_matrices_equal_a_lagrangian_of_point_masses(slosh):
     liquid = LiquidParameters(liquid_mass=m, rigid_roll_inertia=j, centroid_height=hc, fixed_mass=m - m1,
                               fixed_height=h0, sloshing_mass=m1, sloshing_height=h1, stiffness=k1, damping=1.0)
     vehicle = VehicleParameters.from_config(frame_cog_height=hf, tank_height=e)
-    system = build_system(vehicle, liquid, slosh=slosh)
+    system = build_system(vehicle, liquid, slosh=slosh, fixed_liquid_inertia=option)
     fm, fp = _two_points(vehicle.sprung_mass, vehicle.sprung_roll_inertia, hf)
     if slosh:
-        lm, lp = _two_points(m - m1, j * (m - m1) / m, h0)
+        lm, lp = _two_points(m - m1, j * (m - m1) / m if option == "proportional" else (m - m1) * h0**2, h0)
         lp = lp + [0.0, e]
         masses, points = np.concatenate([fm, lm]), np.vstack([fp, lp])
         m_ref, v_ref = _lagrangian_matrices(masses, points, slosh_point=h1 + e, m1=m1)
