@@ -1,6 +1,7 @@
 """Config validation: every bad value names its key and what is allowed."""
 
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -159,12 +160,21 @@ def test_defaults_of_an_unknown_block_name_the_known_keys():
     (lambda c: c["sweep"]["field"].update(batches=10_000), "sweep.field.batches:"),
     (lambda c: c["sweep"]["field"].update(vehicle={"track_width": [0.7, 0.8]}),
      "sweep.field.vehicle.track_width is varied"),
+    (lambda c: c["coupled"].update(fills=[0.1, 0.45]), "coupled.fills[1] = 0.45 is not a configured fill"),
+    (lambda c: c["coupled"].update(two_way=["bump/fill_0.300"]), "coupled.two_way[0] = 'bump/fill_0.300'"),
+    (lambda c: c["coupled"].update(two_way=["bump/fill_0.100"],
+                                   case_overrides={"bump/fill_0.500": {"relaxation": 0.4}}),
+     "coupled.case_overrides.bump/fill_0.500: not a two-way case"),
+    (lambda c: c["coupled"]["resolution"].update(cases=["bump/fill_0.300"]),
+     "coupled.resolution.cases[0] = 'bump/fill_0.300'"),
+    (lambda c: c["coupled"]["resolution"]["variants"].update(probe={"motion_scale": 1.01, "cases": ["iso_E/x"]}),
+     "coupled.resolution.variants.probe.cases[0] = 'iso_E/x'"),
 ])
 def test_cross_checks_live_in_config_validate(edit, message):
     # every config check is in sloshride.config.validate (common.smk only calls it)
     cfg = copy.deepcopy(SHIPPED)
     edit(cfg)
-    with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("(", r"\(")):
+    with pytest.raises(config.ConfigError, match=re.escape(message)):
         config.validate(cfg, SCHEMA)
 
 
@@ -190,29 +200,8 @@ def test_from_block_fills_a_settings_dataclass_from_the_schema_and_names_what_is
     assert config.from_block(Wider, "tank", wall=0.01).wall == 0.01
 
 
-@pytest.mark.parametrize(("edit", "message"), [
-    (lambda c: c["coupled"].update(fills=[0.1, 0.45]), "coupled.fills[1] = 0.45 is not a configured fill"),
-    (lambda c: c["coupled"].update(two_way=["bump/fill_0.300"]), "coupled.two_way[0] = 'bump/fill_0.300'"),
-    (lambda c: c["coupled"].update(two_way=["bump/fill_0.100"],
-                                   case_overrides={"bump/fill_0.500": {"relaxation": 0.4}}),
-     "coupled.case_overrides.bump/fill_0.500: not a two-way case"),
-])
-def test_coupled_cases_are_checked_before_any_job(edit, message):
-    cfg = copy.deepcopy(SHIPPED)
-    edit(cfg)
-    with pytest.raises(config.ConfigError, match=message.replace(".", r"\.").replace("[", r"\[")):
-        config.validate(cfg, SCHEMA)
-
-
 def test_coupled_case_overrides_reject_unknown_settings():
     cfg = copy.deepcopy(SHIPPED)
     cfg["coupled"]["case_overrides"] = {"bump/fill_0.500": {"relax": 0.4}}
     with pytest.raises(config.ConfigError, match="coupled.case_overrides"):
-        config.validate(cfg, SCHEMA)
-
-
-def test_resolution_check_cases_are_coupled_cases():
-    cfg = copy.deepcopy(SHIPPED)
-    cfg["coupled"]["resolution"]["cases"] = ["bump/fill_0.300"]
-    with pytest.raises(config.ConfigError, match=r"coupled\.resolution\.cases\[0\] = 'bump/fill_0\.300'"):
         config.validate(cfg, SCHEMA)
