@@ -10,8 +10,8 @@ from sloshride import GRAVITY as G
 from sloshride.cfd.case import settings_from_config
 from sloshride.stages.coupled import LiquidLoads, rigid_part
 from sloshride.stages.coupled_resolution import (
-    check_cases,
     markdown_table,
+    resolution_cases,
     run_check,
     variant_settings,
     variants_for,
@@ -76,7 +76,7 @@ def test_a_scaled_motion_probes_smoothness():
     ds.attrs["case"] = "bump/fill_0.500"
     resolution = {"cases": ["iso_E/fill_0.100"], "variants": {"x1.001": {"motion_scale": 1 + eps, "cases": [
         "bump/fill_0.500"]}, "coarse": {"scale": 40.0}}}
-    assert check_cases(resolution) == ["iso_E/fill_0.100", "bump/fill_0.500"]
+    assert resolution_cases(resolution) == ["iso_E/fill_0.100", "bump/fill_0.500"]
     assert list(variants_for(resolution, "iso_E/fill_0.100")) == ["coarse"]
     variants = variants_for(resolution, "bump/fill_0.500")
     (row,) = run_check(ds, lambda name, s: Stand(lq), BASE, variants, VEHICLE, lq, dt=DT, g=G, period=1.0)

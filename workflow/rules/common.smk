@@ -139,12 +139,11 @@ def get_final_outputs():
 
 # --- ride sweeps (workflow/rules/sweep.smk) ---
 import math
-import os
 
 from sloshride.plotting import sweep as sweep_plots
 from sloshride.stages import sweep as sloshride_sweep
 from sloshride.vehicle.road import time_grid
-from sloshride.stages.coupled_resolution import check_cases as coupled_resolution_cases
+from sloshride.stages.coupled_resolution import resolution_cases as coupled_resolution_cases
 from sloshride.stages.coupled_study import case_coupling as coupled_case_coupling
 from sloshride.stages.coupled_study import case_key as coupled_case_key
 
@@ -319,11 +318,10 @@ def coupled_setting(key):
 
 
 def coupled_resolution_file():
-    """The committed mesh/scale check of the coupled reference, if the config has one and it exists."""
+    """The committed mesh/scale check of the coupled reference (`coupled.data_dir`), if the config has one."""
     if "coupled" not in config or not config["coupled"]["resolution"]["variants"]:
         return []
-    path = f"{config['coupled']['data_dir']}/resolution.json"
-    return [path] if os.path.exists(path) else []
+    return [f"{config['coupled']['data_dir']}/resolution.json"]
 
 
 def coupled_outputs():

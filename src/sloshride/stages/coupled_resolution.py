@@ -92,7 +92,7 @@ def compare_run(case: xr.Dataset, loads: LiquidLoads, vehicle: VehicleParameters
     return out
 
 
-def check_cases(resolution: Mapping) -> list[str]:
+def resolution_cases(resolution: Mapping) -> list[str]:
     """Every case the check runs (config ``coupled.resolution``): its ``cases`` and each variant's own ``cases``."""
     names = list(resolution["cases"])
     for variant in resolution["variants"].values():

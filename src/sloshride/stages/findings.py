@@ -234,14 +234,13 @@ def coupled_resolution(rows: Sequence[Mapping]) -> str:
              "under the same motion with one setting changed; largest change over the cases run):", ""]
     for name in dict.fromkeys(r["variant"] for r in rows):
         mine = [r for r in rows if r["variant"] == name]
-        worst = {k: max(mine, key=lambda r, k=k: abs(r[k])) for k in ("roll_moment_nrmse", "roll_rms_change",
-                                                                     "peak_ltr_change")}
+        worst = {k: max((r[k] for r in mine), key=abs) for k in ("roll_moment_nrmse", "roll_rms_change",
+                                                                   "peak_ltr_change")}
         cases = ", ".join(r["case"] for r in mine)
         lines.append(f"- `{name}` (cell {1000 * mine[0]['cell_size']:g} mm, scale {mine[0]['scale']:g}, motion x "
                      f"{mine[0].get('motion_scale', 1.0):g}; {cases}): sloshing moment NRMSE <= "
-                     f"{100 * worst['roll_moment_nrmse']['roll_moment_nrmse']:.2f} %, r.m.s. roll "
-                     f"{_pct(worst['roll_rms_change']['roll_rms_change'], 2)}, peak abs(LTR) "
-                     f"{_pct(worst['peak_ltr_change']['peak_ltr_change'], 2)}.")
+                     f"{100 * worst['roll_moment_nrmse']:.2f} %, r.m.s. roll {_pct(worst['roll_rms_change'], 2)}, "
+                     f"peak abs(LTR) {_pct(worst['peak_ltr_change'], 2)}.")
     return "\n".join(lines)
 
 
