@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sloshride import cli, config
+from sloshride import cli, config, config_checks
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = config.load_schema()
@@ -19,7 +19,7 @@ def _snippet(report: str) -> dict:
 def _valid(snippet: dict) -> None:
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cfg["datasets"].update(copy.deepcopy(snippet))
-    config.validate(cfg, SCHEMA)
+    config_checks.validate(cfg, SCHEMA)
 
 
 def test_inspect_shipped_openfoam_file(capsys):
@@ -101,7 +101,7 @@ def test_defaults_prints_yaml_that_parses_and_validates(block, capsys):
     for part in parents:
         target = target.setdefault(part, {})
     target[last] = {**target.get(last, {}), **printed}
-    config.validate(cfg, SCHEMA)
+    config_checks.validate(cfg, SCHEMA)
 
 
 def test_defaults_of_the_vehicle_are_the_table7_values(capsys):
@@ -114,3 +114,22 @@ def test_defaults_of_the_vehicle_are_the_table7_values(capsys):
 def test_defaults_of_an_unknown_block_fail_with_the_known_keys(capsys):
     assert cli.main(["defaults", "halfcar.vehicel"]) == 2
     assert "no config block 'vehicel' in halfcar; known: sources" in capsys.readouterr().err
+
+
+def test_check_passes_the_shipped_config_and_names_each_bad_key(tmp_path, capsys):
+    assert cli.main(["check", str(ROOT / "config.yaml")]) == 0
+    assert capsys.readouterr().out == f"{ROOT / 'config.yaml'}: valid\n"
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["fills"][0], cfg["dataset"] = 1.2, "nope"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    assert cli.main(["check", str(bad)]) == 1
+    assert capsys.readouterr().err.splitlines() == [f"{bad}: fills[0] = 1.2: 1.2 is greater than or equal to the "
+                                                    "maximum of 1. Allowed: fill level as a fraction, liquid depth / "
+                                                    "tank diameter, strictly between 0 and 1"]
+    cfg["fills"][0] = 0.1  # schema clean: the checks across keys run
+    bad.write_text(yaml.safe_dump(cfg))
+    assert cli.main(["check", str(bad)]) == 1
+    assert capsys.readouterr().err == f"{bad}: dataset = 'nope' is not a key of datasets; allowed: openfoam, paper\n"
+    assert cli.main(["check", str(tmp_path / "missing.yaml")]) == 1
+    assert "missing.yaml: cannot read:" in capsys.readouterr().err

@@ -1,4 +1,4 @@
-"""Config validation: every bad value names its key and what is allowed."""
+"""Config validation (sloshride.config_checks): every bad value names its key and what is allowed."""
 
 import copy
 import re
@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sloshride import config
+from sloshride import config, config_checks
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = config.load_schema()
@@ -17,8 +17,8 @@ SHIPPED = yaml.safe_load((ROOT / "config.yaml").read_text())
 
 
 def test_shipped_and_test_configs_are_valid():
-    config.validate(SHIPPED, SCHEMA)
-    config.validate(yaml.safe_load((ROOT / "tests/config/test.yaml").read_text()), SCHEMA)
+    config_checks.validate(SHIPPED, SCHEMA)
+    config_checks.validate(yaml.safe_load((ROOT / "tests/config/test.yaml").read_text()), SCHEMA)
 
 
 @pytest.mark.parametrize("edit, match", [
@@ -40,7 +40,7 @@ def test_bad_values_name_the_key(edit, match):
     cfg = copy.deepcopy(SHIPPED)
     edit(cfg)
     with pytest.raises(config.ConfigError, match=match):
-        config.validate(cfg, SCHEMA)
+        config_checks.validate(cfg, SCHEMA)
 
 
 def test_fixed_liquid_inertia_default_and_values_are_the_libraries():
@@ -63,7 +63,7 @@ def test_defaults_are_filled():
 def test_road_and_sweep_coherence_default_to_isotropic():
     cfg = copy.deepcopy(SHIPPED)
     del cfg["roads"]["iso_E"]["coherence"], cfg["sweep"]["field"]["coherence"]
-    config.validate(cfg, SCHEMA)
+    config_checks.validate(cfg, SCHEMA)
     filled = config.with_defaults(cfg, SCHEMA)
     assert filled["roads"]["iso_E"]["coherence"] == "isotropic"
     assert filled["sweep"]["field"]["coherence"] == "isotropic"
@@ -77,14 +77,14 @@ def test_bad_coherence_names_the_key_and_the_allowed_values(where, value):
     key = "roads.iso_E.coherence" if where == "roads" else "sweep.field.coherence"
     (cfg["roads"]["iso_E"] if where == "roads" else cfg["sweep"]["field"])["coherence"] = value
     with pytest.raises(config.ConfigError, match=rf"{key} = {value!r}: .*isotropic .*independent .*number in \[0, 1\]"):
-        config.validate(cfg, SCHEMA)
+        config_checks.validate(cfg, SCHEMA)
 
 
 def test_negative_track_width_names_the_key():
     cfg = copy.deepcopy(SHIPPED)
     cfg["halfcar"].setdefault("vehicle", {})["track_width"] = -0.75
     with pytest.raises(config.ConfigError, match=r"halfcar.vehicle.track_width = -0.75"):
-        config.validate(cfg, SCHEMA)
+        config_checks.validate(cfg, SCHEMA)
 
 
 def _object_schemas(node):
@@ -121,7 +121,7 @@ def test_the_workflow_schema_is_the_package_schema():
 def test_vehicle_defaults_come_from_the_schema():
     cfg = copy.deepcopy(SHIPPED)
     cfg["halfcar"].pop("vehicle", None)
-    config.validate(cfg, SCHEMA)
+    config_checks.validate(cfg, SCHEMA)
     assert config.with_defaults(cfg, SCHEMA)["halfcar"]["vehicle"] == _raw_vehicle_defaults()
     assert config.defaults("halfcar.vehicle") == _raw_vehicle_defaults()
     assert _raw_vehicle_defaults()["sprung_mass"] == 103.7  # the paper's Table 7
@@ -171,11 +171,11 @@ def test_defaults_of_an_unknown_block_name_the_known_keys():
      "coupled.resolution.variants.probe.cases[0] = 'iso_E/x'"),
 ])
 def test_cross_checks_live_in_config_validate(edit, message):
-    # every config check is in sloshride.config.validate (common.smk only calls it)
+    # every config check is in sloshride.config_checks.validate (common.smk only calls it)
     cfg = copy.deepcopy(SHIPPED)
     edit(cfg)
     with pytest.raises(config.ConfigError, match=re.escape(message)):
-        config.validate(cfg, SCHEMA)
+        config_checks.validate(cfg, SCHEMA)
 
 
 def test_from_block_fills_a_settings_dataclass_from_the_schema_and_names_what_is_missing():
@@ -204,4 +204,4 @@ def test_coupled_case_overrides_reject_unknown_settings():
     cfg = copy.deepcopy(SHIPPED)
     cfg["coupled"]["case_overrides"] = {"bump/fill_0.500": {"relax": 0.4}}
     with pytest.raises(config.ConfigError, match="coupled.case_overrides"):
-        config.validate(cfg, SCHEMA)
+        config_checks.validate(cfg, SCHEMA)

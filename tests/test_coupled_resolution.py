@@ -99,7 +99,7 @@ def test_bad_variants_name_the_key(variant, message):
 
 
 def test_provenance_carries_the_check_table(tmp_path):
-    from sloshride.stages.coupled_study import write_provenance
+    from sloshride.stages.coupled_provenance import write_provenance
     lq = liquid(0.5)
     _, ds = _case(lq, Stand(lq), max_iterations=1)
     ds.attrs.update(case="bump/fill_0.500", total_wall_time=1.0)

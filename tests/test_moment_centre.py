@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from sloshride import config, io
+from sloshride import config, config_checks, io
 from sloshride.io import moment_centre
 from sloshride.stages import extraction
 
@@ -106,6 +106,6 @@ def test_config_keys_name_what_is_allowed(key, value, match):
     cfg = yaml.safe_load((root / "config.yaml").read_text())
     cfg["datasets"]["openfoam"][key] = value
     with pytest.raises(config.ConfigError, match=match):
-        config.validate(cfg, config.load_schema(root / "workflow/schemas/config.schema.yaml"))
+        config_checks.validate(cfg, config.load_schema(root / "workflow/schemas/config.schema.yaml"))
     cfg["datasets"]["openfoam"][key] = [0.0, 0.3] if key == "moment_about" else "last"
-    config.validate(cfg, config.load_schema(root / "workflow/schemas/config.schema.yaml"))
+    config_checks.validate(cfg, config.load_schema(root / "workflow/schemas/config.schema.yaml"))

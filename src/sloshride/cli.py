@@ -1,4 +1,5 @@
-"""``sloshride inspect FILE...`` describes moment files; ``sloshride defaults [BLOCK]`` prints config defaults.
+"""``sloshride inspect FILE...`` describes moment files; ``sloshride defaults [BLOCK]`` prints config defaults;
+``sloshride check [CONFIG]`` validates a config file.
 
 ``inspect``: for each file (or OpenFOAM ``postProcessing/<name>`` directory), the detected format, the
 columns, the time range and step statistics, the restarts, runs and joins found, the centre of moments
@@ -6,7 +7,13 @@ columns, the time range and step statistics, the restarts, runs and joins found,
 
 ``defaults``: the defaults of one config block (dotted, e.g. ``halfcar.vehicle``; none: the whole config),
 as YAML with each key's description, read from the schema (:data:`sloshride.config.SCHEMA_PATH`), the one
-place they are written. Run as ``sloshride <command>`` or ``python -m sloshride.cli <command>``.
+place they are written.
+
+``check``: the validation the workflow runs before any job (:func:`sloshride.config_checks.validate`: the
+schema, then the checks across keys) on a config file (default ``config.yaml``); every problem on one line
+naming the key and what is allowed, exit status 1 if there is one.
+
+Run as ``sloshride <command>`` or ``python -m sloshride.cli <command>``.
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import config, io
+from . import config, config_checks, io
 
 EXCITATION_WORDS = ("step", "harmonic", "free_decay")
 
@@ -141,6 +148,19 @@ def _yaml_lines(values: dict, schema: dict, lines: list[str], *, indent: str) ->
         lines.append(f"{indent}{name}: {text}" + (f"  # {description}" if description else ""))
 
 
+def check_file(path: Path) -> list[str]:
+    """Every problem :func:`sloshride.config_checks.validate` finds in the config file `path` (empty: valid)."""
+    try:
+        cfg = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as err:
+        return [f"{path}: cannot read: {err}"]
+    try:
+        config_checks.validate(cfg if cfg is not None else {}, config.load_schema(), source=str(path))
+    except config.ConfigError as err:
+        return str(err).splitlines()
+    return []
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="sloshride", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -151,7 +171,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     ins.add_argument("--run", help="run to keep where runs are appended: last, first or a 0-based index")
     dfl = sub.add_parser("defaults", help="print the defaults of a config block (e.g. halfcar.vehicle) as YAML")
     dfl.add_argument("block", nargs="?", default="", help="dotted config block (default: the whole config)")
+    chk = sub.add_parser("check", help="validate a config file as the workflow does before any job")
+    chk.add_argument("config_file", nargs="?", default=Path("config.yaml"), type=Path, metavar="CONFIG",
+                     help="config file (default config.yaml)")
     args = parser.parse_args(argv)
+    if args.command == "check":
+        problems = check_file(args.config_file)
+        if problems:
+            print("\n".join(problems), file=sys.stderr)
+            return 1
+        print(f"{args.config_file}: valid")
+        return 0
     if args.command == "defaults":
         try:
             print(defaults_yaml(args.block), end="")

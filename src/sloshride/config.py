@@ -1,16 +1,15 @@
-"""Validation of config.yaml against the JSON schema, with messages a user can act on; the schema's defaults.
+"""The config schema and its defaults: the low layer every stage, ``vehicle`` and ``cfd`` read settings from.
 
 The schema ``workflow/schemas/config.schema.yaml`` (:data:`SCHEMA_PATH`, the package's link to it; a build
 copies it into the package as package data, so an installed sloshride has it) is the one place where a
 default is written:
-:func:`defaults` reads a block's defaults from it (``sloshride defaults halfcar.vehicle`` prints them), and
-:func:`with_defaults` fills a config with them.
+:func:`defaults` reads a block's defaults from it (``sloshride defaults halfcar.vehicle`` prints them),
+:func:`from_block` builds a settings dataclass from a block and them, and :func:`with_defaults` fills a
+config with them.
 
-Each error names the config key (``fills[8]``, ``tank.radius``), the bad
-value and what is allowed (the schema's own description), e.g.::
-
-    config.yaml: fills[8] = 1.2 is not allowed: must be below 1.
-    Allowed: fill level as a fraction, liquid depth / tank diameter, strictly between 0 and 1
+This module imports no other sloshride module. Validating a whole config (the schema and the checks across
+keys, some of which know the stages) is :mod:`sloshride.config_checks`, above the stages; it raises
+:class:`ConfigError`.
 """
 
 from __future__ import annotations
@@ -20,12 +19,9 @@ import dataclasses
 import functools
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, TypeVar
+from typing import TypeVar
 
 import yaml
-
-if TYPE_CHECKING:
-    import jsonschema
 
 #: The config schema (JSON Schema in YAML): every key, its allowed values and its default. In the repository
 #: a link to workflow/schemas/config.schema.yaml; in a built package the file itself (pyproject package-data).
@@ -40,25 +36,6 @@ FREE_DECAY = "free_decay"
 
 class ConfigError(ValueError):
     """Invalid configuration; the message lists every problem found."""
-
-
-def _key(path) -> str:
-    out = ""
-    for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out or "(top level)"
-
-
-def _describe(error: jsonschema.ValidationError) -> str:
-    schema = error.schema if isinstance(error.schema, Mapping) else {}
-    allowed = schema.get("description")
-    if error.validator == "additionalProperties":
-        known = sorted(error.schema.get("properties", {}))
-        return f"{error.message}. Known keys here: {', '.join(known) or '(user-named entries)'}"
-    if error.validator == "enum":
-        return f"{error.instance!r} is not one of {error.validator_value}"
-    text = error.message
-    return f"{text}. Allowed: {allowed}" if allowed else text
 
 
 def _resolve_refs(schema: Mapping, root: Mapping) -> Mapping:
@@ -133,149 +110,6 @@ def from_block(cls: type[_Settings], key: str, settings: Mapping[str, object] | 
     if missing:
         raise ValueError(f"{key}: no value given and no default in {SCHEMA_PATH} for {', '.join(missing)}")
     return cls(**{name: values[name] for name in names})
-
-
-def validate(config: Mapping, schema: Mapping, *, source: str = "config.yaml") -> None:
-    """Raise :class:`ConfigError` listing every schema violation and cross-reference problem."""
-    import jsonschema  # here, so that reading defaults (every VehicleParameters) does not load the validator
-
-    validator = jsonschema.Draft202012Validator(schema)
-    problems = []
-    for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
-        if err.validator == "oneOf" and err.context:
-            err = _matching_alternative(err)
-        value = f" = {err.instance!r}" if not isinstance(err.instance, (dict, list)) else ""
-        problems.append(f"{source}: {_key(err.absolute_path)}{value}: {_describe(err)}")
-    if not problems:
-        problems += _cross_checks(with_defaults(config, schema), source, schema)
-    if problems:
-        raise ConfigError("\n".join(problems))
-
-
-def _matching_alternative(err: jsonschema.ValidationError) -> jsonschema.ValidationError:
-    """For a oneOf over {type: const}, the error of the alternative whose `type` the user wrote."""
-    branches: dict[int, list] = {}
-    for sub in err.context:
-        branches.setdefault(sub.relative_schema_path[0], []).append(sub)
-    for subs in branches.values():
-        if not any(list(s.relative_path) == ["type"] for s in subs):
-            return subs[0]
-    kinds = [b.get("properties", {}).get("type", {}).get("const") for b in err.validator_value]
-    err.message = f"type must be one of {kinds}"
-    return err
-
-
-def validation_settings(config: Mapping, schema: Mapping) -> dict:
-    """config `validation:` with every schema default filled in; the block and its parts may be absent."""
-    given = config.get("validation", {})
-    seeded = {**given, "bench": dict(given.get("bench", {})), "equivalent": dict(given.get("equivalent", {}))}
-    return with_defaults(seeded, schema["properties"]["validation"])
-
-
-def _validation_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
-    """Excitations and parameter sources named by `validation:` exist."""
-    settings, problems = validation_settings(config, schema), []
-    named = [("validation.bench.excitation", settings["bench"]["excitation"])]
-    named += [(f"validation.equivalent.excitations[{i}]", e)
-              for i, e in enumerate(settings["equivalent"]["excitations"])]
-    for key, name in named:
-        if name not in config["excitations"]:
-            problems.append(f"{source}: {key} = {name!r} is not a key of excitations; "
-                            f"allowed: {', '.join(config['excitations'])}")
-    known = [*RESERVED_SOURCES, *config["datasets"]]
-    for i, name in enumerate(settings["equivalent"]["sources"]):
-        if name not in known:
-            problems.append(f"{source}: validation.equivalent.sources[{i}] = {name!r} is not a parameter "
-                            f"source; allowed: {', '.join(known)}")
-    return problems
-
-
-def _sweep_checks(config: Mapping, source: str) -> list[str]:
-    """Every sweep's batch count fits its road cases, its vehicle design points can run, its sources exist."""
-    from .stages import sweep  # the simulation stack, only for configs with a sweep
-
-    problems = []
-    for name, spec in config.get("sweep", {}).items():
-        try:
-            sweep.batch_slices(len(sweep.road_cases(spec)), spec["batches"])
-        except ValueError as err:
-            problems.append(f"{source}: sweep.{name}.batches: {err}")
-        try:
-            sweep.check_design(spec, name=name)
-        except ValueError as err:
-            problems.append(f"{source}: {err}")
-        try:
-            sweep.check_sources(spec, name=name, allowed=list(config["halfcar"]["sources"]))
-        except ValueError as err:
-            problems.append(f"{source}: {err}")
-    return problems
-
-
-def _coupled_checks(config: Mapping, source: str) -> list[str]:
-    """The coupled cases' fills and roads are configured; two-way cases and their overrides are cases."""
-    from .stages.coupled import check_cases
-    from .stages.coupled_study import case_key
-
-    c = config.get("coupled")
-    if not c:
-        return []
-    try:
-        cases = check_cases(c["fills"], c["roads"], configured_fills=config["fills"],
-                            configured_roads=list(config["roads"]))
-    except ValueError as err:
-        return [f"{source}: {err}"]
-    names = [case_key(road, fill) for fill, road in cases]
-    problems = [f"{source}: coupled.two_way[{i}] = {key!r} is not a coupled case; allowed: {', '.join(names)}"
-                for i, key in enumerate(c["two_way"]) if key not in names]
-    problems += [f"{source}: coupled.case_overrides.{key}: not a two-way case; allowed (coupled.two_way): "
-                 f"{', '.join(c['two_way'])}" for key in c["case_overrides"] if key not in c["two_way"]]
-    problems += [f"{source}: coupled.resolution.cases[{i}] = {key!r} is not a coupled case; allowed: "
-                 f"{', '.join(names)}" for i, key in enumerate(c["resolution"]["cases"]) if key not in names]
-    problems += [f"{source}: coupled.resolution.variants.{v}.cases[{i}] = {key!r} is not a coupled case; "
-                 f"allowed: {', '.join(names)}" for v, spec in c["resolution"]["variants"].items()
-                 for i, key in enumerate(spec.get("cases", [])) if key not in names]
-    return problems
-
-
-def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
-    """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
-    problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
-        config, source)
-    datasets, excitations = config["datasets"], config["excitations"]
-    if config["dataset"] not in datasets:
-        problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "
-                        f"allowed: {', '.join(datasets)}")
-    for name, ds in datasets.items():
-        if name in RESERVED_SOURCES:
-            problems.append(f"{source}: datasets.{name}: the name is reserved for a built-in parameter source; "
-                            f"rename the dataset (reserved: {', '.join(RESERVED_SOURCES)})")
-        for exc in ds.get("excitations", ["step"]):
-            if exc not in excitations and exc != FREE_DECAY:
-                problems.append(f"{source}: datasets.{name}.excitations: {exc!r} is not a key of "
-                                f"excitations; allowed: {', '.join(excitations)} or {FREE_DECAY}")
-    for name in config.get("halfcar", {}).get("sources", {}):
-        if name not in datasets and name not in RESERVED_SOURCES:
-            problems.append(f"{source}: halfcar.sources.{name}: not a dataset nor a built-in source; "
-                            f"allowed: {', '.join([*RESERVED_SOURCES, *datasets])}")
-    drain = config.get("drain", {})
-    if drain and drain["source"] not in config["halfcar"]["sources"]:
-        problems.append(f"{source}: drain.source = {drain['source']!r} is not a key of halfcar.sources; "
-                        f"allowed: {', '.join(config['halfcar']['sources'])}")
-    for name, sc in drain.get("scenarios", {}).items():
-        if ("final_fill" in sc) == ("duration" in sc):
-            problems.append(f"{source}: drain.scenarios.{name}: give exactly one of final_fill and duration")
-        if sc["road"] not in config["roads"]:
-            problems.append(f"{source}: drain.scenarios.{name}.road = {sc['road']!r} is not a key of roads; "
-                            f"allowed: {', '.join(config['roads'])}")
-        if "final_fill" in sc and sc["final_fill"] > sc["initial_fill"]:
-            problems.append(f"{source}: drain.scenarios.{name}: final_fill {sc['final_fill']} is above "
-                            f"initial_fill {sc['initial_fill']}; a spraying tank only empties")
-    fit_exc = config["fit"]["excitation"]
-    if fit_exc not in excitations or excitations[fit_exc]["type"] != "step":
-        steps = [k for k, v in excitations.items() if v["type"] == "step"]
-        problems.append(f"{source}: fit.excitation = {fit_exc!r} must name a step excitation; "
-                        f"allowed: {', '.join(steps)}")
-    return problems
 
 
 def with_defaults(instance: object, schema: Mapping) -> object:

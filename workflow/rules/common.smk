@@ -5,11 +5,12 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 
 from sloshride import config as sloshride_config
+from sloshride import config_checks as sloshride_config_checks
 from sloshride import io as sloshride_io
 
 _SCHEMA = sloshride_config.load_schema()  # workflow/schemas/config.schema.yaml, as the library reads its defaults
 try:
-    sloshride_config.validate(config, _SCHEMA)
+    sloshride_config_checks.validate(config, _SCHEMA)
 except sloshride_config.ConfigError as err:
     raise WorkflowError(f"invalid configuration:\n{err}") from None
 config = sloshride_config.with_defaults(config, _SCHEMA)
@@ -223,7 +224,7 @@ def sweep_batch_mem_mb(wildcards, attempt):
 
 
 # --- validation (workflow/rules/validation.smk) ---
-VALIDATION = sloshride_config.validation_settings(config, _SCHEMA)
+VALIDATION = sloshride_config_checks.validation_settings(config, _SCHEMA)
 
 
 def validation_thresholds():
@@ -307,7 +308,7 @@ def findings_method():
 
 
 def coupled_cases():
-    """Case names <road>/fill_<F> of config `coupled` (checked by sloshride.config.validate)."""
+    """Case names <road>/fill_<F> of config `coupled` (checked by sloshride.config_checks.validate)."""
     c = config["coupled"]
     return [coupled_case_key(r, f) for f in c["fills"] for r in c["roads"]]
 

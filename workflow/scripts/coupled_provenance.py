@@ -8,6 +8,7 @@ import xarray as xr
 
 from sloshride import runlog
 from sloshride.stages import coupled_study as cs
+from sloshride.stages.coupled_provenance import write_provenance
 
 
 def main(cases: list[str], checks: str, resolution: str, output: str, *, names: list[str], work_dir: str,
@@ -19,8 +20,8 @@ def main(cases: list[str], checks: str, resolution: str, output: str, *, names: 
                                         Path(work_dir) / name / f"iter_{k:02d}.log", scale=settings["scale"])
                       for k in ds.iteration.values]
     date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    cs.write_provenance(output, data, runs, json.loads(Path(checks).read_text()), settings=settings,
-                        coupled=coupled, date=date, resolution=json.loads(Path(resolution).read_text()))
+    write_provenance(output, data, runs, json.loads(Path(checks).read_text()), settings=settings,
+                     coupled=coupled, date=date, resolution=json.loads(Path(resolution).read_text()))
 
 
 if __name__ == "__main__":
