@@ -33,7 +33,8 @@ from sloshride.cfd.case import (
     write_case,
     write_initial_alpha,
 )
-from sloshride.stages.coupled import TankMotion, motion_table, rigid_part
+from sloshride.coupling.loads import rigid_part
+from sloshride.coupling.motion import TankMotion, motion_table
 from sloshride.tank import Tank
 from sloshride.vehicle.halfcar import LiquidParameters
 

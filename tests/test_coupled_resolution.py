@@ -8,7 +8,7 @@ from test_coupled_study import DT, VEHICLE, Stand, _case, liquid
 
 from sloshride import GRAVITY as G
 from sloshride.cfd.case import settings_from_config
-from sloshride.stages.coupled import LiquidLoads, rigid_part
+from sloshride.coupling.loads import LiquidLoads, rigid_part
 from sloshride.stages.coupled_resolution import (
     markdown_table,
     resolution_cases,

@@ -14,13 +14,17 @@ import xarray as xr
 from conftest import circular_wall_liquid
 
 from sloshride import GRAVITY as G
-from sloshride.stages.coupled import EquivalentFluid
+from sloshride.coupling.fluids import EquivalentFluid, read_motion_table
+from sloshride.coupling.loads import LiquidLoads
 from sloshride.stages.coupled_study import (
     case_coupling,
     case_input,
     case_road,
+    check_cases,
+    compare_loads,
+    largest_roll_window,
     load_comparison,
-    read_motion_table,
+    ramped_window,
     ride_models,
     run_cfd_case,
 )
@@ -200,3 +204,48 @@ def test_a_tank_above_the_roll_axis_is_refused_naming_the_key():
     with pytest.raises(ValueError, match=message):
         case_input(lq, raised, road="bump", road_spec={"type": "bump"}, dt=DT, duration=4.0, window=3.0, ramp=0.5,
                    bump_duration=4.0)
+
+
+# --------------------------------------------------------------------------- cases, windows, load comparison
+def test_unconfigured_fill_or_road():
+    kw = {"configured_fills": [0.1, 0.5, 0.9], "configured_roads": ["bump", "iso_E"]}
+    assert check_cases([0.1, 0.9], ["bump"], **kw) == [(0.1, "bump"), (0.9, "bump")]
+    with pytest.raises(ValueError, match=r"coupled.fills\[1\] = 0.35 is not a configured fill \(config key `fills`"):
+        check_cases([0.1, 0.35], ["bump"], **kw)
+    with pytest.raises(ValueError, match=r"coupled.roads\[0\] = 'iso_X' is not a configured road.*bump, iso_E"):
+        check_cases([0.1], ["iso_X"], **kw)
+
+
+def test_largest_roll_window():
+    t = np.arange(0, 30.0, 0.01)
+    roll = np.sin(t) * np.exp(-((t - 25.0) ** 2))
+    w = largest_roll_window(t, roll, window=10.0)
+    assert w.stop - w.start == 1001 and t[w][0] <= t[np.argmax(np.abs(roll))] <= t[w][-1]
+    assert w.stop <= t.size
+    with pytest.raises(ValueError, match=r"coupled.window=40.0 s is longer than the record"):
+        largest_roll_window(t, roll, window=40.0)
+
+
+def test_ramped_window():
+    dt = 0.01
+    t = np.arange(0, 20.0, dt)
+    tracks = np.stack([0.02 + np.sin(t), 0.01 + np.cos(t)])
+    w = ramped_window(tracks, slice(500, 1501), dt=dt, ramp=1.0)
+    assert w.shape == (2, 1001)
+    np.testing.assert_array_equal(w[:, 0], 0.0)  # flat start
+    np.testing.assert_array_equal(w[:, 100:], tracks[:, 600:1501])  # untouched after the ramp
+    np.testing.assert_allclose(w[:, 50], 0.5 * tracks[:, 550], rtol=1e-12)  # half-way
+    with pytest.raises(ValueError, match=r"coupled.ramp=20.0 s must be positive and shorter than the window"):
+        ramped_window(tracks, slice(500, 1501), dt=dt, ramp=20.0)
+
+
+def test_compare_loads_metrics():
+    t = np.arange(0, 5.0, 1e-3)
+    ref = LiquidLoads(t, np.sin(2 * np.pi * t), 0 * t, 3 * np.sin(2 * np.pi * t))
+    same = compare_loads(t, ref, ref, period=1.0)
+    assert same["roll_moment"]["nrmse"] == 0 and same["roll_moment"]["peak_error"] == 0
+    assert same["lateral_force"]["lag"] == 0
+    late = LiquidLoads(t, np.sin(2 * np.pi * (t - 0.05)), 0 * t, 1.1 * 3 * np.sin(2 * np.pi * (t - 0.05)))
+    m = compare_loads(t, late, ref, period=1.0)
+    assert m["roll_moment"]["lag"] == pytest.approx(0.05, abs=1e-3)
+    assert m["roll_moment"]["peak_error"] == pytest.approx(0.1, rel=1e-3)

@@ -20,8 +20,7 @@ import jsonschema
 
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
 from .stages import sweep
-from .stages.coupled import check_cases
-from .stages.coupled_study import case_key
+from .stages.coupled_study import case_key, check_cases
 
 
 def _key(path) -> str:

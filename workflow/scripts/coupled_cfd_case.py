@@ -13,9 +13,9 @@ import xarray as xr
 
 from sloshride import runlog
 from sloshride.cfd.case import settings_from_config
+from sloshride.coupling.fluids import OpenFOAMFluid
 from sloshride.results import write_netcdf
 from sloshride.stages import coupled_study as cs
-from sloshride.stages.coupled import OpenFOAMFluid
 from sloshride.tank import Tank
 from sloshride.vehicle.halfcar import VehicleParameters
 

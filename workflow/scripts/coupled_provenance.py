@@ -7,7 +7,7 @@ from pathlib import Path
 import xarray as xr
 
 from sloshride import runlog
-from sloshride.stages import coupled_study as cs
+from sloshride.coupling.fluids import run_statistics
 from sloshride.stages.coupled_provenance import write_provenance
 
 
@@ -16,8 +16,8 @@ def main(cases: list[str], checks: str, resolution: str, output: str, *, names: 
     data = {name: xr.load_dataset(path) for name, path in zip(names, cases)}
     runs = {}
     for name, ds in data.items():
-        runs[name] = [cs.run_statistics(Path(work_dir) / name / f"iter_{k:02d}",
-                                        Path(work_dir) / name / f"iter_{k:02d}.log", scale=settings["scale"])
+        runs[name] = [run_statistics(Path(work_dir) / name / f"iter_{k:02d}",
+                                     Path(work_dir) / name / f"iter_{k:02d}.log", scale=settings["scale"])
                       for k in ds.iteration.values]
     date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     write_provenance(output, data, runs, json.loads(Path(checks).read_text()), settings=settings,

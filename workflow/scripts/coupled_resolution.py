@@ -8,8 +8,8 @@ import xarray as xr
 
 from sloshride import GRAVITY, runlog
 from sloshride.cfd.case import settings_from_config
+from sloshride.coupling.fluids import OpenFOAMFluid
 from sloshride.stages import coupled_study as cs
-from sloshride.stages.coupled import OpenFOAMFluid
 from sloshride.stages.coupled_resolution import run_check, variants_for
 from sloshride.tank import Tank
 from sloshride.vehicle.halfcar import VehicleParameters

@@ -7,7 +7,7 @@ air, liquid depth ``2 R F``, excited in the tank frame by a tabulated lateral
 acceleration (``tabulatedAccelerationSource``: the solver uses the effective
 gravity ``g - a(t)``) or, with the ``motion`` excitation, by a general planar
 rigid motion (linear acceleration, roll rate and roll acceleration about the
-mesh origin O; table from `sloshride.stages.coupled.motion_table`, what OpenFOAM does
+mesh origin O; table from `sloshride.coupling.motion.motion_table`, what OpenFOAM does
 with it in docs/model/coupled.md).
 
 Geometry: OpenFOAM ``x`` is the slab (tank length) direction, ``y`` lateral,
@@ -48,7 +48,7 @@ LATERAL_EXCITATIONS = ("step", "harmonic", "rest")
 #: rigid motion given as a table (`MOTION_COLUMNS`; see `motion_rows` and docs/model/coupled.md).
 EXCITATIONS = LATERAL_EXCITATIONS + ("motion",)
 #: Columns of a ``motion`` table (physical units): time, linear acceleration (the tank frame's
-#: ``g0 - g_eff``, see `sloshride.stages.coupled.motion_table`), angular velocity, angular acceleration.
+#: ``g0 - g_eff``, see `sloshride.coupling.motion.motion_table`), angular velocity, angular acceleration.
 MOTION_COLUMNS = ("t", "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz")
 
 #: Default shell file that puts the OpenFOAM environment in place (Debian's v1912).
@@ -301,7 +301,7 @@ def check_motion_table(table, *, end_time: float) -> np.ndarray:
     """
     if table is None:
         raise ValueError("excitation_params['table'] is missing; a 'motion' case needs a table with columns "
-                         f"{MOTION_COLUMNS} (sloshride.stages.coupled.motion_table)")
+                         f"{MOTION_COLUMNS} (sloshride.coupling.motion.motion_table)")
     t = np.asarray(table, dtype=float)
     if t.ndim != 2 or t.shape[1] != len(MOTION_COLUMNS) or t.shape[0] < 4:
         raise ValueError(f"excitation_params['table'] has shape {t.shape}; expected (N >= 4, "

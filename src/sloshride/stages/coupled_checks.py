@@ -26,9 +26,10 @@ import numpy as np
 from .. import GRAVITY
 from ..cfd.case import CaseSettings, CaseSpec, run_case
 from ..cfd.post import read_forces_dat, to_physical_forces
+from ..coupling.loads import rigid_part
+from ..coupling.motion import TankMotion, motion_table
 from ..tank import Tank
 from ..vehicle.halfcar import LiquidParameters
-from .coupled import TankMotion, motion_table, rigid_part
 
 
 def _run(spec: CaseSpec, case: Path, **run_options) -> tuple:

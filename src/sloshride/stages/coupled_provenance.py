@@ -27,8 +27,8 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
     lines = [
         "# Provenance of data/raw/coupled",
         "",
-        (f"Generated {date} by `snakemake -j2 coupled` (workflow/rules/coupled_cfd.smk, sloshride.coupled, "
-        "sloshride.coupled_study, sloshride.cfd_case); method in docs/model/coupled.md. Copied by hand from "
+        (f"Generated {date} by `snakemake -j2 coupled` (workflow/rules/coupled_cfd.smk, sloshride.coupling, "
+        "sloshride.stages.coupled_study, sloshride.cfd.case); method in docs/model/coupled.md. Copied by hand from "
         f"`{coupled.get('output_dir')}` after the exact checks below passed."),
         "",
         ("**These are simulations, not measurements**: OpenFOAM interFoam, 2D laminar VOF (one cell across the tank "
@@ -41,9 +41,9 @@ def write_provenance(path: str | Path, cases: Mapping[str, xr.Dataset], runs: Ma
         "linear column, roll rate and acceleration about the mesh origin O = tank bottom centre)."),
         f"- CFD settings (`cfd.settings`): `{dict(settings)}`; `end_time` = each case's window.",
         f"- Coupling (`coupled`): `{dict(coupled)}`.",
-        ("- Half-car: linear tyre (`sloshride.coupled.simulate_with_loads`); the column `lift-off` gives the time a "
-        "tyre of the unilateral half-car (`halfcar.tyre_contact: unilateral`, slosh on, motion source) is off "
-        "the ground in the same window: where it is > 0 the linear tyre is outside its range."),
+        ("- Half-car: linear tyre (`sloshride.coupling.halfcar.simulate_with_loads`); the column `lift-off` gives "
+        "the time a tyre of the unilateral half-car (`halfcar.tyre_contact: unilateral`, slosh on, motion source) "
+        "is off the ground in the same window: where it is > 0 the linear tyre is outside its range."),
         ("- Files `<road>/fill_<F>.nc`: per iteration the motion given to the CFD (roll angle, rate, "
         "acceleration, heave acceleration of O) and the CFD's total liquid loads on the tank (lateral and "
         "vertical force, tank frame, N; moment about O, about +x, N m), resampled linearly from the solver's "

@@ -7,16 +7,16 @@ half-car's motion) again with one setting changed, e.g. a finer cell or a
 larger scale, under exactly the same motion, and measures how much the
 reference moves:
 
-- the sloshing part of the loads (:func:`sloshride.stages.coupled.sloshing_part`;
+- the sloshing part of the loads (:func:`sloshride.coupling.loads.sloshing_part`;
   under one motion it differs by what the total loads differ):
   NRMSE over the base run's range and peak error relative to its peak
-  (:func:`sloshride.stages.coupled.compare_loads`);
+  (:func:`sloshride.stages.coupled_study.compare_loads`);
 - what the ride answer makes of it: r.m.s. roll and peak |LTR| of the
   half-car (liquid rigid, linear tyre) carrying each run's sloshing
   loads, the ``one_way_cfd`` model of :func:`sloshride.stages.coupled_study.ride_models`,
   as relative changes from the base run.
 
-Needs OpenFOAM (:class:`sloshride.stages.coupled.OpenFOAMFluid`); its
+Needs OpenFOAM (:class:`sloshride.coupling.fluids.OpenFOAMFluid`); its
 numbers go to ``resolution.json`` and PROVENANCE.md.
 """
 
@@ -29,10 +29,12 @@ import numpy as np
 import xarray as xr
 
 from ..cfd.case import CaseSettings
+from ..coupling.halfcar import external_from, linear_tyre_ltr, simulate_with_loads
+from ..coupling.loads import LiquidLoads, sloshing_part
+from ..coupling.motion import TankMotion
 from ..vehicle.halfcar import LiquidParameters, VehicleParameters, build_system
 from ..vehicle.metrics import rms
-from .coupled import LiquidLoads, TankMotion, compare_loads, simulate_with_loads, sloshing_part
-from .coupled_study import cfd_sloshing, external_from, linear_tyre_ltr
+from .coupled_study import cfd_sloshing, compare_loads
 
 #: Settings a variant may change (the rest of ``cfd.settings`` stays the base run's).
 VARIANT_KEYS = ("cell_size", "scale")
@@ -111,7 +113,7 @@ def run_check(case: xr.Dataset, fluid_for: Callable[[str, CaseSettings], Callabl
     """Every variant's one-way run of `case` and its errors (:func:`compare_run`), one dict per variant.
 
     ``fluid_for(name, settings)`` returns the fluid (motion -> total loads) of
-    a variant, e.g. an :class:`~sloshride.stages.coupled.OpenFOAMFluid` with
+    a variant, e.g. an :class:`~sloshride.coupling.fluids.OpenFOAMFluid` with
     those settings; its ``runs[-1]`` (if any) gives the wall time.
     """
     motion, _ = cfd_sloshing(case, 1, liquid, g)

@@ -4,8 +4,8 @@ Method: ``docs/model/coupled.md``. A case is (fill, road). Its road input
 is the first ``bump_duration`` s of a ``bump`` road, or, for a random road,
 the ``window``-long span containing the largest roll of the slosh-on
 half-car (parameters of ``coupled.motion_source``), faded in over ``ramp``
-s from a flat start (:func:`sloshride.coupled.ramped_window`). The
-half-car of this stage is the linear one of :mod:`sloshride.coupled`
+s from a flat start (:func:`ramped_window`). The
+half-car of this stage is the linear one of :mod:`sloshride.coupling`
 (a tyre that can pull); where a tyre of the unilateral half-car
 (``halfcar.tyre_contact: unilateral``) would lift off in the same window
 is recorded per case (:func:`lift_off_time`), so a reader knows where the
@@ -20,13 +20,20 @@ CFD loads and convergence record as a Dataset. :func:`ride_models` and
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import json
+import shutil
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from ..results import TIME_ATTRS, fill_coord
+from ..coupling.fluids import EquivalentFluid, OpenFOAMFluid
+from ..coupling.halfcar import external_from, linear_tyre_ltr, simulate_with_loads
+from ..coupling.loads import LiquidLoads, rigid_part, sloshing_part
+from ..coupling.motion import TankMotion
+from ..coupling.schemes import CouplingError, couple
+from ..results import TIME_ATTRS, fill_coord, write_netcdf
 from ..vehicle import simulate
 from ..vehicle.halfcar import (
     DEFAULT_FIXED_LIQUID_INERTIA,
@@ -36,20 +43,8 @@ from ..vehicle.halfcar import (
     VehicleParameters,
     build_system,
 )
-from .coupled import (
-    CouplingError,
-    EquivalentFluid,
-    LiquidLoads,
-    OpenFOAMFluid,
-    TankMotion,
-    compare_loads,
-    couple,
-    largest_roll_window,
-    ramped_window,
-    rigid_part,
-    simulate_with_loads,
-    sloshing_part,
-)
+from .ride import liquid_at, road_tracks, select_parameters
+from .validation_equivalent import compare_moments
 
 #: Motion outputs of the half-car that make a :class:`TankMotion`.
 MOTION_OUTPUTS = ("roll_angle", "roll_rate", "roll_acceleration", "body_acceleration")
@@ -110,11 +105,6 @@ def equivalent_sloshing(motion: TankMotion, liquid: LiquidParameters,
     return sloshing_part(EquivalentFluid(liquid, fixed_liquid_inertia=fixed_liquid_inertia)(motion), motion, liquid)
 
 
-def external_from(loads: LiquidLoads) -> np.ndarray:
-    """Generalised forces (n, 2) ``(Q_Z, Q_theta)`` of a sloshing part."""
-    return np.stack([loads.vertical_force, loads.roll_moment], axis=1)
-
-
 # --------------------------------------------------------------------------- CFD case (needs OpenFOAM)
 class _Recorder:
     """Wraps a fluid; keeps every motion it was given and every load it returned."""
@@ -135,7 +125,7 @@ def check_roll_axis(vehicle: VehicleParameters) -> None:
     """``ValueError`` naming ``halfcar.vehicle.tank_height`` unless the roll axis is O (``tank_height = 0``).
 
     The CFD's loads are moments about O and its tank motion is a roll about O
-    (:func:`sloshride.stages.coupled.motion_table`); this study has no roll axis below the tank.
+    (:func:`sloshride.coupling.motion.motion_table`); this study has no roll axis below the tank.
     """
     if vehicle.tank_height != 0:
         raise ValueError(f"halfcar.vehicle.tank_height = {vehicle.tank_height!r} m is not supported by the coupled "
@@ -164,7 +154,6 @@ def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarra
              "relaxation": relaxation, "scheme": scheme}
 
     def save(rec: _Recorder) -> None:
-        from ..results import write_netcdf
         write_netcdf(_case_dataset(rec, [], fluid.runs, road, dt, status="incomplete", message="", attrs=attrs),
                      checkpoint)
 
@@ -220,15 +209,6 @@ def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *
     motion, cfd = cfd_sloshing(case, 1, ref_liquid, g)
     return {src: compare_loads(motion.time, equivalent_sloshing(motion, lq, fixed_liquid_inertia), cfd, period=period)
             for src, lq in liquids.items()}
-
-
-def linear_tyre_ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
-    """Load transfer ratio (F_zR - F_zL) / (F_zR + F_zL) of the linear tyre from the states (n, 10) on `road`."""
-    kt = system.vehicle.tyre_stiffness
-    static = np.asarray(system.static_tyre_load, dtype=float).reshape(-1)
-    left = static[0] + kt * (road[0] - state[:, 2])
-    right = static[-1] + kt * (road[1] - state[:, 3])
-    return (right - left) / (right + left)
 
 
 def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[str, LiquidParameters],
@@ -374,6 +354,64 @@ def metrics_dataset(ride: xr.Dataset, comparisons: Mapping[tuple[float, str], Ma
     return ds
 
 
+def check_cases(fills: Sequence[float], roads: Sequence[str], *, configured_fills: Sequence[float],
+                configured_roads: Sequence[str]) -> list[tuple[float, str]]:
+    """Coupled cases fill x road; ``ValueError`` naming the key for a fill or road that is not configured."""
+    known = np.asarray(configured_fills, dtype=float)
+    for i, f in enumerate(fills):
+        if not np.any(np.isclose(known, f, rtol=0, atol=1e-9)):
+            raise ValueError(f"coupled.fills[{i}] = {f!r} is not a configured fill (config key `fills`: "
+                             f"{[float(x) for x in known]})")
+    for i, r in enumerate(roads):
+        if r not in configured_roads:
+            raise ValueError(f"coupled.roads[{i}] = {r!r} is not a configured road (config key `roads`: "
+                             f"{', '.join(configured_roads)})")
+    return [(float(f), str(r)) for f in fills for r in roads]
+
+
+def largest_roll_window(time: np.ndarray, roll: np.ndarray, *, window: float) -> slice:
+    """Samples of the `window`-long span centred on the largest ``|roll|`` (shifted to stay in the record)."""
+    dt = float(time[1] - time[0])
+    n = round(window / dt) + 1
+    if n > time.size:
+        raise ValueError(f"coupled.window={window!r} s is longer than the record ({time[-1] - time[0]:.6g} s)")
+    centre = int(np.argmax(np.abs(roll)))
+    start = min(max(centre - n // 2, 0), time.size - n)
+    return slice(start, start + n)
+
+
+def ramped_window(tracks: np.ndarray, window: slice, *, dt: float, ramp: float) -> np.ndarray:
+    """Road tracks (2, n) of `window`, their deviations faded in by ``(1 - cos(pi t / ramp)) / 2`` over `ramp` s.
+
+    ``u_w(t) = w(t) u(t0 + t)`` with ``w`` rising from 0 to 1 on ``[0, ramp]``:
+    the window starts on a flat road, so the half-car starts at rest in its
+    flat-road equilibrium and the CFD with a level liquid at rest, exactly
+    the initial state both assume; the same ramped window drives every
+    model compared.
+    """
+    u = np.array(tracks, dtype=float)[:, window]
+    n_ramp = round(ramp / dt)
+    if not 0 < n_ramp < u.shape[1]:
+        raise ValueError(f"coupled.ramp={ramp!r} s must be positive and shorter than the window "
+                         f"({(u.shape[1] - 1) * dt:.6g} s)")
+    t = np.arange(n_ramp) * dt
+    u[:, :n_ramp] *= 0.5 * (1.0 - np.cos(np.pi * t / ramp))
+    return u
+
+
+def compare_loads(time: np.ndarray, model: LiquidLoads, reference: LiquidLoads, *, period: float
+                  ) -> dict[str, dict[str, float]]:
+    """NRMSE, correlation, peak error and lag of each load of `model` against `reference`.
+
+    Per component :func:`sloshride.stages.validation_equivalent.compare_moments` (NRMSE over
+    the reference's range, peak error relative to its peak, lag by
+    cross-correlation within half a `period`).
+    """
+    return {name: compare_moments(time, np.asarray(getattr(model, name)), np.asarray(reference.time),
+                                  np.asarray(getattr(reference, name)), period=period)
+            for name in ("lateral_force", "roll_moment")}
+
+
 def case_key(road: str, fill: float) -> str:
     """Name ``<road>/fill_<F:.3f>`` of a case (config ``coupled.two_way``, file names)."""
     return f"{road}/fill_{fill:.3f}"
@@ -399,7 +437,6 @@ def case_coupling(coupled: Mapping, case: str) -> dict:
 def case_liquid(parameters: xr.Dataset, *, tank, fill: float, method: str, allow_flagged: bool,
                 source: str) -> LiquidParameters:
     """LiquidParameters of one source at `fill` (``halfcar.sources.<source>`` semantics)."""
-    from .ride import liquid_at, select_parameters
     p = select_parameters(parameters, method=method, fills=[fill], tank=tank, allow_flagged=allow_flagged,
                           source=source)
     return liquid_at(tank, fill, p.sel(fill=fill))
@@ -409,7 +446,6 @@ def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: st
                duration: float, window: float, ramp: float, bump_duration: float,
                fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> tuple[HalfCarSystem, np.ndarray, float]:
     """Slosh-on half-car of the motion source, the case's road input and its start in the full record."""
-    from .ride import road_tracks
     check_roll_axis(vehicle)
     on = build_system(vehicle, liquid, slosh=True, gravity_roll_stiffness=True,
                       fixed_liquid_inertia=fixed_liquid_inertia)
@@ -418,40 +454,6 @@ def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: st
     u, t0 = case_road(tracks, on, road_type=road_spec["type"], dt=dt, window=window, ramp=ramp,
                       bump_duration=bump_duration)
     return on, u, t0
-
-
-def read_motion_table(path: str | Path) -> np.ndarray:
-    """Rows (n, 10) of a case's ``constant/acceleration.dat`` (model units, as written)."""
-    lines = Path(path).read_text().splitlines()
-    rows = [[float(v) for v in ln.replace("(", " ").replace(")", " ").split()] for ln in lines[2:-1]]
-    if len(rows) != int(lines[0]) or any(len(r) != 10 for r in rows):
-        raise ValueError(f"{path}: expected {lines[0]} rows of 10 numbers (t and three vectors)")
-    return np.array(rows)
-
-
-def run_statistics(case_dir: str | Path, log: str | Path, *, scale: float) -> dict:
-    """Cells, steps, time steps (physical s), liquid-volume drift and table-vs-log acceleration error of one run.
-
-    ``acceleration_error``: max over steps of |a - a_table| (m/s^2) for the three linear components
-    the solver logged against the table through OpenFOAM's spline (:func:`sloshride.cfd_case.openfoam_spline`).
-    """
-    import re
-
-    from ..cfd.case import openfoam_spline
-    text = Path(log).read_text()
-    cells = re.search(r"nCells:\s*(\d+)", text)
-    build = re.search(r"^Build\s*:\s*(.+)$", text, re.MULTILINE)
-    dts = np.array([float(v) for v in re.findall(r"^deltaT = (\S+)$", text, re.MULTILINE)])
-    pat = re.compile(r"Time = (\S+) accelerations: \(\((\S+) (\S+) (\S+)\)")
-    logged = np.array([[float(m[i]) for i in range(1, 5)] for m in pat.finditer(text)])
-    table = read_motion_table(Path(case_dir) / "constant" / "acceleration.dat")
-    expected = np.stack([openfoam_spline(logged[:, 0], table[:, 0], table[:, k]) for k in (1, 2, 3)], axis=1)
-    vol = np.loadtxt(Path(case_dir) / "postProcessing/liquidVolume/0/volFieldValue.dat", comments="#", ndmin=2)
-    root = np.sqrt(scale)
-    return {"openfoam_build": build[1].strip() if build else "unknown", "cells": int(cells[1]) if cells else -1,
-            "steps": int(dts.size), "dt_median": float(np.median(dts) / root), "dt_min": float(dts.min() / root),
-            "volume_drift": float(np.max(np.abs(vol[:, 1] / vol[0, 1] - 1.0))),
-            "acceleration_error": float(np.max(np.abs(logged[:, 1:] - expected)))}
 
 
 def reference_note(case: xr.Dataset) -> str:
@@ -466,7 +468,6 @@ def motion_inertia(case: xr.Dataset) -> str:
     Cases run before ``halfcar.fixed_liquid_inertia`` existed (the committed data/raw/coupled of
     2026-12-14) do not record it: their half-car had ``proportional``, the only model then.
     """
-    import json
     return str(json.loads(case.attrs.get("settings", "{}")).get("fixed_liquid_inertia", "proportional"))
 
 
@@ -479,7 +480,6 @@ def coupled_stage(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: Vehicl
     The source entries use `fixed_liquid_inertia` (attr ``fixed_liquid_inertia``); the attr
     ``motion_fixed_liquid_inertia`` says which inertia the half-car that gave the one-way motion had.
     """
-    import json
     first = next(iter(cases.values()))
     attrs = {"title": "sloshride coupled CFD-vehicle reference (issue 17)", "stage": "coupled",
              "cfd_reference_note": reference_note(first), "data_provenance": first.attrs.get("data_provenance", ""),
@@ -502,7 +502,6 @@ def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[
     The (iteration, time) histories are stored as float32 with zlib (about 7 significant digits: far below
     the CFD's own noise); done by hand after the checks pass (no rule writes data/raw).
     """
-    import shutil
     src, dst = Path(src_dir), Path(dst_dir)
     written = []
     for name in names:
@@ -523,7 +522,7 @@ def close_interrupted(partial: xr.Dataset, liquid: LiquidParameters, vehicle: Ve
                       reason: str) -> xr.Dataset:
     """A checkpointed case whose iteration was stopped (time box): residuals recomputed, ``not_converged``.
 
-    For each stored run k the roll residual is that of :func:`sloshride.coupled.couple`:
+    For each stored run k the roll residual is that of :func:`sloshride.coupling.schemes.couple`:
     r.m.s.(theta[S_k] - theta_k) / r.m.s.(theta[S_k]) with theta_k the motion the CFD was given and
     theta[S_k] the half-car (liquid rigid) under the CFD's sloshing loads; ``roll_change`` the change of
     theta_k from the previous run. The relaxation factors are not in a checkpoint (NaN).

@@ -1,4 +1,4 @@
-"""Tests of sloshride.stages.coupled (no OpenFOAM).
+"""Tests of the coupling subpackage, sloshride.coupling (no OpenFOAM).
 
 References independent of the code under test: the monolithic half-car with
 the slosh on (sloshride.vehicle.halfcar + sloshride.vehicle.simulate, its own block
@@ -16,24 +16,12 @@ import pandas as pd
 import pytest
 
 from sloshride import GRAVITY as G
-from sloshride.stages.coupled import (
-    CouplingError,
-    EquivalentFluid,
-    LiquidLoads,
-    OpenFOAMFluid,
-    TankMotion,
-    check_cases,
-    compare_loads,
-    couple,
-    iqn_ils_update,
-    largest_roll_window,
-    motion_table,
-    ramped_window,
-    resample_loads,
-    rigid_part,
-    simulate_with_loads,
-    sloshing_part,
-)
+from sloshride import config
+from sloshride.coupling.fluids import EquivalentFluid, OpenFOAMFluid
+from sloshride.coupling.halfcar import simulate_with_loads
+from sloshride.coupling.loads import LiquidLoads, resample_loads, rigid_part, sloshing_part
+from sloshride.coupling.motion import TankMotion, motion_table
+from sloshride.coupling.schemes import CouplingError, couple, iqn_ils_update
 from sloshride.tank import Tank
 from sloshride.vehicle import road as roads
 from sloshride.vehicle import simulate as sim
@@ -41,6 +29,9 @@ from sloshride.vehicle.halfcar import LiquidParameters, VehicleParameters, build
 
 TANK = Tank(0.3, 1.0, 1000.0)
 VEHICLE = VehicleParameters.from_config()
+#: Coupling settings of these tests: the schema's tolerance, first relaxation and scheme, and 20 iterations (the
+#: schema's 5 bound the cost of a CFD case; the stand-ins here are cheap and some converge slowly on purpose).
+COUPLING = {**{k: config.defaults("coupled")[k] for k in ("tolerance", "relaxation", "scheme")}, "max_iterations": 20}
 
 
 def liquid(fill: float, *, share: float = 0.5, omega: float = 6.0, xi: float = 0.05) -> LiquidParameters:
@@ -76,7 +67,7 @@ def coupled_error(fill: float, road: np.ndarray, dt: float, *, fluid_inertia: st
     reference = sim.simulate(monolithic, road[None], dt, outputs=["roll_angle"])
     res = couple(build_system(VEHICLE, lq, slosh=False), road, dt,
                  EquivalentFluid(lq, fixed_liquid_inertia=fluid_inertia), case=f"fill {fill}",
-                 **{"tolerance": 1e-10, "max_iterations": 60, **kw})
+                 **{**COUPLING, "tolerance": 1e-10, "max_iterations": 60, **kw})
     return rel_rms(res.solution.motion.roll_angle, reference["roll_angle"][0]), res
 
 
@@ -163,13 +154,13 @@ def test_one_percent_criterion_and_one_way_start():
     dt = 1e-3
     lq, road = liquid(0.5), bump(dt)
     off = build_system(VEHICLE, lq, slosh=False)
-    res = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump")
+    res = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump", **COUPLING)
     assert 2 <= res.iterations <= 6 and res.history[-1]["roll_residual"] < 0.01
     on = sim.simulate(build_system(VEHICLE, lq, slosh=True), road[None], dt, states=True,
                       outputs=["roll_angle", "roll_rate", "roll_acceleration", "body_acceleration"])
     motion = TankMotion.from_halfcar(np.arange(road.shape[1]) * dt, {k: v[0] for k, v in on.items()})
     s = sloshing_part(EquivalentFluid(lq)(motion), motion, lq)
-    warm = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump",
+    warm = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump", **COUPLING,
                   initial=np.stack([s.vertical_force, s.roll_moment], axis=1))
     assert warm.iterations == 1
 
@@ -190,7 +181,7 @@ def test_unstable_stand_in_raises_clear_error():
     off = build_system(VEHICLE, lq, slosh=False)
     with pytest.raises(CouplingError, match=r"coupled case 'fill 0.5 / unstable'") as info:
         couple(off, bump(dt), dt, unstable_fluid(lq, off.mass[1, 1]), case="fill 0.5 / unstable",
-               scheme="constant", relaxation=1.0, max_iterations=15)
+               **{**COUPLING, "scheme": "constant", "relaxation": 1.0, "max_iterations": 15})
     history = info.value.history
     assert len(history) == 15
     assert not history[-1]["roll_rms"] < 1e3 * history[0]["roll_rms"]  # it grew (or went non-finite)
@@ -200,7 +191,7 @@ def test_too_few_iterations_raise_with_history():
     dt, lq = 1e-3, liquid(0.9)
     with pytest.raises(CouplingError, match=r"'fill 0.9' did not converge within coupled.max_iterations=2") as info:
         couple(build_system(VEHICLE, lq, slosh=False), bump(dt), dt, EquivalentFluid(lq), case="fill 0.9",
-               max_iterations=2)
+               **{**COUPLING, "max_iterations": 2})
     assert [h["iteration"] for h in info.value.history] == [1, 2]
 
 
@@ -215,13 +206,13 @@ def test_bad_coupling_settings(key, value, match):
     dt, lq = 1e-3, liquid(0.5)
     with pytest.raises(ValueError, match=match):
         couple(build_system(VEHICLE, lq, slosh=False), bump(dt, 0.1), dt, EquivalentFluid(lq), case="c",
-               **{key: value})
+               **{**COUPLING, key: value})
 
 
 def test_coupling_refuses_a_sloshing_halfcar():
     dt, lq = 1e-3, liquid(0.5)
     with pytest.raises(ValueError, match=r"coupled case 'c': the half-car must carry the rigid liquid"):
-        couple(build_system(VEHICLE, lq, slosh=True), bump(dt, 0.1), dt, EquivalentFluid(lq), case="c")
+        couple(build_system(VEHICLE, lq, slosh=True), bump(dt, 0.1), dt, EquivalentFluid(lq), case="c", **COUPLING)
 
 
 # --------------------------------------------------------------------------- stand-in fluid and decomposition
@@ -392,15 +383,6 @@ def test_motion_table_outside_admissible_roll_range():
         motion_table(m, case="c", max_roll_angle=95.0)
 
 
-def test_unconfigured_fill_or_road():
-    kw = {"configured_fills": [0.1, 0.5, 0.9], "configured_roads": ["bump", "iso_E"]}
-    assert check_cases([0.1, 0.9], ["bump"], **kw) == [(0.1, "bump"), (0.9, "bump")]
-    with pytest.raises(ValueError, match=r"coupled.fills\[1\] = 0.35 is not a configured fill \(config key `fills`"):
-        check_cases([0.1, 0.35], ["bump"], **kw)
-    with pytest.raises(ValueError, match=r"coupled.roads\[0\] = 'iso_X' is not a configured road.*bump, iso_E"):
-        check_cases([0.1], ["iso_X"], **kw)
-
-
 def test_fluid_output_missing_a_time_range():
     t = np.linspace(0.0, 2.0, 201)
     loads = LiquidLoads(t[:150], *(np.ones(150) for _ in range(3)))
@@ -415,41 +397,6 @@ def test_fluid_output_missing_a_time_range():
 def test_tank_motion_rejects_mismatched_histories():
     with pytest.raises(ValueError, match=r"TankMotion.roll_rate has shape \(3,\)"):
         TankMotion(np.zeros(4), np.zeros(4), np.zeros(3), np.zeros(4), np.zeros(4))
-
-
-def test_largest_roll_window():
-    t = np.arange(0, 30.0, 0.01)
-    roll = np.sin(t) * np.exp(-((t - 25.0) ** 2))
-    w = largest_roll_window(t, roll, window=10.0)
-    assert w.stop - w.start == 1001 and t[w][0] <= t[np.argmax(np.abs(roll))] <= t[w][-1]
-    assert w.stop <= t.size
-    with pytest.raises(ValueError, match=r"coupled.window=40.0 s is longer than the record"):
-        largest_roll_window(t, roll, window=40.0)
-
-
-def test_ramped_window():
-    dt = 0.01
-    t = np.arange(0, 20.0, dt)
-    tracks = np.stack([0.02 + np.sin(t), 0.01 + np.cos(t)])
-    w = ramped_window(tracks, slice(500, 1501), dt=dt, ramp=1.0)
-    assert w.shape == (2, 1001)
-    np.testing.assert_array_equal(w[:, 0], 0.0)  # flat start
-    np.testing.assert_array_equal(w[:, 100:], tracks[:, 600:1501])  # untouched after the ramp
-    np.testing.assert_allclose(w[:, 50], 0.5 * tracks[:, 550], rtol=1e-12)  # half-way
-    with pytest.raises(ValueError, match=r"coupled.ramp=20.0 s must be positive and shorter than the window"):
-        ramped_window(tracks, slice(500, 1501), dt=dt, ramp=20.0)
-
-
-def test_compare_loads_metrics():
-    t = np.arange(0, 5.0, 1e-3)
-    ref = LiquidLoads(t, np.sin(2 * np.pi * t), 0 * t, 3 * np.sin(2 * np.pi * t))
-    same = compare_loads(t, ref, ref, period=1.0)
-    assert same["roll_moment"]["nrmse"] == 0 and same["roll_moment"]["peak_error"] == 0
-    assert same["lateral_force"]["lag"] == 0
-    late = LiquidLoads(t, np.sin(2 * np.pi * (t - 0.05)), 0 * t, 1.1 * 3 * np.sin(2 * np.pi * (t - 0.05)))
-    m = compare_loads(t, late, ref, period=1.0)
-    assert m["roll_moment"]["lag"] == pytest.approx(0.05, abs=1e-3)
-    assert m["roll_moment"]["peak_error"] == pytest.approx(0.1, rel=1e-3)
 
 
 # --------------------------------------------------------------------------- OpenFOAM fluid adapter (fake solver)
@@ -523,9 +470,9 @@ def test_openfoam_fluid_in_the_coupling_loop(tmp_path):
     dt, lq = 1e-3, liquid(0.5)
     road = bump(dt)
     off = build_system(VEHICLE, lq, slosh=False)
-    direct = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump", tolerance=1e-4)
+    direct = couple(off, road, dt, EquivalentFluid(lq), case="fill 0.5 / bump", **{**COUPLING, "tolerance": 1e-4})
     fluid = _openfoam_fluid(tmp_path, lq, fake_openfoam(EquivalentFluid(lq)))
-    via_files = couple(off, road, dt, fluid, case="fill 0.5 / bump", tolerance=1e-4)
+    via_files = couple(off, road, dt, fluid, case="fill 0.5 / bump", **{**COUPLING, "tolerance": 1e-4})
     assert via_files.iterations == direct.iterations == len(fluid.runs)
     assert rel_rms(via_files.solution.motion.roll_angle, direct.solution.motion.roll_angle) < 1e-6
     assert [Path(r["case_dir"]).name for r in fluid.runs][:2] == ["iter_01", "iter_02"]
