@@ -4,12 +4,14 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from sloshride import GRAVITY, lti
+from sloshride import GRAVITY, config, lti
 from sloshride.slosh import equivalent, excitation, fitting
 from sloshride.tank import Tank
 
 STEP = {"type": "step", "acceleration": 5.0, "duration": 0.1}
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
+#: Fit threshold and model time step of the constrained method in the default run (the schema's defaults).
+FIT = {"min_r2": config.defaults("fit")["min_r2"], "max_dt": config.defaults("equivalent")["max_dt"]}
 
 
 def test_lti_foh_matches_solve_ivp_for_smooth_input():
@@ -101,7 +103,7 @@ def test_constrained_recovers_known_parameters(with_excitation):
         t, m = t[10:], m[10:]
     p, se, flags, r2 = equivalent.constrained_method(
         t, m, spec=STEP, liquid_mass=mass, centroid_height=float(TANK.centroid_height(0.5)), radius=0.3,
-        guess={"natural_frequency": 6.0, "damping_ratio": 0.1}, heights="free")
+        guess={"natural_frequency": 6.0, "damping_ratio": 0.1}, heights="free", **FIT)
     assert r2 > 0.99
     assert p["natural_frequency"] == pytest.approx(6.6, rel=0.005)
     assert p["damping_ratio"] == pytest.approx(0.05, abs=0.005)
@@ -134,7 +136,7 @@ def test_constrained_with_circular_heights_recovers_the_sloshing_mass():
     m = m + 0.01 * np.abs(m).max() * np.random.default_rng(2).standard_normal(m.size)
     p, _se, flags, r2 = equivalent.constrained_method(
         tf[::5], m, spec=STEP, liquid_mass=mass, centroid_height=float(TANK.centroid_height(0.5)), radius=radius,
-        guess={"natural_frequency": 6.5, "damping_ratio": 0.01})
+        guess={"natural_frequency": 6.5, "damping_ratio": 0.01}, heights="circular", **FIT)
     assert flags == [] and r2 > 0.99
     # 1 % noise on 1001 samples: m1 to 2 %, omega to 0.1 %
     assert p["sloshing_mass"] == pytest.approx(m1, rel=0.02)
@@ -143,4 +145,5 @@ def test_constrained_with_circular_heights_recovers_the_sloshing_mass():
     assert p["sloshing_height"] == pytest.approx(radius - GRAVITY / p["natural_frequency"] ** 2, rel=1e-12)
     with pytest.raises(ValueError, match="heights='round' is not known; allowed: circular, free"):
         equivalent.constrained_method(tf[::5], m, spec=STEP, liquid_mass=mass, centroid_height=0.17, radius=radius,
-                                      guess={"natural_frequency": 6.5, "damping_ratio": 0.01}, heights="round")
+                                      guess={"natural_frequency": 6.5, "damping_ratio": 0.01}, heights="round",
+                                      **FIT)

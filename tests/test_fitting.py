@@ -3,9 +3,12 @@
 import numpy as np
 import pytest
 
+from sloshride import config
 from sloshride.slosh import fitting
 
 TRUE = {"A": 4.0, "B": -0.9, "C": 5.7, "D": -9.0}
+#: The fit acceptance threshold of the default run (config `fit.min_r2`, the schema's default).
+MIN_R2 = config.defaults("fit")["min_r2"]
 
 
 def synthetic(noise, seed=0):
@@ -17,7 +20,7 @@ def synthetic(noise, seed=0):
 
 def test_recovers_known_coefficients_from_noisy_data():
     t, m = synthetic(noise=0.02)
-    res = fitting.fit_moment(t, m, t0=0.1)
+    res = fitting.fit_moment(t, m, t0=0.1, min_r2=MIN_R2)
     assert res.ok, res.flags
     # 2 % white noise on 491 samples: the stderr of B, C is ~1e-2; require 3 % (B) and 0.5 % (C)
     assert res.values["B"] == pytest.approx(TRUE["B"], rel=0.03)
@@ -32,7 +35,7 @@ def test_recovers_known_coefficients_from_noisy_data():
 
 def test_noise_free_fit_is_exact():
     t, m = synthetic(noise=0.0)
-    res = fitting.fit_moment(t, m, t0=0.1, options={"loss": "linear", "ftol": 1e-12, "xtol": 1e-12})
+    res = fitting.fit_moment(t, m, t0=0.1, options={"loss": "linear", "ftol": 1e-12, "xtol": 1e-12}, min_r2=MIN_R2)
     for k in fitting.COEFFICIENTS:
         assert res.values[k] == pytest.approx(TRUE[k], rel=1e-6)
 
@@ -47,11 +50,11 @@ def test_rotate_phase_is_the_same_curve():
 def test_pure_noise_is_flagged():
     t = np.arange(0, 5, 0.01)
     m = np.random.default_rng(3).standard_normal(t.size)
-    res = fitting.fit_moment(t, m, t0=0.0)
+    res = fitting.fit_moment(t, m, t0=0.0, min_r2=MIN_R2)
     assert not res.ok
     assert any("poor fit" in f for f in res.flags)
 
 
 def test_too_few_samples():
     with pytest.raises(ValueError, match="needs the free decay"):
-        fitting.fit_moment(np.arange(5) * 0.01, np.zeros(5), t0=0.1)
+        fitting.fit_moment(np.arange(5) * 0.01, np.zeros(5), t0=0.1, min_r2=MIN_R2)

@@ -26,7 +26,7 @@ def test_free_decay_gets_the_fit_and_the_theory_mass_method(caplog):
     assert extraction.is_free_decay(moments) and extraction.fit_origin(moments, {"type": "step"}) == 0.5
     fits = extraction.fit_dataset(moments, t0=0.5, options={}, min_r2=0.95)
     params = extraction.parameters_dataset(moments, fits, tank=TANK, spec=None, methods=["paper", "constrained"],
-                                           options={}, min_r2=0.95, max_dt=1e-3)
+                                           options={}, min_r2=0.95, max_dt=1e-3, heights="circular")
     assert list(params.identification.values) == ["paper", "constrained", "decay_theory_mass"]
     p = params.sel({"identification": "decay_theory_mass"})
     np.testing.assert_allclose(p.natural_frequency, omega, rtol=1e-6)

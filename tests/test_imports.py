@@ -105,6 +105,17 @@ def test_no_import_circle_in_sloshride():
     assert cycle is None, "import circle: " + " -> ".join(cycle)
 
 
+def test_layers_config_low_config_checks_high_coupling_below_the_stages():
+    graph = import_graph()
+    assert graph["sloshride.config"] == set()  # schema and defaults: what every layer reads
+    importers = sorted(name for name, targets in graph.items() if "sloshride.config_checks" in targets)
+    assert importers == ["sloshride.cli"]  # and the workflow (common.smk); never the physics
+    coupling = {name: targets for name, targets in graph.items() if name.startswith("sloshride.coupling")}
+    assert len(coupling) == 6
+    for name, targets in coupling.items():
+        assert not {t for t in targets if t.startswith("sloshride.stages")}, name
+
+
 @pytest.mark.parametrize(("files", "expected"), [
     # a function-level relative import closes a circle
     ({"__init__.py": "", "low.py": "def f():\n    from .high import g\n", "high.py": "from . import low\n"},

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from sloshride import config
 from sloshride.stages import drain, extraction, ride, sweep
 from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
@@ -155,7 +156,8 @@ def test_peak_load_transfer_ratio_skips_both_wheels_in_the_air():
     """LTR = 0/0 = NaN while both wheels fly; the peak is taken over the samples with a tyre down."""
     hist = {name: np.stack([v, v]) for name, v in slosh_state(0).items()}
     hist["load_transfer_ratio"][:, 100:110] = np.nan
-    values = ride.indicators(hist, T, static_tyre_load=STATIC, free_surface_width=FREE_SURFACE_WIDTH)
+    values = ride.indicators(hist, T, static_tyre_load=STATIC, free_surface_width=FREE_SURFACE_WIDTH,
+                             settle_band=config.defaults("halfcar")["settle_band"])
     assert values["load_transfer_ratio_peak"][0] == pytest.approx(0.7, rel=1e-12)
 
 
@@ -228,6 +230,8 @@ def test_drain_windows_use_the_same_definitions():
 # --------------------------------------------------------------------------- sweeps
 TANK = Tank(radius=0.3, length=1.0, density=1000.0)
 VEHICLE = halfcar.VehicleParameters.from_config()
+#: Tyre law and fixed-liquid inertia of the default run (config `halfcar`, the schema's defaults).
+HALFCAR = {k: config.defaults("halfcar")[k] for k in ("tyre_contact", "fixed_liquid_inertia")}
 SPEC = {"source": "paper_table4", "fills": [0.3, 0.6], "road_classes": ["D"], "speeds": [2.0],
         "seeds": [4], "coherence": 0.0, "duration": 6.0, "dt": 0.002, "batches": 1}
 
@@ -273,12 +277,12 @@ def test_sweep_indicators_follow_the_definitions():
     params = ride.select_parameters(table4, method="paper_table4", fills=SPEC["fills"], tank=TANK,
                                     allow_flagged=True, source="paper_table4")
     batch = sweep.simulate_batch(params, SPEC, batch=0, tank=TANK, vehicle=VEHICLE, hold="foh",
-                                 gravity_roll_stiffness=True, settle_band=0.05)
+                                 gravity_roll_stiffness=True, settle_band=0.05, **HALFCAR)
     result = sweep.gather([batch], SPEC, params=params, tank=TANK, attrs={})
     roads = {"r": sweep.road_spec("D", 4, coherence=0.0)}
     h = ride.simulate_stage(params, tank=TANK, vehicle=dataclasses.replace(VEHICLE, speed=2.0), roads=roads,
                             duration=SPEC["duration"], dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True,
-                            attrs={})
+                            attrs={}, **HALFCAR)
     here = result.sel(road_class="D", speed=2.0, seed=4)
     ref = reference_indicators(h)
     for name, value in ref.items():

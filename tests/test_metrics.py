@@ -173,16 +173,16 @@ def test_settling_time_counts_from_after_and_flags_unsettled():
     t = np.arange(0, 20.0, dt)
     sigma, omega = 0.5, 2 * np.pi * 1.5
     delayed = np.where(t >= 2.0, damped(t - 2.0, sigma, omega), 0.0)
-    assert float(metrics.settling_time(t, delayed, after=2.0)) == pytest.approx(
+    assert float(metrics.settling_time(t, delayed, after=2.0, band=0.05)) == pytest.approx(
         analytic_settling(sigma, omega, 0.05), abs=1e-4)
     ringing = np.sin(omega * t)  # never settles
     end = t.size - 5  # a record ending outside the band: |x| = 0.057 > 0.05
     assert abs(ringing[end - 1]) > 0.05
-    assert np.isnan(metrics.settling_time(t[:end], ringing[:end], after=0.0))
+    assert np.isnan(metrics.settling_time(t[:end], ringing[:end], after=0.0, band=0.05))
     # the full record ends inside the band, near a zero crossing: a hold of one period exposes it
     assert abs(ringing[-1]) < 0.05
-    assert np.isnan(metrics.settling_time(t, ringing, after=0.0, hold=1 / 1.5))
-    assert float(metrics.settling_time(t, np.zeros_like(t), after=0.0)) == 0.0
+    assert np.isnan(metrics.settling_time(t, ringing, after=0.0, band=0.05, hold=1 / 1.5))
+    assert float(metrics.settling_time(t, np.zeros_like(t), after=0.0, band=0.05)) == 0.0
 
 
 def test_response_lag_of_shifted_tone_bursts():

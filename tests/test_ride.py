@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from sloshride import config
 from sloshride.slosh import equivalent
 from sloshride.stages import extraction, ride
 from sloshride.tank import Tank
@@ -52,7 +53,8 @@ def stage():
     p = ride.select_parameters(table4(), method="paper_table4", fills=[0.4, 0.5], tank=TANK, allow_flagged=True,
                                source="paper_table4")
     h = ride.simulate_stage(p, tank=TANK, vehicle=halfcar.VehicleParameters.from_config(), roads=ROADS, duration=20.0,
-                            dt=2e-3, hold="foh", gravity_roll_stiffness=True, attrs={})
+                            dt=2e-3, hold="foh", gravity_roll_stiffness=True, attrs={},
+                            **{k: config.defaults("halfcar")[k] for k in ("tyre_contact", "fixed_liquid_inertia")})
     return h, ride.metrics_dataset(h, roads=ROADS, speed=1.4, settle_band=0.05)
 
 

@@ -12,6 +12,7 @@ import pytest
 import yaml
 from conftest import config_with_sweep
 
+from sloshride import config
 from sloshride.stages import extraction, ride, sweep
 from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
@@ -23,7 +24,10 @@ VEHICLE = halfcar.VehicleParameters.from_config()
 # 2 fills x 2 classes x 2 speeds x 3 seeds = 12 road cases, 48 scenarios; 4 s at 2 ms keeps it fast
 SPEC = {"source": "paper_table4", "fills": [0.4, 0.5], "road_classes": ["C", "E"], "speeds": [1.4, 2.8],
         "seeds": [1, 2, 3], "coherence": 0.0, "duration": 4.0, "dt": 0.002, "batches": 1}
-SETTINGS = {"tank": TANK, "vehicle": VEHICLE, "hold": "foh", "gravity_roll_stiffness": True, "settle_band": 0.05}
+#: Tyre law and fixed-liquid inertia of the default run (config `halfcar`, the schema's defaults).
+HALFCAR = {k: config.defaults("halfcar")[k] for k in ("tyre_contact", "fixed_liquid_inertia")}
+SETTINGS = {"tank": TANK, "vehicle": VEHICLE, "hold": "foh", "gravity_roll_stiffness": True, "settle_band": 0.05,
+            **HALFCAR}
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +77,8 @@ def test_every_scenario_equals_the_halfcar_stage(params, result, case):
     road_class, speed, seed = case
     roads = {"r": sweep.road_spec(road_class, seed, coherence=SPEC["coherence"])}
     h = ride.simulate_stage(params, tank=TANK, vehicle=dataclasses.replace(VEHICLE, speed=speed), roads=roads,
-                            duration=SPEC["duration"], dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={})
+                            duration=SPEC["duration"], dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={},
+                            **HALFCAR)
     m = ride.metrics_dataset(h, roads=roads, speed=speed, settle_band=0.05)
     here = result.sel(road_class=road_class, speed=speed, seed=seed)
     assert set(m.data_vars) - set(result.data_vars) == set(sweep.BUMP_ONLY)
@@ -85,7 +90,7 @@ def test_every_scenario_equals_the_halfcar_stage(params, result, case):
 
 @pytest.fixture(scope="module")
 def linear_result(params):
-    batches = [sweep.simulate_batch(params, SPEC, batch=0, tyre_contact="linear", **SETTINGS)]
+    batches = [sweep.simulate_batch(params, SPEC, batch=0, **{**SETTINGS, "tyre_contact": "linear"})]
     return sweep.gather(batches, SPEC, params=params, tank=TANK, attrs={"title": "test"})
 
 
@@ -226,7 +231,7 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
     for k in stiffness:
         vehicle = dataclasses.replace(VEHICLE, suspension_stiffness=k, speed=2.0)
         h = ride.simulate_stage(params, tank=TANK, vehicle=vehicle, roads=roads, duration=SPEC["duration"],
-                                dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={})
+                                dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={}, **HALFCAR)
         m = ride.metrics_dataset(h, roads=roads, speed=2.0, settle_band=0.05)
         here = swept.sel(road_class="D", speed=2.0, seed=5, suspension_stiffness=k)
         for name in ("body_acceleration_wk_rms", "roll_angle_rms", "load_transfer_ratio_peak", "roll_angle_lag",
@@ -300,7 +305,7 @@ def test_a_sweep_over_parameter_sources_and_tank_height_equals_direct_runs(param
         for e in heights:
             vehicle = dataclasses.replace(VEHICLE, tank_height=e, speed=2.0)
             h = ride.simulate_stage(p, tank=TANK, vehicle=vehicle, roads=roads, duration=SPEC["duration"],
-                                    dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={})
+                                    dt=SPEC["dt"], hold="foh", gravity_roll_stiffness=True, attrs={}, **HALFCAR)
             m = ride.metrics_dataset(h, roads=roads, speed=2.0, settle_band=0.05)
             here = swept.sel(road_class="D", speed=2.0, seed=4, parameter_source=src, tank_height=e)
             for name in ("body_acceleration_wk_rms", "roll_angle_rms", "load_transfer_ratio_peak", "roll_angle_lag",

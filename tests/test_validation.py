@@ -13,7 +13,7 @@ import xarray as xr
 import yaml
 from conftest import ROOT, run_snakemake
 
-from sloshride import GRAVITY
+from sloshride import GRAVITY, config
 from sloshride.io import InputError
 from sloshride.io import surfaces as bench_traces
 from sloshride.stages import validation_bench, validation_equivalent, validation_summary
@@ -21,6 +21,8 @@ from sloshride.tank import Tank
 from sloshride.theory import modes as theory
 
 R = 0.3
+#: Least covered share of the free-surface width a trace needs in the default run (the schema's default).
+MIN_COVERAGE = config.defaults("validation.bench")["min_coverage"]
 TANK = Tank(radius=R, length=1.0, density=1000.0)
 STEP = {"type": "step", "acceleration": 5.0, "duration": 0.1}
 
@@ -106,7 +108,7 @@ def _rows(fill, times, **kw):
 
 
 def _read(path, **kw):
-    opts = {"radius": R, "fills": [0.5], "monitor_times": [0.3, 0.6]} | kw
+    opts = {"radius": R, "fills": [0.5], "monitor_times": [0.3, 0.6], "min_coverage": MIN_COVERAGE} | kw
     return bench_traces.read_surface_curves(path, **opts)
 
 
@@ -125,7 +127,8 @@ def test_reader_drops_dry_wall_points_of_a_cfd_style_file(tmp_path):
     level = np.maximum(2 * R * 0.3, bench_traces.wall_height(y, R))
     path = _write(tmp_path / "surface_0.300.csv", [(0.3, yi, zi) for yi, zi in zip(y, level)],
                   header="time,y,elevation")
-    (c,) = bench_traces.read_surface_curves(path, radius=R, fills=[0.3], fill=0.3, monitor_times=[0.3])
+    (c,) = bench_traces.read_surface_curves(path, radius=R, fills=[0.3], fill=0.3, monitor_times=[0.3],
+                                           min_coverage=MIN_COVERAGE)
     b = 0.5 * float(TANK.free_surface_width(0.3))
     assert np.all(np.abs(c.position) < b) and c.position.size == np.sum(np.abs(y) < b)
 
@@ -174,7 +177,7 @@ def test_read_pattern_one_file_per_fill(tmp_path):
     for f in (0.2, 0.5):
         _write(tmp_path / f"harmonic_fill_{f:.3f}.csv", [r[1:] for r in _rows(f, [0.3])], header="time,y,elevation")
     curves = bench_traces.read_pattern(str(tmp_path / "{excitation}_fill_{fill}.csv"), excitation="harmonic",
-                                       fills=[0.2, 0.5], radius=R, monitor_times=[0.3])
+                                       fills=[0.2, 0.5], radius=R, monitor_times=[0.3], min_coverage=MIN_COVERAGE)
     assert [c.fill for c in curves] == [0.2, 0.5]
 
 

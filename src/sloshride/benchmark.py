@@ -241,7 +241,8 @@ def time_sweep_batch(spec: dict, *, batch: int = 0, table4: Path = TABLE4) -> di
         start, start_cpu = time.perf_counter(), time.process_time()
         ds = sweep.simulate_batch(params, spec, batch=batch, tank=tank, vehicle=VehicleParameters.from_config(),
                                   hold=stage["hold"], gravity_roll_stiffness=stage["gravity_roll_stiffness"],
-                                  settle_band=stage["settle_band"])
+                                  settle_band=stage["settle_band"], tyre_contact=stage["tyre_contact"],
+                                  fixed_liquid_inertia=stage["fixed_liquid_inertia"])
         wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
     finally:
         simulate_module._simulate_chunk, ride.indicators = chunk, indicators

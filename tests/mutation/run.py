@@ -39,6 +39,7 @@ KNOWN = ("tests/test_known_answers.py",)
 LIFT = ("tests/test_liftoff.py",)
 ROAD = ("tests/test_road.py",)
 FINDINGS_HALFCAR = ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)
+COUPLING = ("tests/test_coupling.py",)
 FINDINGS_ROAD = ("tests/test_findings.py::test_road_table_reads_the_record_the_model_and_the_indicators",)
 MUTATIONS = (
     # --- the eight of issue 12
@@ -182,6 +183,23 @@ MUTATIONS = (
     Mutation("theory damping: omega in place of 2 omega", "theory/modes.py",
              "np.sqrt(nu / (2 * modes.natural_frequency))", "np.sqrt(nu / (modes.natural_frequency))",
              ("tests/test_theory.py",)),
+    # --- the coupling subpackage (sloshride.coupling, issue 21): kinematics, load split, fluid, schemes
+    Mutation("coupling: linear rigid part with the gravity term's sign flipped", "coupling/loads.py",
+             "lateral_g = -motion.g * th - motion.a_y", "lateral_g = motion.g * th - motion.a_y", COUPLING),
+    Mutation("coupling: Aitken factor without its minus sign", "coupling/schemes.py",
+             "weight = -weight * float(np.sum(previous_residual * dr)) / denom",
+             "weight = weight * float(np.sum(previous_residual * dr)) / denom", COUPLING),
+    Mutation("coupling: IQN-ILS least squares towards +r_k", "coupling/schemes.py",
+             "c, *_ = np.linalg.lstsq(v, -residuals[-1].ravel(), rcond=IQN_RCOND)",
+             "c, *_ = np.linalg.lstsq(v, residuals[-1].ravel(), rcond=IQN_RCOND)", COUPLING),
+    Mutation("coupling: equivalent fluid's spring moment at -h1", "coupling/fluids.py",
+             "fy, mx = fy + spring, mx - h1 * spring - m1 * g * y1",
+             "fy, mx = fy + spring, mx + h1 * spring - m1 * g * y1", COUPLING),
+    Mutation("coupling: roll load put on the heave equation", "coupling/halfcar.py",
+             "e_ext[0, 0] = e_ext[1, 1] = 1.0", "e_ext[0, 0] = e_ext[0, 1] = 1.0", COUPLING),
+    Mutation("coupling: motion table with gravity added, not removed", "coupling/motion.py",
+             "table[:, 2], table[:, 3] = -gy, -motion.g - gz", "table[:, 2], table[:, 3] = -gy, motion.g - gz",
+             COUPLING),
 )
 
 

@@ -76,7 +76,7 @@ def wall_height(position: np.ndarray, radius: float) -> np.ndarray:
 
 def read_surface_curves(path: str | Path, *, radius: float, fills: Sequence[float],
                         monitor_times: Sequence[float], fill: float | None = None,
-                        min_coverage: float = 0.6) -> list[SurfaceCurve]:
+                        min_coverage: float) -> list[SurfaceCurve]:
     """Read the free-surface curves of `fills` at `monitor_times` from one file.
 
     Parameters
@@ -208,7 +208,7 @@ def _curve(path: Path, fill: float, time: float, y: np.ndarray, z: np.ndarray, l
 
 
 def read_pattern(pattern: str, *, excitation: str, fills: Sequence[float], radius: float,
-                 monitor_times: Sequence[float], min_coverage: float = 0.6) -> list[SurfaceCurve]:
+                 monitor_times: Sequence[float], min_coverage: float) -> list[SurfaceCurve]:
     """Curves of `fills` from the files a dataset's path pattern names.
 
     With ``{fill}`` in `pattern` there is one file per fill, named with the

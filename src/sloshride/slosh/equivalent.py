@@ -157,9 +157,8 @@ HEIGHTS = ("circular", "free")
 
 def constrained_method(time: np.ndarray, moment: np.ndarray, *, spec: Mapping, liquid_mass: float,
                        centroid_height: float, radius: float, guess: Mapping[str, float],
-                       options: Mapping | None = None, min_r2: float = 0.95, g: float = GRAVITY,
-                       max_dt: float = 1e-3, heights: str = "circular"
-                       ) -> tuple[dict[str, float], dict[str, float], list[str], float]:
+                       options: Mapping | None = None, min_r2: float, g: float = GRAVITY, max_dt: float,
+                       heights: str) -> tuple[dict[str, float], dict[str, float], list[str], float]:
     """Fit the equivalent model's simulated moment (from rest at t = 0) to the data.
 
     The model is simulated exactly (ZOH for the step, FOH for a harmonic) on a

@@ -84,7 +84,7 @@ class FitResult:
 
 
 def fit_moment(time: np.ndarray, moment: np.ndarray, *, t0: float, phi0: float = 0.0,
-               options: Mapping | None = None, min_r2: float = 0.95) -> FitResult:
+               options: Mapping | None = None, min_r2: float) -> FitResult:
     """Fit Eq. 9 to the free decay ``t >= t0`` of a moment history.
 
     Parameters

@@ -67,8 +67,8 @@ def _check_range(fills: np.ndarray, times: np.ndarray, known: np.ndarray) -> Non
 
 def simulate_drain(params: xr.Dataset, *, method: str, tank: Tank, vehicle: halfcar.VehicleParameters,
                    tracks: np.ndarray, dt: float, initial_fill: float, flow_rate: float, segment: float,
-                   hold: str = "foh", gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral",
-                   fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
+                   hold: str, gravity_roll_stiffness: bool, tyre_contact: str, fixed_liquid_inertia: str
+                   ) -> xr.Dataset:
     """Time histories (time) of a draining pass over the road `tracks` (2, n), with the fill."""
     n = tracks.shape[-1]
     time = np.arange(n) * dt
@@ -155,9 +155,9 @@ def window_metrics(h: xr.Dataset, *, window: float) -> xr.Dataset:
 
 
 def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicle: halfcar.VehicleParameters,
-                          tracks: np.ndarray, dt: float, windows: xr.Dataset, hold: str = "foh",
-                          gravity_roll_stiffness: bool = True, tyre_contact: str = "unilateral",
-                          fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
+                          tracks: np.ndarray, dt: float, windows: xr.Dataset, hold: str,
+                          gravity_roll_stiffness: bool, tyre_contact: str, fixed_liquid_inertia: str
+                          ) -> xr.Dataset:
     """Each window again, with the fill frozen at the window's mean fill over the whole pass so far.
 
     Window i's frozen run drives the same road from t = 0 (from static equilibrium, like the drain), so
@@ -191,8 +191,8 @@ def frozen_window_metrics(params: xr.Dataset, *, method: str, tank: Tank, vehicl
 
 def run_scenario(params: xr.Dataset, *, method: str, scenario: Mapping, road_spec: Mapping, road_name: str,
                  tank: Tank, vehicle: halfcar.VehicleParameters, dt: float, window: float, segment: float,
-                 output_dt: float, hold: str, gravity_roll_stiffness: bool, tyre_contact: str = "unilateral",
-                 fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
+                 output_dt: float, hold: str, gravity_roll_stiffness: bool, tyre_contact: str,
+                 fixed_liquid_inertia: str) -> xr.Dataset:
     """One draining pass: stored histories (every `output_dt`), window indicators, frozen-fill indicators."""
     flow = float(scenario["flow_rate"])
     if "duration" in scenario:

@@ -195,7 +195,7 @@ THEORY_MASS_NOTE = "m1, h1 from linear theory (first mode), omega, xi from the f
 
 def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spec: Mapping | None,
                        methods: Sequence[str], options: Mapping, min_r2: float, max_dt: float,
-                       heights: str = "circular") -> xr.Dataset:
+                       heights: str) -> xr.Dataset:
     """Equivalent-model parameters over (identification, fill), with stderr and flags (`heights`: constrained method).
 
     `spec` None means a free decay without a recorded excitation: the methods that need the excitation

@@ -91,8 +91,8 @@ def liquid_at(tank: Tank, fill: float, p: xr.Dataset) -> halfcar.LiquidParameter
 
 def simulate_stage(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehicleParameters,
                    roads: Mapping[str, Mapping], duration: float, dt: float, hold: str,
-                   gravity_roll_stiffness: bool, attrs: Mapping, tyre_contact: str = "unilateral",
-                   fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
+                   gravity_roll_stiffness: bool, attrs: Mapping, tyre_contact: str, fixed_liquid_inertia: str
+                   ) -> xr.Dataset:
     """Time histories over (fill, road, slosh, time) for every scenario, simulated in one batch.
 
     `tyre_contact` is the tyre law of :func:`sloshride.vehicle.simulate.simulate` (``unilateral``: lift-off);
@@ -160,7 +160,7 @@ def metrics_dataset(h: xr.Dataset, *, roads: Mapping[str, Mapping], speed: float
 
 def indicators(hist: Mapping[str, np.ndarray], time: np.ndarray, *, static_tyre_load: np.ndarray,
                free_surface_width: np.ndarray, settle_after: np.ndarray | None = None,
-               settle_band: float = 0.05) -> dict[str, tuple[np.ndarray, str, str]]:
+               settle_band: float) -> dict[str, tuple[np.ndarray, str, str]]:
     """Ride and roll indicators of histories shaped ``(..., slosh, time)``, slosh = (off, on) = :data:`SLOSH`.
 
     One pass over each history; the Wk-weighted body acceleration is

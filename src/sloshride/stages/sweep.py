@@ -220,8 +220,7 @@ def road_spec(road_class: str, seed: int, *, coherence: str | float) -> dict:
 
 def simulate_batch(params: xr.Dataset | Mapping[str, xr.Dataset], spec: Mapping, *, batch: int, tank: Tank,
                    vehicle: halfcar.VehicleParameters, hold: str, gravity_roll_stiffness: bool,
-                   settle_band: float, tyre_contact: str = "unilateral",
-                   fixed_liquid_inertia: str = halfcar.DEFAULT_FIXED_LIQUID_INERTIA) -> xr.Dataset:
+                   settle_band: float, tyre_contact: str, fixed_liquid_inertia: str) -> xr.Dataset:
     """Indicators of the road cases of batch `batch` of the sweep `spec`, over (road_case, fill, slosh).
 
     Parameters

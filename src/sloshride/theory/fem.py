@@ -41,15 +41,16 @@ from numpy.typing import ArrayLike
 from skfem import Basis, BilinearForm, ElementQuad2, FacetBasis, LinearForm, MeshQuad, asm, condense, solve
 from skfem.helpers import dot, grad
 
-from sloshride import tank
+from sloshride import config, tank
 
 #: Conformal coordinate |u| at which the strip is cut (contact-point regions of size ~2b e^-24 omitted).
 TRUNCATION = 24.0
 #: Element size 1/resolution is uniform on 0 <= u <= CORE and grows like exp((u - CORE)/GRADING) beyond.
 CORE = 6.0
 GRADING = 4.0
-#: Default number of elements per unit length of the conformal strip (see docs/model/theory.md).
-DEFAULT_RESOLUTION = 8
+#: Default number of elements per unit length of the conformal strip (see docs/model/theory.md): the config
+#: schema's ``theory.resolution``.
+DEFAULT_RESOLUTION = config.defaults("theory")["resolution"]
 SYMMETRIES = ("antisymmetric", "symmetric")
 
 

@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
-from sloshride import GRAVITY
+from sloshride import GRAVITY, config
 from sloshride import tank as tank_geometry
 from sloshride.results import FILL_ATTRS
 from sloshride.slosh.equivalent import PARAMETERS
@@ -48,6 +48,7 @@ from sloshride.theory.fem import (
 )
 
 __all__ = [
+    "DEFAULT_N_MODES",
     "DEFAULT_RESOLUTION",
     "WATER_VISCOSITY",
     "SloshModes",
@@ -62,6 +63,8 @@ __all__ = [
 
 #: Kinematic viscosity of water near 20 degC, m^2/s.
 WATER_VISCOSITY = 1.0e-6
+#: Default number of sloshing modes per symmetry: the config schema's ``theory.n_modes``.
+DEFAULT_N_MODES = config.defaults("theory")["n_modes"]
 
 #: Measured accuracy at DEFAULT_RESOLUTION (docs/model/theory.md, convergence table).
 ACCURACY = ("max relative error at resolution 8 over fills 0.05-0.98 (reference: resolution 32): "
@@ -84,7 +87,7 @@ def _positive(name: str, value: float) -> float:
     return float(value)
 
 
-def sloshing_modes(fill: float, radius: float, *, n_modes: int = 4, symmetry: str = "antisymmetric",
+def sloshing_modes(fill: float, radius: float, *, n_modes: int = DEFAULT_N_MODES, symmetry: str = "antisymmetric",
                    gravity: float = GRAVITY, resolution: int = DEFAULT_RESOLUTION) -> SloshModes:
     """First `n_modes` linear sloshing modes of one symmetry class at one fill.
 
@@ -213,7 +216,7 @@ def _check_fills(fills: ArrayLike) -> np.ndarray:
     return f
 
 
-def theory_dataset(fills: Sequence[float] | ArrayLike, tank: Tank, *, n_modes: int = 4,
+def theory_dataset(fills: Sequence[float] | ArrayLike, tank: Tank, *, n_modes: int = DEFAULT_N_MODES,
                    gravity: float = GRAVITY, resolution: int = DEFAULT_RESOLUTION,
                    viscosity: float = WATER_VISCOSITY, n_surface: int = 41) -> xr.Dataset:
     """Linear sloshing theory over a list of fills, as an ``xarray.Dataset``.

@@ -53,8 +53,8 @@ TYRE_CONTACTS = ("linear", "unilateral")
 #: Roll inertia of the equivalent model's fixed mass (config ``halfcar.fixed_liquid_inertia``): its share
 #: ``(m0 / m) J`` of the frozen liquid's inertia, or the point mass ``m0 h0^2`` (docs/model/halfcar.md).
 FIXED_LIQUID_INERTIAS = ("proportional", "point_mass")
-#: Library default of the fixed part's inertia; equals the config schema's default (tested).
-DEFAULT_FIXED_LIQUID_INERTIA = "point_mass"
+#: Library default of the fixed part's inertia: the config schema's ``halfcar.fixed_liquid_inertia``.
+DEFAULT_FIXED_LIQUID_INERTIA = config.defaults("halfcar")["fixed_liquid_inertia"]
 
 #: Generalised coordinates, in the order of the mass, damping and stiffness matrices.
 DOF_NAMES = ("body_displacement", "roll_angle", "wheel_displacement_left", "wheel_displacement_right",

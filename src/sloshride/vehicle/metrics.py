@@ -207,7 +207,7 @@ def load_transfer_ratio(fz_left: ArrayLike, fz_right: ArrayLike) -> np.ndarray:
         return (fr - fl) / (fr + fl)
 
 
-def settling_time(time: ArrayLike, x: ArrayLike, *, after: float, band: float = 0.05,
+def settling_time(time: ArrayLike, x: ArrayLike, *, after: float, band: float,
                   hold: float = 0.0) -> np.ndarray:
     """Time after ``after`` at which ``|x|`` enters, and stays in, ``band * peak``.
 
