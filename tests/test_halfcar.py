@@ -63,6 +63,19 @@ def rel(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
 
 
+def recursion_roundoff(ad: np.ndarray, n_time: int) -> float:
+    """Relative round-off bound (of max |x|) between two evaluations of ``x[k+1] = Ad x[k] + f[k]``.
+
+    Each step commits about ``n eps |x|`` (n-term inner products); a committed error is carried forward by
+    ``Ad^j``, whose norm is at most ``cond(V)`` for ``Ad = V diag(lambda) V^-1`` with ``|lambda| <= 1`` (the
+    same factor enters the modal route of :func:`sloshride.lti.simulate`). Over ``n_time`` steps and two
+    evaluations: ``2 n_time n eps cond(V)``. Machine-independent, unlike a tolerance read off one CPU.
+    """
+    lam, v = np.linalg.eig(ad)
+    assert np.max(np.abs(lam)) <= 1 + 1e-12, "the bound assumes a stable Ad"
+    return 2 * n_time * ad.shape[-1] * np.finfo(float).eps * float(np.linalg.cond(v))
+
+
 # --------------------------------------------------------------------------- model against the paper
 
 
@@ -369,11 +382,16 @@ def test_two_level_scan_equals_plain_stepping(hold):
             for k in range(n_time - 1):
                 v = np.concatenate([ue[:, k + 1 + o] for o in offsets])
                 expected[:, k + 1] = ad[s] @ expected[:, k] + b_stack[s] @ v
-        # same arithmetic in another order: round-off only
-        np.testing.assert_allclose(out["state"][s], expected, rtol=0, atol=1e-12 * np.max(np.abs(expected)))
+        # same arithmetic in another order: round-off only, bounded from the recursion (not from one CPU's
+        # result: another BLAS kernel sums in another order); outputs y = C x + D u carry |C| times the state's
+        atol = recursion_roundoff(ad[s], n_time) * np.max(np.abs(expected))
+        np.testing.assert_allclose(out["state"][s], expected, rtol=0, atol=atol)
         y = systems[s].c_out @ expected + systems[s].d_out @ u[s]
+        c, d = np.abs(systems[s].c_out), np.abs(systems[s].d_out)
+        y_tol = c.sum(axis=1) * atol + 2 * (c.shape[1] + d.shape[1]) * np.finfo(float).eps * (
+            c @ np.abs(expected) + d @ np.abs(u[s])).max(axis=1)
         for i, name in enumerate(LINEAR_OUTPUTS):
-            np.testing.assert_allclose(out[name][s], y[i], rtol=0, atol=1e-11 * max(np.max(np.abs(y[i])), 1e-300))
+            np.testing.assert_allclose(out[name][s], y[i], rtol=0, atol=y_tol[i])
 
 
 def test_cubic_hold_is_exact_for_cubic_roads():
