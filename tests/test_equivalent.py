@@ -89,6 +89,20 @@ def test_paper_recipe_on_table3_gives_more_sloshing_mass_than_liquid():
     assert any("m1 = " in f for f in flags)
 
 
+@pytest.mark.parametrize(("b_stderr", "singular"), [(0.011, True), (0.002, False), (np.nan, False)])
+def test_paper_method_is_singular_where_the_decay_rate_is_zero_within_its_error(b_stderr, singular):
+    """B = -0.0057 1/s: zero within a standard error of 0.011 1/s (as at fills 0.4, 0.5 of the OpenFOAM data), Eq. 10's
+    division by xi = -B/omega is then singular; resolved with a standard error of 0.002; unknown error: no flag."""
+    row = {"A": -71.10, "B": -0.0057, "C": 6.609, "D": -25.67}
+    w = np.hypot(row["B"], row["C"])
+    y0, v0 = equivalent.step_end_state(STEP, omega=w, xi=-row["B"] / w)
+    _, phi0 = equivalent.amplitude_phase(y0, v0, omega=w, xi=-row["B"] / w)
+    p, flags = equivalent.paper_method(row, phi0_fit=phi0, spec=STEP, liquid_mass=float(TANK.liquid_mass(0.5)),
+                                       centroid_height=float(TANK.centroid_height(0.5)), b_stderr=b_stderr)
+    assert any(f.startswith(equivalent.SINGULAR) for f in flags) == singular
+    assert np.isfinite(p["sloshing_mass"])  # the recipe's value is kept; the flag says it is undetermined
+
+
 @pytest.mark.parametrize("with_excitation", [True, False])
 def test_constrained_recovers_known_parameters(with_excitation):
     mass = float(TANK.liquid_mass(0.5))

@@ -27,18 +27,38 @@ def generated(default_workdir):
 @pytest.mark.slow
 @pytest.mark.parametrize("page", sorted(QUOTED_BLOCKS))
 def test_pages_quote_the_generated_blocks(generated, page):
+    """Each quoted block equals the fresh one up to one unit in the last printed place of a decimal number
+    (:func:`findings.first_difference`): another CPU's BLAS kernel may round a last digit the other way; any
+    other change (a word, an integer, a number by two units) fails."""
     quoted, made = findings.blocks((ROOT / page).read_text()), findings.blocks(generated)
     assert set(quoted) == QUOTED_BLOCKS[page]
     assert set(made) >= QUOTED_BLOCKS[page]
     for name in sorted(quoted):
-        assert quoted[name] == made[name], (
-            f"{page} block {name!r} differs from results/summary/findings.md of the default run; rerun `{SYNC}`")
+        assert findings.first_difference(quoted[name], made[name]) is None, (
+            f"{page} block {name!r} differs from results/summary/findings.md of the default run "
+            f"({findings.first_difference(quoted[name], made[name])}); rerun `{SYNC}`")
 
 
 @pytest.mark.slow
 def test_docs_findings_is_the_generated_file(generated):
-    assert (ROOT / "docs/findings.md").read_text() == generated
+    """The whole file, compared as the blocks are (one unit in the last printed place)."""
+    assert findings.first_difference((ROOT / "docs/findings.md").read_text(), generated) is None
     assert generated.startswith(findings.HEADER)
+
+
+@pytest.mark.parametrize(("quoted", "made", "agree"), [
+    ("m1 from -2.76e+12 kg", "m1 from -2.77e+12 kg", True),  # one unit of the last place (1e10 here)
+    ("| 0.50 -> 0.62 | +10.0 % |", "| 0.51 -> 0.61 | +9.9 % |", True),
+    ("0.995 is 1.00", "0.995 is 0.99", True), ("+0.0 %", "-0.0 %", True), ("9.99", "10.0", True),
+    ("| 0.50 |", "| 0.52 |", False),  # two units: a real change
+    ("-2.76e+12", "-2.78e+12", False), ("+0.1 %", "-0.1 %", False), ("2.00e+09", "2.00e+10", False),
+    ("2/9 fills", "3/9 fills", False), ("73 ms", "74 ms", False),  # integers (counts, sample lags) are text
+    ("fill_0.100", "fill_0.101", False), ("omega1 6.39", "omega2 6.39", False),  # names, not numbers
+    ("good enough at bump 0.9", "good enough at bump 0.9, iso_E 0.5", False), ("0.5 kg", "0.5 kg.", False),
+])
+def test_first_difference_allows_only_the_last_printed_digit(quoted, made, agree):
+    assert (findings.first_difference(quoted, made) is None) == agree
+    assert (findings.first_difference(made, quoted) is None) == agree  # symmetric
 
 
 def test_findings_of_the_test_run_are_complete(workdir):
@@ -176,3 +196,15 @@ def test_coupled_resolution_block_reports_the_largest_change_per_variant():
     assert ("- `fine` (cell 6.6 mm, scale 20, motion x 1; bump/fill_0.100, iso_E/fill_0.900): sloshing moment "
             "NRMSE <= 3.00 %, r.m.s. roll -2.00 %, peak abs(LTR) -0.40 %.") in text
     assert "- `probe` (cell 10 mm, scale 20, motion x 1.0001; bump/fill_0.500): sloshing moment NRMSE <= 0.25 %" in text
+
+
+def test_paper_method_names_singular_fills_instead_of_printing_their_mass():
+    from sloshride.slosh.equivalent import SINGULAR
+    p = xr.Dataset(coords={"identification": ["paper"], "fill": [0.1, 0.5, 0.9]})
+    p["sloshing_mass"] = (("identification", "fill"), [[19.5, -2.77e12, 980.0]])
+    p["flags"] = (("identification", "fill"), np.array([["m1 outside", f"{SINGULAR}: B = 0 within", ""]], object))
+    p["liquid_mass"] = ("fill", [14.7, 141.4, 268.0])
+    assert findings.paper_method_sentence(p) == (
+        "The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from 19.5 to 980 kg (liquid mass "
+        "14.7-268.0 kg); it is singular at fill 0.5: the fitted decay rate B is zero within its standard error and "
+        "Eq. 10 divides by xi = -B/omega, so m1 is undetermined there.")

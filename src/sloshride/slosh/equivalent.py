@@ -107,14 +107,23 @@ def step_end_state(spec: Mapping, *, omega: float, xi: float, dt: float = 1e-4) 
     return float(y[-1]), float(v[-1])
 
 
+#: Flag of a ``paper`` inversion that divides by a damping ratio the fit does not resolve from zero.
+SINGULAR = "singular"
+
+
 def paper_method(coefficients: Mapping[str, float], *, phi0_fit: float, spec: Mapping, liquid_mass: float,
-                 centroid_height: float, g: float = GRAVITY) -> tuple[dict[str, float], list[str]]:
+                 centroid_height: float, b_stderr: float = np.nan, g: float = GRAVITY
+                 ) -> tuple[dict[str, float], list[str]]:
     """Invert Eq. 10 (corrected) for omega, xi, m1, h1 from the Eq. 9 coefficients.
 
     `coefficients` were fitted with phase `phi0_fit` and origin at the end of
     the step; they are rotated to the phase phi0 that the step's end state
     implies before inverting. m0 = m_liquid - m1; h0 is not in the free decay
     and comes from the static-moment condition ``m0 h0 + m1 h1 = m h_g``.
+
+    ``m1 h1 = D / (2 Y0 xi omega^2 sqrt(1 - xi^2))`` divides by ``xi = -B / omega``: when ``|B|`` is not above
+    its standard error `b_stderr` (the fit's), xi is zero within it, m1 and h1 are singular (any magnitude, either
+    sign; at ``B`` on its bound 0 the digits are round-off) and the result is flagged :data:`SINGULAR`.
     """
     B, C = coefficients["B"], coefficients["C"]
     omega = float(np.hypot(B, C))
@@ -122,6 +131,9 @@ def paper_method(coefficients: Mapping[str, float], *, phi0_fit: float, spec: Ma
     flags: list[str] = []
     if not 0 < xi < 1:
         return _params(omega, xi, np.nan, np.nan, liquid_mass, centroid_height), [f"xi = {xi:.3f} not in (0, 1)"]
+    if abs(B) <= b_stderr:  # False for a NaN standard error (none known)
+        flags.append(f"{SINGULAR}: B = 0 within its standard error {b_stderr:.2g} 1/s, and Eq. 10 divides by "
+                     "xi = -B/omega: m1 and h1 undetermined")
     y0, v0 = step_end_state(spec, omega=omega, xi=xi)
     Y0, phi0 = amplitude_phase(y0, v0, omega=omega, xi=xi)
     A, D = rotate_phase(coefficients["A"], coefficients["D"], phi0_fit, phi0)

@@ -230,7 +230,7 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
                 fl = fit_flags + equivalent._physical_flags(p, mass) + [THEORY_MASS_NOTE]
             elif method == "paper":
                 p, fl = equivalent.paper_method(coeffs, phi0_fit=float(fit.phi0), spec=spec, liquid_mass=mass,
-                                                centroid_height=hg)
+                                                centroid_height=hg, b_stderr=float(fit.B_stderr))
                 se, fl = {}, fit_flags + fl
             elif method == "constrained":
                 m = moments.moment.sel(fill=fill)

@@ -30,6 +30,7 @@ import numpy as np
 import xarray as xr
 
 from ..cfd.post import zero_crossing_frequency
+from ..slosh import equivalent
 from ..vehicle import road as road_model
 from .validation_bench import bench_passes
 from .validation_equivalent import equivalent_passes
@@ -56,6 +57,36 @@ def blocks(text: str) -> dict[str, str]:
             raise ValueError(f"findings block {name!r} appears twice with different content")
         found[name] = body
     return found
+
+
+#: A printed decimal number: not part of a name (``m1``, ``fill_0.100``); integers are matched as text.
+NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.\d+(?:e[-+]?\d+)?|\d+e[-+]?\d+)(?!\w|\.\d)")
+
+
+def _last_place(token: str) -> float:
+    """One unit in the last printed place of a decimal token: 0.01 for ``1.23``, 1e10 for ``-2.77e+12``."""
+    mantissa, _, exponent = token.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(exponent or 0) - decimals)
+
+
+def first_difference(quoted: str, made: str) -> str | None:
+    """Where `quoted` and `made` differ beyond the last printed digit, or None where they agree.
+
+    Text between decimal numbers must be equal (so must integers: counts such as ``2/9``, sample lags in ms);
+    each decimal number may differ from its counterpart by one unit in the last place printed (the larger of
+    the two), the most round-off can move a correctly rounded number, e.g. a different BLAS kernel's summation
+    order turning 0.1249999999 into 0.125. A real change moves a number by more, or a word.
+    """
+    texts, numbers = NUMBER.split(quoted), NUMBER.findall(quoted)
+    other_texts, other_numbers = NUMBER.split(made), NUMBER.findall(made)
+    if texts != other_texts or len(numbers) != len(other_numbers):
+        i = next((i for i, (a, b) in enumerate(zip(texts, other_texts)) if a != b), min(len(texts), len(other_texts)))
+        return f"text differs after {i} numbers: {texts[i:i + 1]} against {other_texts[i:i + 1]}"
+    for a, b in zip(numbers, other_numbers):
+        if abs(float(a) - float(b)) > max(_last_place(a), _last_place(b)) * (1 + 1e-9):
+            return f"{a} against {b}: more than one unit in the last printed place"
+    return None
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
@@ -260,12 +291,31 @@ def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str)
                    "damping ratio", "theory (laminar)", "usable"], rows)
 
 
+def _singular(flags: xr.DataArray) -> np.ndarray:
+    """Where a parameter set's flags say the ``paper`` inversion is singular (:data:`equivalent.SINGULAR`)."""
+    return np.array([equivalent.SINGULAR in str(f) for f in flags.values.ravel()]).reshape(flags.shape)
+
+
+def _fills(fills) -> str:
+    return ("fill " if len(fills) == 1 else "fills ") + ", ".join(f"{f:g}" for f in fills)
+
+
 def paper_method_sentence(params: xr.Dataset) -> str:
-    """Range of the sloshing mass the paper's Eq. 10 recipe (method ``paper``) gives, against the liquid mass."""
-    m1 = params.sloshing_mass.sel({"identification": "paper"}).values
+    """Range of the sloshing mass the paper's Eq. 10 recipe (method ``paper``) gives, against the liquid mass.
+
+    Fills where the recipe is singular (its xi zero within the fit's error) are named, not given a value: their
+    m1 has no supported digit (at the bound B = 0 its magnitude and digits are round-off of the BLAS kernel).
+    """
+    p = params.sel({"identification": "paper"})
+    singular = _singular(p.flags)
+    m1 = np.where(singular, np.nan, p.sloshing_mass.values)
     liquid = params.liquid_mass.values if "liquid_mass" in params else np.full(m1.shape, np.nan)
-    return (f"The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from {np.nanmin(m1):.3g} to "
-            f"{np.nanmax(m1):.3g} kg (liquid mass {np.nanmin(liquid):.1f}-{np.nanmax(liquid):.1f} kg).")
+    text = (f"The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from {np.nanmin(m1):.3g} to "
+            f"{np.nanmax(m1):.3g} kg (liquid mass {np.nanmin(liquid):.1f}-{np.nanmax(liquid):.1f} kg)")
+    if singular.any():
+        text += (f"; it is singular at {_fills(p.fill.values[singular])}: the fitted decay rate B is zero "
+                 "within its standard error and Eq. 10 divides by xi = -B/omega, so m1 is undetermined there")
+    return text + "."
 
 
 def validation_table(eq: xr.Dataset, bench: xr.Dataset | None, settings: Mapping) -> str:
@@ -283,8 +333,11 @@ def validation_table(eq: xr.Dataset, bench: xr.Dataset | None, settings: Mapping
         for method in eq.identification.values:
             q = eq.sel({"excitation": exc, "identification": method})
             ok = equivalent_passes(q, settings["equivalent"])
-            rows.append(["equivalent model vs moments", str(exc), f"`{method}`", f"{int(ok.sum())}/{ok.size}",
-                         f"{float(np.nanmax(q.nrmse.values)):.3g}"])
+            singular = _singular(q.flags)  # a singular model's NRMSE scales with its undetermined m1: no value
+            worst = f"{float(np.nanmax(np.where(singular, np.nan, q.nrmse.values))):.3g}"
+            if singular.any():
+                worst += f" (singular at {_fills(q.fill.values[singular])})"
+            rows.append(["equivalent model vs moments", str(exc), f"`{method}`", f"{int(ok.sum())}/{ok.size}", worst])
     return _table(["check", "excitation", "model", "fills (curves) passing", "worst NRMSE"], rows)
 
 
