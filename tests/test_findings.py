@@ -182,6 +182,18 @@ def test_coupled_blocks_judge_each_model_by_the_named_thresholds():
                     "+0.0 % / +0.0 % / 0.012 |",
                     "| iso_E | 0.1 | one-way only | 0.000 | n/a | n/a | n/a |"]
     assert "CFD: test" in table
+    # converged to a 1 % roll residual: whole percent, NRMSE to 0.01 (finer digits are the reference's own error)
+    coarse = findings.coupled_agreement(m, roll_rms=0.05, peak_ltr=0.10, tolerance=0.01)
+    assert ("| bump | 0.1 | converged | 0.037 | +1 % / +0 % / 0.01 | +12 % / +1 % / 0.01 | +0 % / +0 % / 0.01 |"
+            in coarse)
+    assert "- `theory`: good enough at bump 0.9, iso_E 0.9; not at bump 0.1 (roll +12 %, LTR +1 %)." in coarse
+    assert "roll residual <= 1 % (`coupled.tolerance`)" in coarse
+
+
+@pytest.mark.parametrize(("tolerance", "digits"), [(0.01, 0), (0.05, 0), (0.005, 1), (0.001, 1), (1e-4, 2),
+                                                   (None, 1)])
+def test_coupled_errors_keep_the_digits_the_reference_convergence_supports(tolerance, digits):
+    assert findings.coupled_digits(tolerance) == digits
 
 
 def test_coupled_resolution_block_reports_the_largest_change_per_variant():

@@ -40,5 +40,6 @@ rule findings:
         coupled_sources=coupled_setting("sources"),
         agreement_roll_rms=coupled_setting("agreement_roll_rms"),
         agreement_peak_ltr=coupled_setting("agreement_peak_ltr"),
+        coupled_tolerance=coupled_setting("tolerance"),
     script:
         "../scripts/findings.py"

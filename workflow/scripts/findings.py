@@ -11,7 +11,8 @@ from sloshride.stages import extraction, findings
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
          method: str, thresholds: dict, road_source: str, roads: dict, track_width: float,
-         coupled_sources: list[str] | None, agreement_roll_rms: float | None, agreement_peak_ltr: float | None) -> None:
+         coupled_sources: list[str] | None, agreement_roll_rms: float | None, agreement_peak_ltr: float | None,
+         coupled_tolerance: float | None) -> None:
     text = findings.findings_markdown(
         dataset=dataset, provenance=provenance,
         halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
@@ -24,7 +25,7 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         road_histories=xr.open_dataset(inputs.road_histories), roads=roads, track_width=track_width,
         coupled=xr.open_dataset(inputs.coupled[0]) if inputs.coupled else None,
         coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
-                          "agreement_peak_ltr": agreement_peak_ltr},
+                          "agreement_peak_ltr": agreement_peak_ltr, "tolerance": coupled_tolerance},
         resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None)
     Path(output).write_text(text)
 

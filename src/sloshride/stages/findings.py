@@ -177,10 +177,18 @@ def _case_label(road: str, fill: float) -> str:
     return f"{road} {fill:g}"
 
 
+def coupled_digits(tolerance: float | None) -> int:
+    """Decimals of an error in percent against the coupled reference converged to a roll residual <= `tolerance`
+    (``coupled.tolerance``, relative): the reference itself is uncertain by about that much, so the digits below
+    ``100 tolerance`` percent are inside its iteration error (1 % -> whole percent). None (unknown): 1."""
+    return 1 if tolerance is None else max(0, int(np.ceil(-np.log10(100 * tolerance) - 1e-9)))
+
+
 def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, peak_ltr: float,
-                    reference: str = "coupled_cfd") -> str:
+                    reference: str = "coupled_cfd", digits: int = 1) -> str:
     """One sentence per model: the (road, fill) cases within both thresholds against `reference`, the others with
-    their errors, and the cases without a reference named by their CFD status (``ride_metrics.nc``)."""
+    their errors (`digits` decimals in percent, :func:`coupled_digits`), and the cases without a reference named
+    by their CFD status (``ride_metrics.nc``)."""
     judged = list(_coupled_judged(m, roll_rms=roll_rms, peak_ltr=peak_ltr, reference=reference))
     lines = [f"Equivalent model against `{reference}` (converged two-way CFD-vehicle solution), good enough = "
              f"|r.m.s. roll error| <= {100 * roll_rms:g} % and |peak abs(LTR) error| <= {100 * peak_ltr:g} %; "
@@ -188,7 +196,8 @@ def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, pe
     for model in models:
         rows = [r for r in judged if r[0] == model]
         good = [_case_label(r[1], r[2]) for r in rows if r[5]]
-        bad = [f"{_case_label(r[1], r[2])} (roll {_pct(r[3])}, LTR {_pct(r[4])})" for r in rows if not r[5]]
+        bad = [f"{_case_label(r[1], r[2])} (roll {_pct(r[3], digits)}, LTR {_pct(r[4], digits)})"
+               for r in rows if not r[5]]
         lines.append(f"- `{model}`: good enough at {', '.join(good)}" if good else f"- `{model}`: good enough nowhere")
         lines[-1] += f"; not at {', '.join(bad)}." if bad else "."
     missing = [f"{_case_label(str(r), float(f))} ({NO_REFERENCE.get(str(s), str(s))})"
@@ -199,8 +208,9 @@ def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, pe
     return "\n".join(lines)
 
 
-def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
-    """Errors of every model against `reference` per (road, fill): r.m.s. roll / peak |LTR| / roll NRMSE."""
+def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd", digits: int = 1) -> str:
+    """Errors of every model against `reference` per (road, fill): r.m.s. roll / peak |LTR| / roll NRMSE
+    (`digits` decimals in percent, NRMSE to the same place)."""
     models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
     rows = []
     for road in m.road.values:
@@ -210,7 +220,8 @@ def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
             for model in models:
                 q = m.sel(model=model, road=road, fill=fill, reference=reference)
                 er, el, nr = float(q.roll_rms_error), float(q.peak_ltr_error), float(q.roll_nrmse)
-                cells.append("n/a" if not np.isfinite(er) else f"{_pct(er)} / {_pct(el)} / {nr:.3f}")
+                cells.append("n/a" if not np.isfinite(er) else
+                             f"{_pct(er, digits)} / {_pct(el, digits)} / {nr:.{digits + 2}f}")
             rows.append([str(road), f"{fill:g}", NO_REFERENCE.get(status, status),
                          f"{float(m.lift_off_time_unilateral.sel(road=road, fill=fill)):.3f}", *cells])
     return _table(["road", "fill", "CFD case", "lift-off (s)", *(f"`{x}`" for x in models)], rows)
@@ -248,15 +259,19 @@ def coupled_one_way(m: xr.Dataset) -> str:
         "peak, lag > 0 when the model is late):", "", one_way_loads_table(m)])
 
 
-def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float) -> str:
-    """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model."""
+def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float, tolerance: float | None = None) -> str:
+    """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model, to the digits
+    the reference's convergence `tolerance` supports (:func:`coupled_digits`)."""
     models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
+    digits = coupled_digits(tolerance)
+    precision = ("" if tolerance is None else f" Printed to {10.0 ** -digits:g} %: the reference is converged to a "
+                 f"roll residual <= {100 * tolerance:g} % (`coupled.tolerance`), finer digits are its iteration error.")
     note = ("Errors against `coupled_cfd` (model minus reference over reference), per cell r.m.s. roll / peak "
             "abs(LTR) / roll NRMSE (r.m.s. roll difference over the reference roll's range); `lift-off` = time a "
             "wheel of the unilateral half-car leaves the ground in the case window; `<source>_<option>` = that "
-            f"source with the other fixed-liquid inertia. {m.attrs.get('cfd_reference_note', '')}.")
-    return "\n".join([note, "", coupled_table(m), "",
-                      coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr)])
+            f"source with the other fixed-liquid inertia.{precision} {m.attrs.get('cfd_reference_note', '')}.")
+    return "\n".join([note, "", coupled_table(m, digits=digits), "",
+                      coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr, digits=digits)])
 
 
 def coupled_resolution(rows: Sequence[Mapping]) -> str:
@@ -423,9 +438,11 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
     if coupled is not None:
         c = coupled_settings
         thresholds = {"roll_rms": c["agreement_roll_rms"], "peak_ltr": c["agreement_peak_ltr"]}
+        tolerance = c.get("tolerance")
         parts += ["## Coupled CFD-vehicle reference: the equivalent model against the CFD in the loop", "",
-                  block("coupled-agreement", coupled_agreement(coupled, **thresholds)), "",
-                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), "",
+                  block("coupled-agreement", coupled_agreement(coupled, tolerance=tolerance, **thresholds)), "",
+                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"],
+                                                           digits=coupled_digits(tolerance), **thresholds)), "",
                   block("coupled-one-way", coupled_one_way(coupled)), ""]
     if resolution:
         parts += ["## Coupled reference: mesh, scale and smoothness", "",
