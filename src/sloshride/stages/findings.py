@@ -30,6 +30,7 @@ import numpy as np
 import xarray as xr
 
 from ..cfd.post import zero_crossing_frequency
+from ..slosh import equivalent
 from ..vehicle import road as road_model
 from .validation_bench import bench_passes
 from .validation_equivalent import equivalent_passes
@@ -56,6 +57,36 @@ def blocks(text: str) -> dict[str, str]:
             raise ValueError(f"findings block {name!r} appears twice with different content")
         found[name] = body
     return found
+
+
+#: A printed decimal number: not part of a name (``m1``, ``fill_0.100``); integers are matched as text.
+NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.\d+(?:e[-+]?\d+)?|\d+e[-+]?\d+)(?!\w|\.\d)")
+
+
+def _last_place(token: str) -> float:
+    """One unit in the last printed place of a decimal token: 0.01 for ``1.23``, 1e10 for ``-2.77e+12``."""
+    mantissa, _, exponent = token.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(exponent or 0) - decimals)
+
+
+def first_difference(quoted: str, made: str) -> str | None:
+    """Where `quoted` and `made` differ beyond the last printed digit, or None where they agree.
+
+    Text between decimal numbers must be equal (so must integers: counts such as ``2/9``, sample lags in ms);
+    each decimal number may differ from its counterpart by one unit in the last place printed (the larger of
+    the two), the most round-off can move a correctly rounded number, e.g. a different BLAS kernel's summation
+    order turning 0.1249999999 into 0.125. A real change moves a number by more, or a word.
+    """
+    texts, numbers = NUMBER.split(quoted), NUMBER.findall(quoted)
+    other_texts, other_numbers = NUMBER.split(made), NUMBER.findall(made)
+    if texts != other_texts or len(numbers) != len(other_numbers):
+        i = next((i for i, (a, b) in enumerate(zip(texts, other_texts)) if a != b), min(len(texts), len(other_texts)))
+        return f"text differs after {i} numbers: {texts[i:i + 1]} against {other_texts[i:i + 1]}"
+    for a, b in zip(numbers, other_numbers):
+        if abs(float(a) - float(b)) > max(_last_place(a), _last_place(b)) * (1 + 1e-9):
+            return f"{a} against {b}: more than one unit in the last printed place"
+    return None
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
@@ -146,10 +177,18 @@ def _case_label(road: str, fill: float) -> str:
     return f"{road} {fill:g}"
 
 
+def coupled_digits(tolerance: float | None) -> int:
+    """Decimals of an error in percent against the coupled reference converged to a roll residual <= `tolerance`
+    (``coupled.tolerance``, relative): the reference itself is uncertain by about that much, so the digits below
+    ``100 tolerance`` percent are inside its iteration error (1 % -> whole percent). None (unknown): 1."""
+    return 1 if tolerance is None else max(0, int(np.ceil(-np.log10(100 * tolerance) - 1e-9)))
+
+
 def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, peak_ltr: float,
-                    reference: str = "coupled_cfd") -> str:
+                    reference: str = "coupled_cfd", digits: int = 1) -> str:
     """One sentence per model: the (road, fill) cases within both thresholds against `reference`, the others with
-    their errors, and the cases without a reference named by their CFD status (``ride_metrics.nc``)."""
+    their errors (`digits` decimals in percent, :func:`coupled_digits`), and the cases without a reference named
+    by their CFD status (``ride_metrics.nc``)."""
     judged = list(_coupled_judged(m, roll_rms=roll_rms, peak_ltr=peak_ltr, reference=reference))
     lines = [f"Equivalent model against `{reference}` (converged two-way CFD-vehicle solution), good enough = "
              f"|r.m.s. roll error| <= {100 * roll_rms:g} % and |peak abs(LTR) error| <= {100 * peak_ltr:g} %; "
@@ -157,7 +196,8 @@ def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, pe
     for model in models:
         rows = [r for r in judged if r[0] == model]
         good = [_case_label(r[1], r[2]) for r in rows if r[5]]
-        bad = [f"{_case_label(r[1], r[2])} (roll {_pct(r[3])}, LTR {_pct(r[4])})" for r in rows if not r[5]]
+        bad = [f"{_case_label(r[1], r[2])} (roll {_pct(r[3], digits)}, LTR {_pct(r[4], digits)})"
+               for r in rows if not r[5]]
         lines.append(f"- `{model}`: good enough at {', '.join(good)}" if good else f"- `{model}`: good enough nowhere")
         lines[-1] += f"; not at {', '.join(bad)}." if bad else "."
     missing = [f"{_case_label(str(r), float(f))} ({NO_REFERENCE.get(str(s), str(s))})"
@@ -168,8 +208,9 @@ def coupled_verdict(m: xr.Dataset, *, models: Sequence[str], roll_rms: float, pe
     return "\n".join(lines)
 
 
-def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
-    """Errors of every model against `reference` per (road, fill): r.m.s. roll / peak |LTR| / roll NRMSE."""
+def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd", digits: int = 1) -> str:
+    """Errors of every model against `reference` per (road, fill): r.m.s. roll / peak |LTR| / roll NRMSE
+    (`digits` decimals in percent, NRMSE to the same place)."""
     models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
     rows = []
     for road in m.road.values:
@@ -179,7 +220,8 @@ def coupled_table(m: xr.Dataset, *, reference: str = "coupled_cfd") -> str:
             for model in models:
                 q = m.sel(model=model, road=road, fill=fill, reference=reference)
                 er, el, nr = float(q.roll_rms_error), float(q.peak_ltr_error), float(q.roll_nrmse)
-                cells.append("n/a" if not np.isfinite(er) else f"{_pct(er)} / {_pct(el)} / {nr:.3f}")
+                cells.append("n/a" if not np.isfinite(er) else
+                             f"{_pct(er, digits)} / {_pct(el, digits)} / {nr:.{digits + 2}f}")
             rows.append([str(road), f"{fill:g}", NO_REFERENCE.get(status, status),
                          f"{float(m.lift_off_time_unilateral.sel(road=road, fill=fill)):.3f}", *cells])
     return _table(["road", "fill", "CFD case", "lift-off (s)", *(f"`{x}`" for x in models)], rows)
@@ -217,15 +259,19 @@ def coupled_one_way(m: xr.Dataset) -> str:
         "peak, lag > 0 when the model is late):", "", one_way_loads_table(m)])
 
 
-def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float) -> str:
-    """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model."""
+def coupled_agreement(m: xr.Dataset, *, roll_rms: float, peak_ltr: float, tolerance: float | None = None) -> str:
+    """The coupled block: the error table against ``coupled_cfd`` and the verdict of every model, to the digits
+    the reference's convergence `tolerance` supports (:func:`coupled_digits`)."""
     models = [str(x) for x in m.model.values if str(x) not in CFD_REFERENCES]
+    digits = coupled_digits(tolerance)
+    precision = ("" if tolerance is None else f" Printed to {10.0 ** -digits:g} %: the reference is converged to a "
+                 f"roll residual <= {100 * tolerance:g} % (`coupled.tolerance`), finer digits are its iteration error.")
     note = ("Errors against `coupled_cfd` (model minus reference over reference), per cell r.m.s. roll / peak "
             "abs(LTR) / roll NRMSE (r.m.s. roll difference over the reference roll's range); `lift-off` = time a "
             "wheel of the unilateral half-car leaves the ground in the case window; `<source>_<option>` = that "
-            f"source with the other fixed-liquid inertia. {m.attrs.get('cfd_reference_note', '')}.")
-    return "\n".join([note, "", coupled_table(m), "",
-                      coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr)])
+            f"source with the other fixed-liquid inertia.{precision} {m.attrs.get('cfd_reference_note', '')}.")
+    return "\n".join([note, "", coupled_table(m, digits=digits), "",
+                      coupled_verdict(m, models=models, roll_rms=roll_rms, peak_ltr=peak_ltr, digits=digits)])
 
 
 def coupled_resolution(rows: Sequence[Mapping]) -> str:
@@ -260,12 +306,31 @@ def identification_table(params: xr.Dataset, theory: xr.Dataset, *, method: str)
                    "damping ratio", "theory (laminar)", "usable"], rows)
 
 
+def _singular(flags: xr.DataArray) -> np.ndarray:
+    """Where a parameter set's flags say the ``paper`` inversion is singular (:data:`equivalent.SINGULAR`)."""
+    return np.array([equivalent.SINGULAR in str(f) for f in flags.values.ravel()]).reshape(flags.shape)
+
+
+def _fills(fills) -> str:
+    return ("fill " if len(fills) == 1 else "fills ") + ", ".join(f"{f:g}" for f in fills)
+
+
 def paper_method_sentence(params: xr.Dataset) -> str:
-    """Range of the sloshing mass the paper's Eq. 10 recipe (method ``paper``) gives, against the liquid mass."""
-    m1 = params.sloshing_mass.sel({"identification": "paper"}).values
+    """Range of the sloshing mass the paper's Eq. 10 recipe (method ``paper``) gives, against the liquid mass.
+
+    Fills where the recipe is singular (its xi zero within the fit's error) are named, not given a value: their
+    m1 has no supported digit (at the bound B = 0 its magnitude and digits are round-off of the BLAS kernel).
+    """
+    p = params.sel({"identification": "paper"})
+    singular = _singular(p.flags)
+    m1 = np.where(singular, np.nan, p.sloshing_mass.values)
     liquid = params.liquid_mass.values if "liquid_mass" in params else np.full(m1.shape, np.nan)
-    return (f"The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from {np.nanmin(m1):.3g} to "
-            f"{np.nanmax(m1):.3g} kg (liquid mass {np.nanmin(liquid):.1f}-{np.nanmax(liquid):.1f} kg).")
+    text = (f"The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from {np.nanmin(m1):.3g} to "
+            f"{np.nanmax(m1):.3g} kg (liquid mass {np.nanmin(liquid):.1f}-{np.nanmax(liquid):.1f} kg)")
+    if singular.any():
+        text += (f"; it is singular at {_fills(p.fill.values[singular])}: the fitted decay rate B is zero "
+                 "within its standard error and Eq. 10 divides by xi = -B/omega, so m1 is undetermined there")
+    return text + "."
 
 
 def validation_table(eq: xr.Dataset, bench: xr.Dataset | None, settings: Mapping) -> str:
@@ -283,8 +348,11 @@ def validation_table(eq: xr.Dataset, bench: xr.Dataset | None, settings: Mapping
         for method in eq.identification.values:
             q = eq.sel({"excitation": exc, "identification": method})
             ok = equivalent_passes(q, settings["equivalent"])
-            rows.append(["equivalent model vs moments", str(exc), f"`{method}`", f"{int(ok.sum())}/{ok.size}",
-                         f"{float(np.nanmax(q.nrmse.values)):.3g}"])
+            singular = _singular(q.flags)  # a singular model's NRMSE scales with its undetermined m1: no value
+            worst = f"{float(np.nanmax(np.where(singular, np.nan, q.nrmse.values))):.3g}"
+            if singular.any():
+                worst += f" (singular at {_fills(q.fill.values[singular])})"
+            rows.append(["equivalent model vs moments", str(exc), f"`{method}`", f"{int(ok.sum())}/{ok.size}", worst])
     return _table(["check", "excitation", "model", "fills (curves) passing", "worst NRMSE"], rows)
 
 
@@ -370,9 +438,11 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
     if coupled is not None:
         c = coupled_settings
         thresholds = {"roll_rms": c["agreement_roll_rms"], "peak_ltr": c["agreement_peak_ltr"]}
+        tolerance = c.get("tolerance")
         parts += ["## Coupled CFD-vehicle reference: the equivalent model against the CFD in the loop", "",
-                  block("coupled-agreement", coupled_agreement(coupled, **thresholds)), "",
-                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"], **thresholds)), "",
+                  block("coupled-agreement", coupled_agreement(coupled, tolerance=tolerance, **thresholds)), "",
+                  block("coupled-verdict", coupled_verdict(coupled, models=c["sources"],
+                                                           digits=coupled_digits(tolerance), **thresholds)), "",
                   block("coupled-one-way", coupled_one_way(coupled)), ""]
     if resolution:
         parts += ["## Coupled reference: mesh, scale and smoothness", "",
