@@ -151,3 +151,21 @@ class Tank:
     def rigid_roll_inertia(self, fill: ArrayLike) -> np.ndarray:
         """Roll inertia of the liquid frozen as a rigid body, about the tank bottom, kg m^2."""
         return self.density * self.length * polar_moment_about_bottom(fill, self.radius)
+
+    def tilted_liquid_centroid(self, fill: ArrayLike, angle: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Centroid of the liquid whose free surface is normal to an effective gravity tilted by `angle`, m.
+
+        Tank frame: y lateral (positive towards the tank's +y side), z up along the tank's vertical, origin
+        the tank's bottom centre O. `angle` (rad) is the tilt of the effective gravity from the tank's
+        downward vertical, positive towards +y: gravity along ``(sin angle, -cos angle)``. In a circular
+        section the liquid segment turns rigidly about the tank axis ``(0, R)``, so its centroid stays at the
+        distance ``d = R - h_c(F)`` from the axis and lies on the effective gravity's line through it:
+
+            y_c = d sin(angle),    z_c = R - d cos(angle)
+
+        exact at any angle (no small-slosh assumption). ``angle = 0`` gives ``(0, h_c)``; half fill has
+        ``d = 4 R / (3 pi)``; a full tank (``d = 0``) does not shift. Returns ``(y_c, z_c)``.
+        """
+        d = self.radius - self.centroid_height(fill)
+        a = np.asarray(angle, dtype=float)
+        return d * np.sin(a), self.radius - d * np.cos(a)

@@ -331,6 +331,10 @@ properties:
           frame_cog_height: {type: number, default: 0.0, description: "frame centre-of-mass height above the roll centre, m"}
           tank_height: {type: number, minimum: 0, default: 0.0,
                         description: "height of the tank bottom O above the body's roll axis, m (0: the roll centre is O)"}
+          roll_centre_height: {type: number, minimum: 0, default: 1.0,
+                               description: "height of the body's roll axis above the ground, m (not in Table 7: an assumption for a high-clearance sprayer of the paper's size, docs/model/rollover.md); used by the lateral loading (rollover stage) only"}
+          unsprung_mass_height: {type: number, minimum: 0, default: 0.4,
+                                 description: "height of the unsprung masses (wheel centres) above the ground, m (not in Table 7: an assumption, the rolling radius of a 0.8 m tyre); used by the lateral loading only"}
   roads:
     type: object
     minProperties: 1

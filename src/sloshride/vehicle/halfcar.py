@@ -130,6 +130,12 @@ class VehicleParameters:
         Height of the frame's centre of mass above the roll axis, m (the paper is silent; 0).
     tank_height : float
         Height ``e`` of the tank bottom O above the body's roll axis, m (0: the paper's roll centre O).
+    roll_centre_height : float
+        Height ``h_rc`` of the roll axis P above the ground, m (Table 7 gives none; an assumption,
+        docs/model/rollover.md). Used by the lateral loading only (:func:`lateral_input`).
+    unsprung_mass_height : float
+        Height ``h_w`` of the unsprung masses' centres above the ground, m (an assumption, as
+        `roll_centre_height`). Used by the lateral loading only.
     sprung_mass_mode : {"frame_plus_liquid", "total"}
         ``"frame_plus_liquid"``: `sprung_mass` and `sprung_roll_inertia` are the
         frame's, the liquid is added per fill. ``"total"``: they are the whole
@@ -147,6 +153,8 @@ class VehicleParameters:
     frame_cog_height: float
     sprung_mass_mode: str
     tank_height: float  # height e of the tank bottom O above the roll axis, m (build_system)
+    roll_centre_height: float  # height h_rc of the roll axis above the ground, m (lateral_input)
+    unsprung_mass_height: float  # height h_w of the unsprung masses above the ground, m (lateral_input)
 
     @classmethod
     def from_config(cls, settings: Mapping[str, object] | None = None, /, **overrides: object) -> VehicleParameters:
@@ -167,6 +175,10 @@ class VehicleParameters:
                  "vehicle.suspension_damping", self.suspension_damping, "allowed: a finite number >= 0")
         _require(np.isfinite(self.frame_cog_height), "vehicle.frame_cog_height", self.frame_cog_height,
                  "allowed: a finite height in m")
+        for name in ("roll_centre_height", "unsprung_mass_height"):
+            value = getattr(self, name)
+            _require(np.isfinite(value) and value >= 0, f"vehicle.{name}", value,
+                     "allowed: a finite height >= 0 m above the ground")
         _require(self.sprung_mass_mode in SPRUNG_MASS_MODES, "vehicle.sprung_mass_mode", self.sprung_mass_mode,
                  f"allowed: {', '.join(SPRUNG_MASS_MODES)}")
 
@@ -312,7 +324,7 @@ def fixed_part_inertia(liquid: LiquidParameters, fixed_liquid_inertia: str) -> f
 
 def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh: bool,
                  gravity_roll_stiffness: bool = True, g: float = GRAVITY,
-                 fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> HalfCarSystem:
+                 fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA, lateral: bool = False) -> HalfCarSystem:
     """Assemble the linearised half-car with the liquid rigid (``slosh=False``) or sloshing.
 
     Slosh off: the liquid is rigid, mass ``m`` at ``h_c``, roll inertia
@@ -329,6 +341,10 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
     model is exactly the paper's Eqs. 16-21 with ``m_b = m_frame + m`` and
     ``I_b = I_frame + J``. The terms ``m1 g`` coupling ``y1`` and ``theta``
     are part of the slosh model and always kept.
+
+    With ``lateral=True`` the system has a third input, the lateral acceleration ``a_y`` (m/s^2) of the
+    vehicle: ``E`` gains the column :func:`lateral_input`, so ``u = (z_tL, z_tR, a_y)``; the first two
+    columns (and the road-only model) are unchanged.
     """
     lq, e = liquid, vehicle.tank_height
     _require(np.isfinite(e), "vehicle.tank_height", e, "allowed: a finite height in m")
@@ -364,6 +380,10 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
     damping[4, 4] = c1
     road_input = np.zeros((5, 2))
     road_input[2, 0] = road_input[3, 1] = vehicle.tyre_stiffness
+    if lateral:
+        raised = m_frame * vehicle.frame_cog_height + gravity_moment
+        road_input = np.hstack([road_input, lateral_input(vehicle, raised_moment=raised, sprung_mass=m_b,
+                                                          sloshing_mass=m1)[:, None]])
 
     active = np.array([True, True, True, True, slosh and m1 > 0])
     a, b = _state_space(mass, damping, stiffness, road_input, active)
@@ -373,6 +393,24 @@ def build_system(vehicle: VehicleParameters, liquid: LiquidParameters, *, slosh:
                          a=a, b=b, c_out=c_out, d_out=d_out, static_tyre_load=static["tyre_load"], slosh=slosh,
                          gravity_roll_stiffness=gravity_roll_stiffness, g=g, vehicle=vehicle, liquid=liquid,
                          fixed_liquid_inertia=fixed_liquid_inertia)
+
+
+def lateral_input(vehicle: VehicleParameters, *, raised_moment: float, sprung_mass: float,
+                  sloshing_mass: float) -> np.ndarray:
+    """Generalised forces on ``q = (Z_b, theta, Z_wL, Z_wR, y1)`` per unit lateral acceleration ``a_y``, (5,).
+
+    ``a_y`` > 0 accelerates the vehicle towards +y (a turn towards the right side); in the vehicle's frame
+    every mass feels the inertial force ``-m a_y`` at its height (docs/model/rollover.md). With
+    ``S = raised_moment = sum m h`` of the sprung masses above the roll axis P (``h1`` for the sloshing
+    mass) the potential ``a_y sum m y`` gives ``Q_theta = S a_y`` and ``Q_y1 = -m1 a_y`` (the sloshing
+    spring driven by the tank's lateral acceleration, as in the CFD excitation). The sprung mass's force
+    ``m_b a_y`` passes the roll centre, at ``h_rc`` above the ground, and the unsprung masses' ``m_w a_y``
+    act at ``h_w``: their moment ``M_u = a_y (m_b h_rc + 2 m_w h_w)`` goes straight to the tyres as the
+    vertical pair ``Q_wL = -M_u / B``, ``Q_wR = +M_u / B`` (more load on the left, the outside of the turn).
+    """
+    moment = sprung_mass * vehicle.roll_centre_height + 2 * vehicle.unsprung_mass * vehicle.unsprung_mass_height
+    pair = moment / vehicle.track_width
+    return np.array([0.0, raised_moment, -pair, pair, -sloshing_mass])
 
 
 def _about_roll_axis(inertia: float, mass: float, height: float, offset: float) -> float:
@@ -459,7 +497,8 @@ def contact_system(system: HalfCarSystem, contact: tuple[bool, bool]
     for side, touching in enumerate(contact):
         if not touching:
             row = LINEAR_OUTPUTS.index(("tyre_load_dynamic_left", "tyre_load_dynamic_right")[side])
-            c_out[row], d_out[row] = 0.0, [0.0, 0.0, -system.static_tyre_load[side]]
+            c_out[row], d_out[row] = 0.0, 0.0
+            d_out[row, -1] = -system.static_tyre_load[side]
     return a, b, c_out, d_out
 
 

@@ -125,11 +125,11 @@ def _continue_one(modes: _Modes, s: int, u: np.ndarray, u_aug: np.ndarray, dt: f
     x = states[:, k].copy()
     horizon = MIN_HORIZON
     while True:
-        on = would_be_load(static, kt, u[:, k], x[2:4]) > 0
+        on = would_be_load(static, kt, u[:2, k], x[2:4]) > 0
         if on.all() and k < n_time - 1:
             k1 = min(k + horizon, n_time - 1)
             ys, xs = predict(s, x, k, k1)
-            pulls = np.flatnonzero((would_be_load(static[:, None], kt, u[:, k:k1 + 1], xs[2:4]) <= 0).any(axis=0))
+            pulls = np.flatnonzero((would_be_load(static[:, None], kt, u[:2, k:k1 + 1], xs[2:4]) <= 0).any(axis=0))
             last = k1 - k if pulls.size == 0 else pulls[0] - 1  # accepted up to here (pulls[0] >= 1)
             y[:, k:k + last + 1], states[:, k:k + last + 1] = ys[:, :last + 1], xs[:, :last + 1]
             contact[:, k:k + last + 1] = 1
@@ -146,7 +146,7 @@ def _continue_one(modes: _Modes, s: int, u: np.ndarray, u_aug: np.ndarray, dt: f
         if k == n_time - 1:
             return
         x_next = modes.ad[s, mode] @ x + modes.b0[s, mode] @ u_aug[:, k] + modes.b1[s, mode] @ u_aug[:, k + 1]
-        if np.any((would_be_load(static, kt, u[:, k + road_end], x_next[2:4]) > 0) != on):
+        if np.any((would_be_load(static, kt, u[:2, k + road_end], x_next[2:4]) > 0) != on):
             x_next = _step_with_switches(modes, s, x, on, u_aug[:, k], u_aug[:, k + 1], dt)
         k, x = k + 1, x_next
 

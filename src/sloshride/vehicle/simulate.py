@@ -256,6 +256,8 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         Road displacements (left, right), m, at ``t_k = k dt``. A callable
         ``road(slice) -> ndarray (len, 2, N)`` gives the tracks of the
         scenarios in the slice, so a large sweep never holds all roads.
+        Systems built with ``lateral=True`` take a third row, the lateral
+        acceleration ``a_y`` (m/s^2): shape (S, 3, N).
     dt : float
         Sample interval, s (the paper uses 1 ms).
     hold : {"foh", "zoh", "cubic"}
@@ -305,7 +307,7 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
         get_road, chunk = road, CALLABLE_CHUNK if chunk_size is None else chunk_size
     else:
         road_array = np.asarray(road, dtype=float)
-        _check_road(road_array, n_sys, min_time)
+        _check_road(road_array, n_sys, min_time, n_inputs=systems[0].b.shape[1])
         get_road = road_array.__getitem__
         per_scenario = 8 * road_array.shape[-1] * (3 * len(STATE_NAMES) + len(OUTPUTS) + 8)
         chunk = max(1, CHUNK_MEMORY // per_scenario) if chunk_size is None else chunk_size
@@ -317,7 +319,8 @@ def simulate(systems: Sequence[HalfCarSystem] | HalfCarSystem, road: Road, dt: f
     for start in range(0, n_sys, chunk):
         sl = slice(start, min(start + chunk, n_sys))
         u = np.asarray(get_road(sl), dtype=float)
-        _check_road(u, sl.stop - sl.start, min_time, what=f"road for scenarios {sl.start}..{sl.stop - 1}")
+        _check_road(u, sl.stop - sl.start, min_time, what=f"road for scenarios {sl.start}..{sl.stop - 1}",
+                    n_inputs=systems[0].b.shape[1])
         out = _simulate_chunk(systems[sl], u, dt, hold, names, x0 if isinstance(x0, str) else x0[sl], states,
                               tyre_contact)
         pieces.append(reduce(out, sl) if reduce is not None else out)
@@ -408,9 +411,10 @@ def _check_outputs(outputs: Sequence[str] | None) -> list[str]:
     return names
 
 
-def _check_road(u: np.ndarray, n_sys: int, min_time: int, *, what: str = "road") -> None:
-    if u.ndim != 3 or u.shape[0] != n_sys or u.shape[1] != 2 or u.shape[2] < min_time:
-        raise ValueError(f"{what} has shape {u.shape}; expected (scenario={n_sys}, track=2 (left, right), "
+def _check_road(u: np.ndarray, n_sys: int, min_time: int, *, what: str = "road", n_inputs: int = 2) -> None:
+    if u.ndim != 3 or u.shape[0] != n_sys or u.shape[1] != n_inputs or u.shape[2] < min_time:
+        inputs = "track=2 (left, right)" if n_inputs == 2 else f"input={n_inputs} (left, right road, a_y)"
+        raise ValueError(f"{what} has shape {u.shape}; expected (scenario={n_sys}, {inputs}, "
                          f"time>={min_time} for this hold)")
     if not np.all(np.isfinite(u)):
         raise ValueError(f"{what} contains non-finite values")
