@@ -54,3 +54,9 @@ sweep:
     duration: 2.0
     dt: 0.004
     batches: 1
+# Roll stability (cheap): the dynamic thresholds at one fill, three manoeuvres, a coarse step and tolerance.
+rollover: {fills: [0.5], slopes: [10.0], dt: 0.01, settle: 2.0, tolerance: 0.005}
+manoeuvres:
+  steady_ramp: {type: steady_ramp, duration: 10.0}
+  path_change: {type: path_change}
+  headland_turn: {type: headland_turn}

@@ -116,6 +116,16 @@ def get_halfcar_outputs():
     return out
 
 
+def get_rollover_outputs():
+    """Rollover results and figures of every half-car source (workflow/rules/rollover.smk)."""
+    stems = ("threshold_vs_fill", "dynamic_vs_fill", "histories_at_threshold")
+    out = []
+    for source in config["halfcar"]["sources"]:
+        out += [f"results/rollover/{source}.nc", f"results/rollover/{source}_histories.nc"]
+        out += [f"results/rollover/{source}/{stem}.png" for stem in stems]
+    return out
+
+
 def get_drain_outputs():
     return [f"results/drain/{name}.{ext}" for name in config["drain"]["scenarios"] for ext in ("nc", "png")]
 

@@ -402,6 +402,85 @@ properties:
           start: {$ref: "#/$defs/fill", default: 0.05, description: "first fill"}
           stop: {$ref: "#/$defs/fill", default: 0.95, description: "last fill"}
           step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: "fill step"}
+  rollover:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >-
+      roll-stability stage (results/rollover/<source>.nc, docs/model/rollover.md): quasi-static thresholds over the
+      theory grid and `fills`, dynamic thresholds of every `manoeuvres` entry at rollover.fills
+    properties:
+      fills:
+        type: array
+        items: {$ref: "#/$defs/fill"}
+        minItems: 1
+        uniqueItems: true
+        default: [0.1, 0.3, 0.5, 0.7, 0.9]
+        description: "fills of the dynamic thresholds and histories (each source must span them, no extrapolation)"
+      slopes:
+        type: array
+        items: {type: number, minimum: 0, exclusiveMaximum: 45}
+        default: [5.0, 10.0, 15.0]
+        description: road cross-slopes of the slope limit, deg (the right side up)
+      tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.001,
+                  description: "bisection tolerance of the dynamic thresholds, g (the threshold lies within it below the reported amplitude)"}
+      max_amplitude: {$ref: "#/$defs/positive", default: 1.0,
+                      description: "upper end of the bisection, g (NaN where no wheel lifts at it)"}
+      dt: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.005,
+           description: "time step of the manoeuvre simulations, s (exact discretisation; the lateral acceleration is held linearly between samples)"}
+      settle: {type: number, minimum: 0, default: 4.0,
+               description: "time simulated after each manoeuvre's end, s (the slosh and roll overshoot after it)"}
+      equivalent_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.02,
+                             description: "findings: the linear equivalent is good enough where its static threshold is within this fraction of the exact liquid's"}
+  manoeuvres:
+    type: object
+    minProperties: 1
+    description: >-
+      lateral manoeuvres of the rollover stage by name (letters, digits, _ and -): a_y(t) = A s(t), A the amplitude
+      bisected for the dynamic threshold (sloshride.vehicle.manoeuvres)
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    default:
+      steady_ramp: {type: steady_ramp}
+      path_change: {type: path_change}
+      lane_change: {type: lane_change}
+      headland_turn: {type: headland_turn}
+    additionalProperties:
+      oneOf:
+        - type: object
+          additionalProperties: false
+          required: [type]
+          properties:
+            type: {const: steady_ramp, description: "a_y rising slowly (smooth ramp x - sin(2 pi x)/(2 pi)), then held: the quasi-static threshold"}
+            duration: {$ref: "#/$defs/positive", default: 20.0, description: "ramp time from 0 to the amplitude, s"}
+            direction: {enum: [right, left], default: right, description: "right: a_y towards +y (the right wheel inside)"}
+            slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+        - type: object
+          additionalProperties: false
+          required: [type]
+          properties:
+            type: {const: path_change, description: "one sine period of a_y (ISO 14791 single lane change)"}
+            period: {$ref: "#/$defs/positive", default: 2.5, description: "period of the sine, s (0.4 Hz)"}
+            direction: {enum: [right, left], default: right, description: "right: a_y towards +y first"}
+            slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+        - type: object
+          additionalProperties: false
+          required: [type]
+          properties:
+            type: {const: lane_change, description: "two opposite sine periods of a_y (a double lane change)"}
+            period: {$ref: "#/$defs/positive", default: 2.5, description: "period of each sine, s"}
+            gap: {type: number, minimum: 0, default: 1.0, description: "straight run between the two periods, s"}
+            direction: {enum: [right, left], default: right, description: "right: a_y towards +y first"}
+            slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+        - type: object
+          additionalProperties: false
+          required: [type]
+          properties:
+            type: {const: headland_turn, description: "smooth ramp to the steady u^2 / R, hold, ramp out"}
+            radius: {$ref: "#/$defs/positive", default: 6.0, description: "turn radius R, m (the threshold speed is sqrt(a R))"}
+            ramp: {$ref: "#/$defs/positive", default: 1.5, description: "time to reach (and to leave) the steady u^2 / R, s"}
+            hold: {type: number, minimum: 0, default: 4.0, description: "time held at u^2 / R, s"}
+            direction: {enum: [right, left], default: right, description: "right: a turn towards +y"}
+            slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
   sweep:
     type: object
     description: >-

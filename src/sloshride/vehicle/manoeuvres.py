@@ -96,12 +96,12 @@ def lowest_tyre_load(systems: Sequence[halfcar.HalfCarSystem], u: np.ndarray, dt
 
 
 def bisect_threshold(lifts: Callable[[np.ndarray], np.ndarray], n: int, *, upper: float, tolerance: float
-                     ) -> np.ndarray:
-    """Smallest amplitude in (0, `upper`] at which ``lifts`` is true, for `n` scenarios at once, by bisection.
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """Bracket ``(lo, hi)`` of the smallest amplitude in (0, `upper`] at which ``lifts`` is true, by bisection.
 
-    ``lifts(amplitudes (n,)) -> bool (n,)``. Returns the upper end of the last bracket: a wheel lifts at the
-    returned amplitude and not at ``returned - tolerance`` (so the threshold lies in ``[A - tolerance, A]``);
-    NaN where nothing lifts at `upper`. Assumes the lift-off is monotone in the amplitude.
+    ``lifts(amplitudes (n,)) -> bool (n,)`` for `n` scenarios at once. A wheel lifts at ``hi`` and not at
+    ``lo``, ``hi - lo <= tolerance``; both NaN where nothing lifts at `upper`. Assumes the lift-off is monotone
+    in the amplitude.
     """
     lo, hi = np.zeros(n), np.full(n, float(upper))
     found = lifts(hi)
@@ -109,7 +109,7 @@ def bisect_threshold(lifts: Callable[[np.ndarray], np.ndarray], n: int, *, upper
         mid = 0.5 * (lo + hi)
         up = lifts(mid)
         hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
-    return np.where(found, hi, np.nan)
+    return np.where(found, lo, np.nan), np.where(found, hi, np.nan)
 
 
 def lateral_systems(vehicle: halfcar.VehicleParameters, liquids: Sequence[halfcar.LiquidParameters],

@@ -169,9 +169,11 @@ def equilibrium(vehicle: VehicleParameters, liquid: Liquid, *, lateral: float, n
         return -tau / (2 * half * c), float(np.arctan2(gy, gz))
 
     def residual(theta: float) -> float:
-        return 2 * half * (np.sin(theta) if exact_rotation else theta) + 2 * split(theta)[0] * compliance - moment_u / (half * vehicle.tyre_stiffness)
+        arm = np.sin(theta) if exact_rotation else theta
+        return 2 * half * arm + 2 * split(theta)[0] * compliance - moment_u / (half * vehicle.tyre_stiffness)
 
-    theta = _stable_root(residual, f"lateral {lateral:.4g} m/s^2, normal {normal:.4g} m/s^2 ({liquid.model} liquid)")
+    theta = _stable_root(residual, f"lateral {lateral:.4g} m/s^2, normal {normal:.4g} m/s^2 "
+                                   f"({liquid.model} liquid)")
     d_force, tilt = split(theta)
     base = (vehicle.unsprung_mass + m_b / 2) * normal
     shift = d_force - moment_u / (2 * half)

@@ -1,0 +1,82 @@
+"""Figures of the rollover stage: the tank-vehicle threshold curve, dynamic thresholds, histories at threshold."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
+
+STYLES = {"rigid": ("k", "-"), "exact": ("C3", "-"), "equivalent": ("C0", "--"), "pendulum": ("C2", ":")}
+
+
+def worst_fill(ds: xr.Dataset) -> float:
+    """Fill where the exact liquid lowers the static threshold most below the rigid one (relative)."""
+    srt = ds.static_rollover_threshold
+    reduction = 1 - srt.sel(liquid_model="exact") / srt.sel(liquid_model="rigid")
+    return float(reduction.idxmax("fill"))
+
+
+def _note(ds: xr.Dataset) -> str:
+    return f"parameters: {ds.attrs.get('parameter_source', '?')}"
+
+
+def threshold_against_fill(ds: xr.Dataset) -> Figure:
+    """Static rollover threshold and tilt-table angle against fill for every liquid model, worst fill marked."""
+    fig = Figure(figsize=(10, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2, sharex=True)
+    worst = worst_fill(ds)
+    for ax, var, label in ((axes[0], "static_rollover_threshold", "static rollover threshold (g)"),
+                           (axes[1], "tilt_table_angle", "tilt-table angle (deg)")):
+        for model in ds.liquid_model.values:
+            color, style = STYLES.get(str(model), ("C7", "-"))
+            ax.plot(ds.fill, ds[var].sel(liquid_model=model), style, color=color, label=str(model),
+                    marker="." if model in ("equivalent", "pendulum") else None)
+        ax.axvline(worst, color="C7", lw=0.8)
+        ax.set_xlabel("fill (liquid depth / diameter)")
+        ax.set_ylabel(label)
+    axes[0].annotate(f"largest liquid cost: fill {worst:.2f}", (worst, float(
+        ds.static_rollover_threshold.sel(fill=worst, liquid_model="exact"))), xytext=(10, -25),
+        textcoords="offset points", fontsize=8, arrowprops={"arrowstyle": "->", "lw": 0.6})
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"Quasi-static roll stability against fill - {_note(ds)}", fontsize=10)
+    return fig
+
+
+def dynamic_against_fill(ds: xr.Dataset) -> Figure:
+    """Dynamic threshold per manoeuvre against fill, slosh off (dashed) and on (solid); static ones in grey."""
+    fig = Figure(figsize=(7, 4.5), layout="constrained")
+    ax = fig.subplots()
+    dyn = ds.dynamic_rollover_threshold.dropna("fill", how="all")
+    for i, name in enumerate(ds.manoeuvre.values):
+        for s, style in ((0, "--"), (1, "-")):
+            ax.plot(dyn.fill, dyn.sel(manoeuvre=name, slosh=s), style, marker="o", ms=3, color=f"C{i}",
+                    label=f"{name}, slosh {'on' if s else 'off'}")
+    for model, style in (("rigid", "--"), ("exact", "-")):
+        ax.plot(ds.fill, ds.static_rollover_threshold.sel(liquid_model=model), style, color="0.7", lw=2, zorder=0,
+                label=f"quasi-static, {model}")
+    ax.set_xlabel("fill (liquid depth / diameter)")
+    ax.set_ylabel("dynamic rollover threshold (g)")
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(f"Smallest a_y amplitude lifting a wheel - {_note(ds)}", fontsize=10)
+    return fig
+
+
+def histories_at_threshold(h: xr.Dataset) -> Figure:
+    """LTR and roll angle of every manoeuvre at its threshold amplitude, at the fill nearest 0.5."""
+    fill = float(h.fill.sel(fill=0.5, method="nearest"))
+    names = list(h.manoeuvre.values)
+    fig = Figure(figsize=(10, 2.2 * len(names) + 0.6), layout="constrained")
+    axes = np.atleast_2d(fig.subplots(len(names), 2, sharex=True))
+    for row, name in zip(axes, names):
+        q = h.sel(manoeuvre=name, fill=fill)
+        for s in (0, 1):
+            label = f"slosh {'on' if s else 'off'}, A = {float(q.amplitude.sel(slosh=s)):.3f} g"
+            row[0].plot(q.time, q.load_transfer_ratio.sel(slosh=s), color=f"C{s}", lw=0.9, label=label)
+            row[1].plot(q.time, np.degrees(q.roll_angle.sel(slosh=s)), color=f"C{s}", lw=0.9)
+        row[0].set_ylabel(f"{name}\nLTR (-)")
+        row[1].set_ylabel("roll angle (deg)")
+        row[0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle(f"At the dynamic threshold, fill {fill:.2f} - {_note(h)}", fontsize=10)
+    return fig
