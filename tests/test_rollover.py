@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import circular_wall_liquid
+import yaml
+from conftest import ROOT, circular_wall_liquid
 
 from sloshride import GRAVITY, config
 from sloshride.stages import rollover as stage
@@ -109,6 +110,8 @@ def test_pendulum_static_limit_is_the_exact_shift(fill):
         assert pendulum == pytest.approx(exact, rel=1e-9)
     m_p, length, pivot = rollover.pendulum_parameters(TANK, fill, lq)
     assert length == pytest.approx(GRAVITY / 5.5**2, rel=1e-14) and pivot == pytest.approx(TANK.radius, rel=1e-9)
+    d = TANK.radius - float(TANK.centroid_height(fill))
+    assert m_p * length == pytest.approx(float(TANK.liquid_mass(fill)) * d, rel=1e-9)
 
 
 def test_sign_outside_wheel_carries_more_load():
@@ -181,7 +184,7 @@ def test_circular_wall_equivalent_static_limit_is_the_exact_liquid():
 
 
 def _dynamic(system, spec_, *, dt=0.005, tolerance=1e-4):
-    t, shape = stage.manoeuvre_settings(spec_, settle=3.0, dt=dt)
+    _, shape = stage.manoeuvre_settings(spec_, settle=3.0, dt=dt)
 
     def lifts(a):
         return manoeuvres.lowest_tyre_load([system] * a.size, manoeuvres.inputs(shape, a, slope=spec_["slope"]),
@@ -213,7 +216,7 @@ def test_bisection_agrees_with_superposition():
     """The half-car is linear until a wheel lifts: the threshold is min F_s / max(-load per unit amplitude)."""
     system = halfcar.build_system(VEHICLE, liquid(0.5), slosh=True, lateral=True)
     s = spec("lane_change")
-    t, shape = stage.manoeuvre_settings(s, settle=3.0, dt=0.005)
+    _, shape = stage.manoeuvre_settings(s, settle=3.0, dt=0.005)
     out = simulate.simulate(system, manoeuvres.inputs(shape, np.array([1.0]), slope=0.0), 0.005, hold="foh")
     per_g = np.stack([out["tyre_load_dynamic_left"][0], out["tyre_load_dynamic_right"][0]])
     closed = np.min(system.static_tyre_load[:, None] / np.where(per_g < 0, -per_g, np.nan), initial=np.inf,
@@ -227,7 +230,7 @@ def test_left_and_right_manoeuvres_mirror():
     runs = {}
     for direction in ("right", "left"):
         s = spec("path_change", direction=direction)
-        t, shape = stage.manoeuvre_settings(s, settle=2.0, dt=0.005)
+        _, shape = stage.manoeuvre_settings(s, settle=2.0, dt=0.005)
         runs[direction] = simulate.simulate(system, manoeuvres.inputs(shape, np.array([0.3]), slope=0.0), 0.005,
                                             hold="foh", tyre_contact="unilateral")
     r, left = runs["right"], runs["left"]
@@ -256,13 +259,12 @@ def test_manoeuvre_shapes_have_unit_peak_and_start_at_rest(kind):
     t = np.arange(0, manoeuvres.manoeuvre_duration(s, 1.0), 1e-3)
     shape = manoeuvres.lateral_shape(s, t)
     assert np.max(np.abs(shape)) == pytest.approx(1.0, abs=1e-5)
-    assert np.all(shape[t <= manoeuvres.LEAD] == 0) and abs(shape[-1]) < 1e-12 or kind == "steady_ramp"
+    assert np.all(shape[t <= manoeuvres.LEAD] == 0)
+    if kind != "steady_ramp":
+        assert abs(shape[-1]) < 1e-12  # over by the end
 
 
 def test_config_rejects_an_unknown_manoeuvre_type():
-    import yaml
-
-    from conftest import ROOT
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cfg["manoeuvres"] = {"swerve": {"type": "slalom"}}
     with pytest.raises(config.ConfigError, match="manoeuvres.swerve"):
