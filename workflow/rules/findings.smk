@@ -16,6 +16,7 @@ rule findings:
         table4="results/parameters/paper_table4.nc",
         coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),
         resolution=coupled_resolution_file(),
+        rollover=expand("results/rollover/{source}.nc", source=config["halfcar"]["sources"]),
     output:
         report(
             "results/summary/findings.md",
@@ -40,5 +41,7 @@ rule findings:
         coupled_sources=coupled_setting("sources"),
         agreement_roll_rms=coupled_setting("agreement_roll_rms"),
         agreement_peak_ltr=coupled_setting("agreement_peak_ltr"),
+        rollover_fills=config["rollover"]["fills"],
+        equivalent_tolerance=config["rollover"]["equivalent_tolerance"],
     script:
         "../scripts/findings.py"

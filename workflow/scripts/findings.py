@@ -11,7 +11,8 @@ from sloshride.stages import extraction, findings
 
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
          method: str, thresholds: dict, road_source: str, roads: dict, track_width: float,
-         coupled_sources: list[str] | None, agreement_roll_rms: float | None, agreement_peak_ltr: float | None) -> None:
+         coupled_sources: list[str] | None, agreement_roll_rms: float | None, agreement_peak_ltr: float | None,
+         rollover_fills: list[float], equivalent_tolerance: float) -> None:
     text = findings.findings_markdown(
         dataset=dataset, provenance=provenance,
         halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
@@ -25,7 +26,9 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         coupled=xr.open_dataset(inputs.coupled[0]) if inputs.coupled else None,
         coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
                           "agreement_peak_ltr": agreement_peak_ltr},
-        resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None)
+        resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None,
+        rollover={s: xr.open_dataset(p) for s, p in zip(sources, inputs.rollover, strict=True)},
+        rollover_fills=rollover_fills, equivalent_tolerance=equivalent_tolerance)
     Path(output).write_text(text)
 
 

@@ -346,13 +346,78 @@ def paper_table(table3, table4: xr.Dataset, params: xr.Dataset, theory: xr.Datas
                    "Table 4 h1 (m)", "theory h1 (m)"], rows)
 
 
+def _g(x: float) -> str:
+    return "n/a" if not np.isfinite(x) else f"{x:.3f}"
+
+
+def rollover_static_table(ds: xr.Dataset, fills: Sequence[float]) -> str:
+    """Quasi-static thresholds per fill, rigid vs liquid, from ``results/rollover/<source>.nc``."""
+    rows = []
+    for fill in fills:
+        q = ds.sel(fill=fill)
+        srt, tilt = q.static_rollover_threshold, q.tilt_table_angle
+        rigid, exact, eq = (float(srt.sel(liquid_model=m)) for m in ("rigid", "exact", "equivalent"))
+        rows.append([f"{fill:g}", _g(rigid), _g(exact), _pct(exact / rigid - 1), _g(eq), _pct(eq / exact - 1),
+                     f"{float(tilt.sel(liquid_model='rigid')):.1f} -> {float(tilt.sel(liquid_model='exact')):.1f}",
+                     f"{float(q.roll_angle_at_threshold.sel(liquid_model='exact')):.1f}",
+                     _pct(float(q.static_rollover_threshold_large_angle.sel(liquid_model="exact")) / exact - 1)])
+    srt = ds.static_rollover_threshold
+    reduction = 1 - srt.sel(liquid_model="exact") / srt.sel(liquid_model="rigid")
+    worst = float(reduction.idxmax("fill"))
+    table = _table(["fill", "SRT rigid (g)", "SRT exact liquid (g)", "liquid vs rigid", "SRT linear equivalent (g)",
+                    "equivalent vs exact", "tilt-table angle rigid -> exact (deg)", "roll at SRT, exact (deg)",
+                    "exact, large-angle kinematics vs small-angle"], rows)
+    return (f"{table}\n\nThe liquid costs most at fill {worst:g} (theory grid and configured fills, step "
+            f"{np.min(np.diff(ds.fill.values)):g}): the static rollover threshold falls from "
+            f"{_g(float(srt.sel(fill=worst, liquid_model='rigid')))} g to "
+            f"{_g(float(srt.sel(fill=worst, liquid_model='exact')))} g ({_pct(-float(reduction.sel(fill=worst)))}).")
+
+
+def rollover_dynamic_table(ds: xr.Dataset) -> str:
+    """Dynamic thresholds per manoeuvre and fill, slosh off and on (bisection tolerance stated)."""
+    dyn = ds.dynamic_rollover_threshold.dropna("fill", how="all")
+    rows = []
+    for name in ds.manoeuvre.values:
+        for fill in dyn.fill.values:
+            q = dyn.sel(manoeuvre=name, fill=fill)
+            off, on = float(q.sel(slosh=0)), float(q.sel(slosh=1))
+            static = float(ds.static_rollover_threshold.sel(fill=fill, liquid_model="exact"))
+            rows.append([str(name), f"{fill:g}", _g(off), _g(on), _pct(on / off - 1), _pct(on / static - 1)])
+    return (_table(["manoeuvre", "fill", "threshold slosh off (g)", "slosh on (g)", "slosh on vs off",
+                    "slosh on vs quasi-static exact"], rows)
+            + f"\n\nBisection tolerance {ds.attrs['bisection_tolerance_g']:g} g (the threshold lies at most that "
+              "far below the number given).")
+
+
+def rollover_equivalent(datasets: Mapping[str, xr.Dataset], *, tolerance: float) -> str:
+    """Where the linear equivalent's static threshold is within `tolerance` of the exact liquid's, per source."""
+    rows = []
+    for source, ds in datasets.items():
+        srt = ds.static_rollover_threshold
+        error = (srt.sel(liquid_model="equivalent") / srt.sel(liquid_model="exact") - 1).dropna("fill")
+        if error.size == 0:
+            continue
+        bad = error.fill.values[np.abs(error.values) > tolerance]
+        worst = float(error.fill.values[np.argmax(np.abs(error.values))])
+        pendulum = float(np.nanmax(np.abs(srt.sel(liquid_model="pendulum") / srt.sel(liquid_model="exact") - 1)))
+        rows.append([source, f"{error.fill.values.min():g}-{error.fill.values.max():g}",
+                     _pct(float(error.sel(fill=worst))) + f" at {worst:g}",
+                     "none" if bad.size == 0 else f"all {bad.size}" if bad.size == error.size else
+                     ", ".join(f"{f:g}" for f in bad), f"{pendulum:.1e}"])
+    return _table(["parameter source", "fills", "largest equivalent vs exact",
+                   f"fills beyond {100 * tolerance:g} % (not good enough)", "pendulum vs exact (largest |rel.|)"],
+                  rows)
+
+
 def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr.Dataset], params: xr.Dataset,
                       theory: xr.Dataset, method: str, equivalent: xr.Dataset, bench: xr.Dataset | None,
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
                       table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
                       road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
                       track_width: float | None = None, coupled: xr.Dataset | None = None,
-                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None) -> str:
+                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None,
+                      rollover: Mapping[str, xr.Dataset] | None = None, rollover_fills: Sequence[float] | None = None,
+                      equivalent_tolerance: float | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -387,6 +452,13 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
               block("drain", drain_table(drains)), "",
               "## First-mode frequency of the data vs linear theory", "",
               block("frequencies", frequency_table(moments, theory)), ""]
+    if rollover:
+        source = road_source if road_source in rollover else next(iter(rollover))
+        parts += [f"## Roll stability: rollover thresholds, parameter source `{source}`", "",
+                  block("rollover-static", rollover_static_table(rollover[source], rollover_fills)), "",
+                  block("rollover-dynamic", rollover_dynamic_table(rollover[source])), "",
+                  "## Roll stability: is the linear equivalent good enough quasi-statically?", "",
+                  block("rollover-equivalent", rollover_equivalent(rollover, tolerance=equivalent_tolerance)), ""]
     if table3 is not None and table4 is not None:
         parts += ["## The paper's Tables 3 and 4 beside the identification and theory", "",
                   block("paper-tables", paper_table(table3, table4, params, theory, method=method)), ""]
