@@ -176,3 +176,33 @@ def test_coupled_resolution_block_reports_the_largest_change_per_variant():
     assert ("- `fine` (cell 6.6 mm, scale 20, motion x 1; bump/fill_0.100, iso_E/fill_0.900): sloshing moment "
             "NRMSE <= 3.00 %, r.m.s. roll -2.00 %, peak abs(LTR) -0.40 %.") in text
     assert "- `probe` (cell 10 mm, scale 20, motion x 1.0001; bump/fill_0.500): sloshing moment NRMSE <= 0.25 %" in text
+
+
+def _rollover_dataset():
+    """A hand-made rollover result: two fills, the liquid costs 10 % at 0.5 and 5 % at 0.3."""
+    models = ["rigid", "exact", "equivalent", "pendulum"]
+    srt = np.array([[0.40, 0.38, 0.39, 0.38], [0.30, 0.27, 0.27 * 1.03, 0.27]])
+    ds = xr.Dataset({"static_rollover_threshold": (("fill", "liquid_model"), srt),
+                     "static_rollover_threshold_large_angle": (("fill", "liquid_model"), srt * 0.99),
+                     "tilt_table_angle": (("fill", "liquid_model"), np.degrees(np.arctan(srt))),
+                     "roll_angle_at_threshold": (("fill", "liquid_model"), np.full((2, 4), 7.0)),
+                     "dynamic_rollover_threshold": (("manoeuvre", "fill", "slosh"),
+                                                    np.array([[[0.40, 0.38], [0.30, 0.27]],
+                                                              [[0.25, 0.20], [np.nan, np.nan]]]))},
+                    coords={"fill": [0.3, 0.5], "liquid_model": models, "manoeuvre": ["steady_ramp", "path_change"],
+                            "slosh": [0, 1]}, attrs={"bisection_tolerance_g": 0.001})
+    return ds
+
+
+def test_rollover_tables_read_the_thresholds_they_name():
+    ds = _rollover_dataset()
+    static = findings.rollover_static_table(ds, [0.3, 0.5])
+    assert "| 0.3 | 0.400 | 0.380 | -5.0 % | 0.390 | +2.6 % | 21.8 -> 20.8 | 7.0 | -1.0 % |" in static
+    assert "| 0.5 | 0.300 | 0.270 | -10.0 % | 0.278 | +3.0 % |" in static
+    assert "costs most at fill 0.5" in static and "from 0.300 g to 0.270 g (-10.0 %)" in static
+    dynamic = findings.rollover_dynamic_table(ds)
+    assert "| path_change | 0.3 | 0.250 | 0.200 | -20.0 % | -47.4 % |" in dynamic
+    assert "| steady_ramp | 0.5 | 0.300 | 0.270 | -10.0 % | +0.0 % |" in dynamic
+    assert "tolerance 0.001 g" in dynamic
+    equivalent = findings.rollover_equivalent({"src": ds}, tolerance=0.028)
+    assert "| src | 0.3-0.5 | +3.0 % at 0.5 | 0.5 | 0.0e+00 |" in equivalent

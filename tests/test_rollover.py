@@ -271,6 +271,20 @@ def test_config_rejects_an_unknown_manoeuvre_type():
         config.validate(cfg, config.load_schema())
 
 
+def test_stage_histories_lie_just_below_the_threshold():
+    specs = {"path_change": spec("path_change"), "headland_turn": spec("headland_turn", direction="left")}
+    thresholds, below, hist = stage.dynamic_thresholds(
+        VEHICLE, [liquid(0.5)], specs, dt=0.01, settle=1.0, tolerance=0.004, max_amplitude=1.0,
+        gravity_roll_stiffness=True, fixed_liquid_inertia="point_mass")
+    assert np.all((thresholds - below > 0) & (thresholds - below <= 0.004))
+    for i, name in enumerate(specs):
+        ltr = hist[name]["load_transfer_ratio"]
+        assert np.nanmax(np.abs(ltr)) < 1.0 and np.nanmax(np.abs(ltr)) > 0.95  # close to lift-off, not past it
+        assert np.all(hist[name]["tyre_contact_left"] == 1) and np.all(hist[name]["tyre_contact_right"] == 1)
+        assert np.max(np.abs(hist[name]["lateral_acceleration"]), axis=1) == pytest.approx(
+            below[i].ravel() * GRAVITY, rel=2e-4)  # the samples miss the sine's crest by 1 - cos(pi dt / P) ~ 8e-5
+
+
 # --- the stage's results (pipeline fixture, test config)
 
 
@@ -290,4 +304,8 @@ def test_results_are_self_describing(workdir):
         static = ds.static_rollover_threshold.sel(fill=0.5)
         assert float(dyn.sel(manoeuvre="steady_ramp", slosh=0)) == pytest.approx(
             float(static.sel(liquid_model="rigid")), rel=0.02)
-        assert np.nanmax(np.abs(h.load_transfer_ratio.values)) <= 1.0
+        # histories at the bisection's last amplitude without lift-off: just below the reported threshold
+        tol = ds.bisection_tolerance_g
+        gap = (ds.dynamic_rollover_threshold.sel(fill=h.fill) - h.amplitude).values
+        assert np.all((gap > 0) & (gap <= tol * (1 + 1e-12)))
+        assert np.nanmax(np.abs(h.load_transfer_ratio.values)) < 1.0

@@ -40,6 +40,8 @@ LIFT = ("tests/test_liftoff.py",)
 ROAD = ("tests/test_road.py",)
 FINDINGS_HALFCAR = ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)
 FINDINGS_ROAD = ("tests/test_findings.py::test_road_table_reads_the_record_the_model_and_the_indicators",)
+ROLLOVER = ("tests/test_rollover.py", "-k", "not self_describing")  # all but the pipeline fixture's test
+FINDINGS_ROLLOVER = ("tests/test_findings.py::test_rollover_tables_read_the_thresholds_they_name",)
 MUTATIONS = (
     # --- the eight of issue 12
     Mutation("worse side taken with min", "stages/ride.py",
@@ -182,6 +184,59 @@ MUTATIONS = (
     Mutation("theory damping: omega in place of 2 omega", "theory/modes.py",
              "np.sqrt(nu / (2 * modes.natural_frequency))", "np.sqrt(nu / (modes.natural_frequency))",
              ("tests/test_theory.py",)),
+    # --- roll stability (issue 23): thresholds, the exact shift, the lateral input, the bisection, the findings
+    Mutation("exact shift: cos and sin swapped", "tank.py",
+             "return d * np.sin(a), self.radius - d * np.cos(a)", "return d * np.cos(a), self.radius - d * np.sin(a)",
+             ROLLOVER),
+    Mutation("static: roll-centre and unsprung moment with the wrong sign", "vehicle/rollover.py",
+             "shift = d_force - moment_u / (2 * half)", "shift = d_force + moment_u / (2 * half)", ROLLOVER),
+    Mutation("static: roll-centre height left out of the tyres' moment", "vehicle/rollover.py",
+             "moment_u = lateral * (m_b * vehicle.roll_centre_height", "moment_u = lateral * (m_b * 0.0", ROLLOVER),
+    Mutation("static: tyre compliance left out", "vehicle/rollover.py",
+             "compliance = 1.0 / vehicle.suspension_stiffness + 1.0 / vehicle.tyre_stiffness",
+             "compliance = 1.0 / vehicle.suspension_stiffness", ROLLOVER),
+    Mutation("static: liquid heights from the roll axis without the tank height", "vehicle/rollover.py",
+             "tau += mass * (-y * gz - (z + e) * gy)", "tau += mass * (-y * gz - z * gy)", ROLLOVER),
+    Mutation("static: the body roll does not tilt the tank's gravity", "vehicle/rollover.py",
+             "gy, gz = -(lateral * c + normal * s), normal * c - lateral * s", "gy, gz = -lateral, normal",
+             ROLLOVER),
+    Mutation("tilt table: full gravity normal to the platform", "vehicle/rollover.py",
+             "lateral=g * np.sin(beta), normal=g * np.cos(beta)", "lateral=g * np.sin(beta), normal=g", ROLLOVER),
+    Mutation("slope limit: the slope's lateral gravity left out", "vehicle/rollover.py",
+             "lateral=(a + s) * g, normal=c * g", "lateral=a * g, normal=c * g", ROLLOVER),
+    Mutation("pendulum mass m d / (2 L)", "vehicle/rollover.py", "m_p = m * d / length", "m_p = m * d / (2 * length)",
+             ROLLOVER),
+    Mutation("lateral input: tyre pair with the wrong sign", "vehicle/halfcar.py",
+             "return np.array([0.0, raised_moment, -pair, pair, -sloshing_mass])",
+             "return np.array([0.0, raised_moment, pair, -pair, -sloshing_mass])", ROLLOVER),
+    Mutation("lateral input: sloshing spring not driven", "vehicle/halfcar.py",
+             "return np.array([0.0, raised_moment, -pair, pair, -sloshing_mass])",
+             "return np.array([0.0, raised_moment, -pair, pair, 0.0])", ROLLOVER),
+    Mutation("lateral input: unsprung masses at the roll centre", "vehicle/halfcar.py",
+             "2 * vehicle.unsprung_mass * vehicle.unsprung_mass_height", "2 * vehicle.unsprung_mass * "
+             "vehicle.roll_centre_height", ROLLOVER),
+    Mutation("bisection returns its bracket swapped", "vehicle/manoeuvres.py",
+             "return np.where(found, lo, np.nan), np.where(found, hi, np.nan)",
+             "return np.where(found, hi, np.nan), np.where(found, lo, np.nan)", ROLLOVER),
+    Mutation("path change: half a period", "vehicle/manoeuvres.py",
+             "np.sin(2 * np.pi * tau / period)", "np.sin(np.pi * tau / period)", ROLLOVER),
+    Mutation("linear static threshold over the lower wheel", "vehicle/manoeuvres.py",
+             "a = np.where(rise > 0, system.static_tyre_load / rise, np.inf)",
+             "a = np.where(rise < 0, -system.static_tyre_load / rise, np.inf)", ROLLOVER),
+    Mutation("stage: histories at the threshold's upper end", "stages/rollover.py",
+             "u = manoeuvres.inputs(shape, np.nan_to_num(lo, nan=max_amplitude)",
+             "u = manoeuvres.inputs(shape, np.nan_to_num(hi, nan=max_amplitude)", ROLLOVER),
+    Mutation("findings: worst fill of the smallest reduction", "stages/findings.py",
+             'worst = float(reduction.idxmax("fill"))\n    table', 'worst = float(reduction.idxmin("fill"))\n    table',
+             FINDINGS_ROLLOVER),
+    Mutation("findings: equivalent against rigid", "stages/findings.py",
+             "_g(eq), _pct(eq / exact - 1)", "_g(eq), _pct(eq / rigid - 1)", FINDINGS_ROLLOVER),
+    Mutation("findings: dynamic slosh change inverted", "stages/findings.py",
+             "_pct(on / off - 1), _pct(on / static - 1)", "_pct(off / on - 1), _pct(on / static - 1)",
+             FINDINGS_ROLLOVER),
+    Mutation("findings: equivalent tolerance not applied", "stages/findings.py",
+             "bad = error.fill.values[np.abs(error.values) > tolerance]",
+             "bad = error.fill.values[np.abs(error.values) > 2 * tolerance]", FINDINGS_ROLLOVER),
 )
 
 
