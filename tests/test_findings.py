@@ -9,7 +9,8 @@ from sloshride.stages import findings
 
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
-    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution"},
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
+                  "rollover-static", "rollover-dynamic", "rollover-equivalent"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
                         "coupled-verdict"},
@@ -45,7 +46,8 @@ def test_findings_of_the_test_run_are_complete(workdir):
     text = (workdir / "results/summary/findings.md").read_text()
     made = findings.blocks(text)
     assert {"roads", "halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain",
-            "frequencies", "paper-tables", "paper-method"} <= set(made)
+            "frequencies", "paper-tables", "paper-method", "rollover-static", "rollover-dynamic",
+            "rollover-equivalent"} <= set(made)
     assert "n/a" not in made["identification"]
     assert "(SYNTHETIC data, not CFD output or measurements)" in text.splitlines()[2]  # the test dataset says so
 

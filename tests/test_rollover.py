@@ -67,19 +67,22 @@ def test_tilted_centroid_on_a_circle_about_the_axis():
 # --- quasi-static thresholds
 
 
+@pytest.mark.parametrize("raised", (False, True))
 @pytest.mark.parametrize("fill", FILLS)
-def test_rigid_stiff_vehicle_has_the_closed_form_threshold(fill):
+def test_rigid_stiff_vehicle_has_the_closed_form_threshold(fill, raised):
+    keys = {"tank_height": 0.3, "frame_cog_height": 0.2, "roll_centre_height": 0.7} if raised else {}
+    stiff = halfcar.VehicleParameters.from_config(suspension_stiffness=1e12, tyre_stiffness=1e12, **keys)
     h = float(TANK.centroid_height(fill))
-    closed = rollover.rigid_threshold(STIFF, float(TANK.liquid_mass(fill)), h)
-    # by hand: T / (2 h_cg) with h_cg of frame (at the roll axis), liquid and unsprung masses
-    m, p = float(TANK.liquid_mass(fill)), STIFF.roll_centre_height
-    masses = [STIFF.sprung_mass, m, 2 * STIFF.unsprung_mass]
-    h_cg = np.dot(masses, [p + STIFF.frame_cog_height, p + h, STIFF.unsprung_mass_height]) / sum(masses)
-    assert closed == pytest.approx(STIFF.track_width / (2 * h_cg), rel=1e-14)
+    closed = rollover.rigid_threshold(stiff, float(TANK.liquid_mass(fill)), h)
+    # by hand: T / (2 h_cg) with h_cg of frame, liquid and unsprung masses above the ground
+    m, p = float(TANK.liquid_mass(fill)), stiff.roll_centre_height
+    masses = [stiff.sprung_mass, m, 2 * stiff.unsprung_mass]
+    heights = [p + stiff.frame_cog_height, p + stiff.tank_height + h, stiff.unsprung_mass_height]
+    assert closed == pytest.approx(stiff.track_width / (2 * np.dot(masses, heights) / sum(masses)), rel=1e-14)
     rigid = rollover.liquid_model("rigid", TANK, fill)
     # compliance 1/k = 1e-12 m/N against loads of 1e3 N: a relative effect of about 1e-8
-    assert rollover.static_rollover_threshold(STIFF, rigid) == pytest.approx(closed, rel=1e-7)
-    assert rollover.tilt_table_angle(STIFF, rigid) == pytest.approx(np.degrees(np.arctan(closed)), rel=1e-7)
+    assert rollover.static_rollover_threshold(stiff, rigid) == pytest.approx(closed, rel=1e-7)
+    assert rollover.tilt_table_angle(stiff, rigid) == pytest.approx(np.degrees(np.arctan(closed)), rel=1e-7)
 
 
 def test_compliance_and_liquid_lower_the_threshold_most_at_intermediate_fill():
@@ -162,19 +165,24 @@ def test_zero_lateral_input_reproduces_the_road_only_model(slosh):
         np.testing.assert_allclose(b[name], a[name], rtol=0, atol=1e-11 * scale, err_msg=name)
 
 
+RAISED = halfcar.VehicleParameters.from_config(tank_height=0.3, frame_cog_height=0.2, roll_centre_height=0.7)
+
+
+@pytest.mark.parametrize("vehicle", (VEHICLE, RAISED), ids=("default", "raised"))
 @pytest.mark.parametrize("fill", FILLS)
-def test_frozen_liquid_static_limit_of_the_dynamic_model_is_rigid(fill):
-    system = halfcar.build_system(VEHICLE, liquid(fill), slosh=False, lateral=True)
-    rigid = rollover.static_rollover_threshold(VEHICLE, rollover.liquid_model("rigid", TANK, fill))
+def test_frozen_liquid_static_limit_of_the_dynamic_model_is_rigid(fill, vehicle):
+    system = halfcar.build_system(vehicle, liquid(fill), slosh=False, lateral=True)
+    rigid = rollover.static_rollover_threshold(vehicle, rollover.liquid_model("rigid", TANK, fill))
     # the same linear statics solved two ways (5x5 solve against Brent's method to 1e-12)
     assert manoeuvres.linear_static_threshold(system) == pytest.approx(rigid, rel=1e-10)
 
 
-def test_circular_wall_equivalent_static_limit_is_the_exact_liquid():
+@pytest.mark.parametrize("vehicle", (VEHICLE, RAISED), ids=("default", "raised"))
+def test_circular_wall_equivalent_static_limit_is_the_exact_liquid(vehicle):
     """With h0 = R and h1 = R - g/omega^2 the linear model's liquid acts at the tank axis, as the exact shift."""
     for fill in FILLS:
-        system = halfcar.build_system(VEHICLE, liquid(fill), slosh=True, lateral=True)
-        exact = rollover.static_rollover_threshold(VEHICLE, rollover.liquid_model("exact", TANK, fill))
+        system = halfcar.build_system(vehicle, liquid(fill), slosh=True, lateral=True)
+        exact = rollover.static_rollover_threshold(vehicle, rollover.liquid_model("exact", TANK, fill))
         # the exact liquid's weight line passes the axis: its moment is -m R g_y, linear in a and in the roll,
         # which is the linear model's with these heights for any m1 (docs/model/rollover.md)
         assert manoeuvres.linear_static_threshold(system) == pytest.approx(exact, rel=1e-10)
@@ -262,6 +270,13 @@ def test_manoeuvre_shapes_have_unit_peak_and_start_at_rest(kind):
     assert np.all(shape[t <= manoeuvres.LEAD] == 0)
     if kind != "steady_ramp":
         assert abs(shape[-1]) < 1e-12  # over by the end
+    if kind in ("path_change", "lane_change"):
+        # one (two opposite) full sine period(s): the lateral velocity returns to 0, the heading is the old one
+        velocity = np.cumsum(shape) * 1e-3
+        assert abs(velocity[-1]) < 1e-3 * np.max(np.abs(velocity))
+    if kind == "lane_change":  # and the lateral offset returns to 0: back in the original lane
+        offset = np.cumsum(np.cumsum(shape)) * 1e-6
+        assert abs(offset[-1]) < 1e-3 * np.max(np.abs(offset))
 
 
 def test_config_rejects_an_unknown_manoeuvre_type():

@@ -25,6 +25,11 @@ paper's Table 4 parameters. It prints the wall and CPU time in simulation
 (:func:`sloshride.stages.ride.indicators`) and in the rest (roads, systems,
 bookkeeping), the scenarios per second, and as its last line
 ``sim_fraction=<simulation wall time / total wall time>``.
+
+``python -m sloshride.benchmark --rollover`` times the rollover stage's parts in this process
+(:func:`time_rollover`): one quasi-static threshold per fill (0.1-0.9) and liquid model, and the dynamic
+thresholds of the schema's default manoeuvres at five fills, slosh off and on (bisection to 0.001 g, dt 5 ms),
+with the illustrative slosh parameters above. Its last line is ``static_ms=<mean ms per static threshold>``.
 """
 
 from __future__ import annotations
@@ -270,9 +275,50 @@ def main_sweep(repeats: int = 3) -> float:
     return fraction
 
 
+def time_rollover() -> dict[str, float]:
+    """Wall and CPU seconds of the rollover stage's parts (see the module docstring); ms per static threshold."""
+    from .stages import rollover as rollover_stage
+    from .vehicle import rollover
+
+    tank, vehicle = config.from_block(Tank, "tank"), VehicleParameters.from_config()
+    fills, omega, share = (0.1, 0.3, 0.5, 0.7, 0.9), 6.0, 0.4
+    liquids = [LiquidParameters.from_tank(
+        tank, f, sloshing_mass=share * float(tank.liquid_mass(f)), sloshing_height=tank.radius - GRAVITY / omega**2,
+        stiffness=share * float(tank.liquid_mass(f)) * omega**2, damping=0.1 * share * float(tank.liquid_mass(f)),
+        fixed_height=tank.radius) for f in fills]
+    start, start_cpu = time.perf_counter(), time.process_time()
+    n = 0
+    for f, lq in zip(fills, liquids, strict=True):
+        for model in rollover.LIQUID_MODELS:
+            rollover.static_rollover_threshold(vehicle, rollover.liquid_model(model, tank, f, lq))
+            n += 1
+    static_wall, static_cpu = time.perf_counter() - start, time.process_time() - start_cpu
+    settings = config.defaults("rollover")
+    start, start_cpu = time.perf_counter(), time.process_time()
+    rollover_stage.dynamic_thresholds(vehicle, liquids, config.defaults("")["manoeuvres"], dt=settings["dt"],
+                                      settle=settings["settle"], tolerance=settings["tolerance"],
+                                      max_amplitude=settings["max_amplitude"], gravity_roll_stiffness=True,
+                                      fixed_liquid_inertia="point_mass")
+    return {"static_ms": 1e3 * static_wall / n, "static_cpu_ms": 1e3 * static_cpu / n, "static_count": n,
+            "dynamic_wall": time.perf_counter() - start, "dynamic_cpu": time.process_time() - start_cpu}
+
+
+def main_rollover() -> float:
+    """Print :func:`time_rollover`'s report; return the mean ms per static threshold."""
+    r = time_rollover()
+    print(_machine())
+    print(f"static thresholds: {r['static_count']} (5 fills x 4 liquid models), {r['static_ms']:.2f} ms wall, "
+          f"{r['static_cpu_ms']:.2f} ms cpu each")
+    print(f"dynamic thresholds, 4 default manoeuvres x 5 fills x slosh off/on: {r['dynamic_wall']:.2f} s wall, "
+          f"{r['dynamic_cpu']:.2f} s cpu")
+    print(f"static_ms={r['static_ms']:.2f}")
+    return r["static_ms"]
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(prog="python -m sloshride.benchmark", description=__doc__.split("\n")[0])
     parser.add_argument("--sweep", action="store_true", help="time one ride-sweep batch instead (see module docstring)")
+    parser.add_argument("--rollover", action="store_true", help="time the rollover stage's parts instead")
     parser.add_argument("--repeats", type=int, default=3, help="runs of the sweep batch; the fastest is reported")
     args = parser.parse_args()
-    main_sweep(args.repeats) if args.sweep else main()
+    main_sweep(args.repeats) if args.sweep else main_rollover() if args.rollover else main()
