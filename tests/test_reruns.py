@@ -46,10 +46,12 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
         # a vehicle parameter: every half-car and drain simulation and what reads them; no extraction, theory
         # or validation job
         ("halfcar.vehicle.suspension_stiffness", 17000.0,
-         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings"}),
+         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "rollover", "plot_rollover", "findings"}),
         # the fixed liquid's roll inertia: every half-car and drain simulation (each builds a half-car) and readers
         ("halfcar.fixed_liquid_inertia", "proportional",
-         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings"}),
+         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "rollover", "plot_rollover", "findings"}),
+        # a rollover setting: the rollover jobs of every source, their figures and the findings, nothing else
+        ("rollover.tolerance", 0.002, {"rollover", "plot_rollover", "findings"}),
         # the number of theory modes: the mode table and its figure, not the first-mode parameter source
         ("theory.n_modes", 3, {"theory_modes", "plot_theory"}),
     ],

@@ -56,6 +56,21 @@ def _or_nan(compute) -> float:
         return np.nan
 
 
+#: Quasi-static results over (fill, liquid_model): name -> (key in static_thresholds, units, long name).
+STATIC_VARIABLES = {
+    "static_rollover_threshold": ("srt", "g", "steady lateral acceleration at which the inner wheel unloads, level "
+                                              "ground (ISO 22135 calculated steady-state rollover threshold)"),
+    "tilt_table_angle": ("tilt", "deg", "tilt-table platform angle at which the upper wheel unloads (ISO 16333, "
+                                        "ISO 16231-2)"),
+    "roll_angle_at_threshold": ("roll", "deg", "body roll angle at the static rollover threshold"),
+    "liquid_tilt_at_threshold": ("liquid_tilt", "deg", "tilt of the effective gravity in the tank at the static "
+                                                       "rollover threshold (negative: towards the outside)"),
+    "static_rollover_threshold_large_angle": ("srt_large", "g", "static rollover threshold with every rotation of "
+                                                                "the roll-plane kinematics exact (sensitivity to "
+                                                                "the half-car's small-angle kinematics)"),
+}
+
+
 def static_thresholds(tank: Tank, vehicle: halfcar.VehicleParameters, fills: Sequence[float],
                       liquids: Mapping[float, halfcar.LiquidParameters], slopes: Sequence[float]) -> xr.Dataset:
     """Quasi-static thresholds over (fill, liquid_model) and the slope limits over (slope, fill, liquid_model).
@@ -88,23 +103,11 @@ def static_thresholds(tank: Tank, vehicle: halfcar.VehicleParameters, fills: Seq
     ds = xr.Dataset(coords={"fill": fill_coord(fills), "liquid_model": ("liquid_model", list(models), LIQUID_ATTRS),
                             "slope": ("slope", np.asarray(slopes, dtype=float),
                                       {"units": "deg", "long_name": "road cross-slope, the right side up"})})
-    ds["static_rollover_threshold"] = (dims, out["srt"], {
-        "units": "g", "long_name": "steady lateral acceleration at which the inner wheel unloads, level ground "
-                                   "(ISO 22135 calculated steady-state rollover threshold)"})
-    ds["tilt_table_angle"] = (dims, out["tilt"], {
-        "units": "deg", "long_name": "tilt-table platform angle at which the upper wheel unloads (ISO 16333, "
-                                     "ISO 16231-2)"})
+    for name, (key, unit, long_name) in STATIC_VARIABLES.items():
+        ds[name] = (dims, out[key], {"units": unit, "long_name": long_name})
     ds["slope_limit"] = (("slope", *dims), slope, {
         "units": "g", "long_name": "steady lateral acceleration towards the downhill side at which the uphill "
                                    "wheel unloads, on the cross-slope"})
-    ds["roll_angle_at_threshold"] = (dims, out["roll"], {
-        "units": "deg", "long_name": "body roll angle at the static rollover threshold"})
-    ds["liquid_tilt_at_threshold"] = (dims, out["liquid_tilt"], {
-        "units": "deg", "long_name": "tilt of the effective gravity in the tank at the static rollover threshold "
-                                     "(negative: towards the outside of the turn)"})
-    ds["static_rollover_threshold_large_angle"] = (dims, out["srt_large"], {
-        "units": "g", "long_name": "static rollover threshold with every rotation of the roll-plane kinematics "
-                                   "exact (sensitivity to the half-car's small-angle kinematics)"})
     return ds
 
 
