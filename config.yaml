@@ -143,6 +143,14 @@ roads:
     seed: 8608
     coherence: independent
 
+# Roll stability (docs/model/rollover.md): quasi-static rollover thresholds per fill and liquid model, and the dynamic
+# thresholds of lateral manoeuvres; results/rollover/<source>.nc for every halfcar source. The blocks `rollover:` and
+# `manoeuvres:` (steady_ramp, path_change, lane_change, headland_turn) take their defaults from the schema (print
+# them: `sloshride defaults rollover`, `sloshride defaults`); set here only what differs, e.g.
+#   manoeuvres:
+#     path_change_4s: {type: path_change, period: 4.0}
+#     headland_slope: {type: headland_turn, radius: 8.0, slope: 10.0}   # replaces the default four
+
 # A sprayer that empties while it drives (time-varying liquid mass). One run per scenario: results/drain/<name>.nc.
 drain:
   source: theory           # a key of halfcar.sources: where the equivalent-model parameters come from
