@@ -382,9 +382,12 @@ def rollover_dynamic_table(ds: xr.Dataset) -> str:
             q = dyn.sel(manoeuvre=name, fill=fill)
             off, on = float(q.sel(slosh=0)), float(q.sel(slosh=1))
             static = float(ds.static_rollover_threshold.sel(fill=fill, liquid_model="exact"))
-            rows.append([str(name), f"{fill:g}", _g(off), _g(on), _pct(on / off - 1), _pct(on / static - 1)])
+            speed = ds.dynamic_threshold_speed.sel(manoeuvre=name, fill=fill)
+            speeds = ("" if not np.isfinite(float(speed.sel(slosh=0))) else
+                      f"{float(speed.sel(slosh=0)):.2f} -> {float(speed.sel(slosh=1)):.2f}")
+            rows.append([str(name), f"{fill:g}", _g(off), _g(on), _pct(on / off - 1), _pct(on / static - 1), speeds])
     return (_table(["manoeuvre", "fill", "threshold slosh off (g)", "slosh on (g)", "slosh on vs off",
-                    "slosh on vs quasi-static exact"], rows)
+                    "slosh on vs quasi-static exact", "turn speed at threshold, off -> on (m/s)"], rows)
             + f"\n\nBisection tolerance {ds.attrs['bisection_tolerance_g']:g} g (the threshold lies at most that "
               "far below the number given).")
 
