@@ -25,6 +25,7 @@ SLOSH = (0, 1)
 HISTORIES = ("roll_angle", "load_transfer_ratio", "slosh_displacement", "tyre_contact_left", "tyre_contact_right")
 #: Road hold of the manoeuvre simulations (the lateral acceleration is held linearly between samples).
 HOLD = "foh"
+MANOEUVRE_ATTRS = {"long_name": "manoeuvre (config manoeuvres)", "units": "1"}
 LIQUID_ATTRS = {"long_name": "liquid model of the quasi-static threshold (rigid: frozen; exact: free surface "
                              "normal to the effective gravity; equivalent: linear spring-mass static deflection; "
                              "pendulum: nonlinear equivalent hung at the metacentre)", "units": "1"}
@@ -161,7 +162,7 @@ def _histories_dataset(histories: Mapping[str, Mapping[str, np.ndarray]], fills:
     longest = next(h["time"] for h in histories.values() if h["time"].size == n_time)
     units = {**{k: v[:2] for k, v in halfcar.OUTPUTS.items()},
              "lateral_acceleration": ("m/s^2", "lateral acceleration of the vehicle plus g sin(cross-slope)")}
-    ds = xr.Dataset(coords={"manoeuvre": ("manoeuvre", names, {"long_name": "manoeuvre (config manoeuvres)"}),
+    ds = xr.Dataset(coords={"manoeuvre": ("manoeuvre", names, MANOEUVRE_ATTRS),
                             "fill": fill_coord(fills), "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS),
                             "time": ("time", longest, TIME_ATTRS)})
     for var in ("lateral_acceleration", *HISTORIES):
@@ -205,8 +206,7 @@ def rollover_stage(params: xr.Dataset, *, source: str, method: str, allow_flagge
         fixed_liquid_inertia=fixed_liquid_inertia)
     dyn = xr.DataArray(amplitudes, dims=("manoeuvre", "fill", "slosh"),
                        coords={"manoeuvre": list(specs), "fill": fill_coord(fills), "slosh": list(SLOSH)})
-    ds = ds.assign_coords(manoeuvre=("manoeuvre", list(specs), {"long_name": "manoeuvre (config manoeuvres)"}),
-                          slosh=("slosh", list(SLOSH), ride.SLOSH_ATTRS))
+    ds = ds.assign_coords(manoeuvre=("manoeuvre", list(specs)), slosh=("slosh", list(SLOSH)))
     tol = settings["tolerance"]
     ds["dynamic_rollover_threshold"] = dyn.reindex(fill=ds.fill).assign_attrs(
         units="g", long_name=f"smallest lateral-acceleration amplitude at which a wheel lifts (bisection: the "
@@ -229,6 +229,9 @@ def rollover_stage(params: xr.Dataset, *, source: str, method: str, allow_flagge
                   for f in all_fills]
         ds[f"equivalent_{name}"] = ("fill", np.array(values, dtype=float), {"units": unit, "long_name": long_name})
     ds["liquid_mass"] = ("fill", tank.liquid_mass(all_fills), {"units": "kg", "long_name": "liquid mass"})
+    ds["manoeuvre"].attrs.update(MANOEUVRE_ATTRS)
+    ds["slosh"].attrs.update(ride.SLOSH_ATTRS)
+    ds["fill"].attrs.update(fill_coord([]).attrs)
     geometry = dataclasses.asdict(vehicle)
     ds.attrs.update(dict(attrs), vehicle=json_attr(geometry), bisection_tolerance_g=tol,
                     kinematics="small_angle (the half-car's roll plane, first order in the body roll; liquid exact)")
