@@ -9,7 +9,8 @@ from sloshride.stages import findings
 
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
-    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution"},
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
+                  "rollover-static", "rollover-dynamic", "rollover-equivalent"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
                         "coupled-verdict"},
@@ -65,7 +66,8 @@ def test_findings_of_the_test_run_are_complete(workdir):
     text = (workdir / "results/summary/findings.md").read_text()
     made = findings.blocks(text)
     assert {"roads", "halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain",
-            "frequencies", "paper-tables", "paper-method"} <= set(made)
+            "frequencies", "paper-tables", "paper-method", "rollover-static", "rollover-dynamic",
+            "rollover-equivalent"} <= set(made)
     assert "n/a" not in made["identification"]
     assert "(SYNTHETIC data, not CFD output or measurements)" in text.splitlines()[2]  # the test dataset says so
 
@@ -220,3 +222,35 @@ def test_paper_method_names_singular_fills_instead_of_printing_their_mass():
         "The paper's Eq. 10 recipe (method `paper`) on the same data gives m1 from 19.5 to 980 kg (liquid mass "
         "14.7-268.0 kg); it is singular at fill 0.5: the fitted decay rate B is zero within its standard error and "
         "Eq. 10 divides by xi = -B/omega, so m1 is undetermined there.")
+
+
+def _rollover_dataset():
+    """A hand-made rollover result: two fills, the liquid costs 10 % at 0.5 and 5 % at 0.3."""
+    models = ["rigid", "exact", "equivalent", "pendulum"]
+    srt = np.array([[0.40, 0.38, 0.39, 0.38], [0.30, 0.27, 0.27 * 1.03, 0.27]])
+    ds = xr.Dataset({"static_rollover_threshold": (("fill", "liquid_model"), srt),
+                     "static_rollover_threshold_large_angle": (("fill", "liquid_model"), srt * 0.99),
+                     "tilt_table_angle": (("fill", "liquid_model"), np.degrees(np.arctan(srt))),
+                     "roll_angle_at_threshold": (("fill", "liquid_model"), np.full((2, 4), 7.0)),
+                     "dynamic_rollover_threshold": (("manoeuvre", "fill", "slosh"),
+                                                    np.array([[[0.40, 0.38], [0.30, 0.27]],
+                                                              [[0.25, 0.20], [np.nan, np.nan]]])),
+                     "dynamic_threshold_speed": (("manoeuvre", "fill", "slosh"),
+                                                 np.array([[[5.0, 4.0], [3.0, 2.5]], [[np.nan] * 2] * 2]))},
+                    coords={"fill": [0.3, 0.5], "liquid_model": models, "manoeuvre": ["steady_ramp", "path_change"],
+                            "slosh": [0, 1]}, attrs={"bisection_tolerance_g": 0.001})
+    return ds
+
+
+def test_rollover_tables_read_the_thresholds_they_name():
+    ds = _rollover_dataset()
+    static = findings.rollover_static_table(ds, [0.3, 0.5])
+    assert "| 0.3 | 0.400 | 0.380 | -5.0 % | 0.390 | +2.6 % | 21.8 -> 20.8 | 7.0 | -1.0 % |" in static
+    assert "| 0.5 | 0.300 | 0.270 | -10.0 % | 0.278 | +3.0 % |" in static
+    assert "costs most at fill 0.5" in static and "from 0.300 g to 0.270 g (-10.0 %)" in static
+    dynamic = findings.rollover_dynamic_table(ds)
+    assert "| path_change | 0.3 | 0.250 | 0.200 | -20.0 % | -47.4 % |  |" in dynamic
+    assert "| steady_ramp | 0.5 | 0.300 | 0.270 | -10.0 % | +0.0 % | 3.00 -> 2.50 |" in dynamic
+    assert "tolerance 0.001 g" in dynamic
+    equivalent = findings.rollover_equivalent({"src": ds}, tolerance=0.028)
+    assert "| src | 0.3-0.5 | +3.0 % at 0.5 | 0.5 | 0.0e+00 |" in equivalent
