@@ -6,7 +6,7 @@ import xarray as xr
 import yaml
 from conftest import ROOT, circular_wall_liquid
 
-from sloshride import GRAVITY, config
+from sloshride import GRAVITY, config, config_checks
 from sloshride.stages import rollover as stage
 from sloshride.tank import Tank
 from sloshride.vehicle import halfcar, manoeuvres, rollover, simulate
@@ -283,7 +283,7 @@ def test_config_rejects_an_unknown_manoeuvre_type():
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cfg["manoeuvres"] = {"swerve": {"type": "slalom"}}
     with pytest.raises(config.ConfigError, match="manoeuvres.swerve"):
-        config.validate(cfg, config.load_schema())
+        config_checks.validate(cfg, config.load_schema())
 
 
 def test_stage_histories_lie_just_below_the_threshold():
