@@ -196,3 +196,15 @@ def test_monte_carlo_with_linear_tyre_converges_to_spectral():
     expected = spectral.gaussian_exceedance(static, np.sqrt(sp.variance("tyre_load_dynamic_left")))
     assert expected > 1e-3  # the check has lift-offs to count
     assert abs(frac.mean() - expected) < 4 * frac.std(ddof=1) / np.sqrt(n_rec)
+
+
+def test_variances_over_speeds_match_single_speeds():
+    """One frequency response for many speeds: the same variances as one rule per speed."""
+    sys_ = system(0.5)
+    speeds = np.array([0.7, 1.4, 6.0])
+    many = spectral.variances_over_speeds(sys_, "E", speeds, coherence="isotropic", track_width=VEHICLE.track_width)
+    for i, u in enumerate(speeds):
+        one = spectral.output_psd(sys_, spectral.TwoTrackRoad("E", u, coherence="isotropic",
+                                                              track_width=VEHICLE.track_width))
+        for name in spectral.SPECTRAL_OUTPUTS:
+            assert many[name][i] == pytest.approx(one.variance(name), rel=spectral.QUADRATURE_RTOL), name

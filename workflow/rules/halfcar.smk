@@ -78,3 +78,43 @@ rule plot_halfcar_road:
         figure_fill=config["halfcar"]["figure_fill"],
     script:
         "../scripts/plot_halfcar_road.py"
+
+
+rule expected_halfcar:
+    input:
+        parameters="results/parameters/{source}.nc",
+    output:
+        expected="results/halfcar/{source}_expected.nc",
+        curves="results/halfcar/{source}_expected_curves.nc",
+        curves_figure=report(
+            "results/halfcar/{source}/expected_slosh_change.png",
+            caption="../report/halfcar_expected_curves.rst",
+            category="Half-car",
+            subcategory="{source}",
+        ),
+        psd_figure=report(
+            "results/halfcar/{source}/expected_roll_psd.png",
+            caption="../report/halfcar_expected_psd.rst",
+            category="Half-car",
+            subcategory="{source}",
+        ),
+    log:
+        "logs/expected_halfcar/{source}.log",
+    benchmark:
+        "benchmarks/expected_halfcar/{source}.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        fills=config["halfcar"]["fills"],
+        duration=config["halfcar"]["duration"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        vehicle=config["halfcar"]["vehicle"],
+        expected=config["halfcar"]["expected"],
+        roads=config["roads"],
+        tank=config["tank"],
+        grid_fills=theory_fills(),
+    script:
+        "../scripts/expected_halfcar.py"

@@ -310,6 +310,35 @@ properties:
       settle_band: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05,
                     description: "roll settling band after the bump, fraction of the peak"}
       figure_fill: {$ref: "#/$defs/fill", default: 0.9, description: "fill shown in the slosh on/off figures"}
+      expected:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          expected random-road values by random-vibration theory (linear tyre, exact up to the stated quadrature
+          error): results/halfcar/<source>_expected.nc over (fill, road, slosh) for every ISO 8608 road, and
+          continuous curves over the theory grid of fills (docs/model/spectral.md)
+        properties:
+          speeds:
+            type: array
+            items: {$ref: "#/$defs/positive"}
+            minItems: 1
+            uniqueItems: true
+            default: [1.0, 1.4, 2.0, 3.0]
+            description: "speeds, m/s, of the curves against fill (results/halfcar/<source>_expected_curves.nc)"
+      ensemble:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          Monte-Carlo ensembles (results/halfcar/<source>_ensemble.nc): `seeds` road records of `duration` s per ISO
+          8608 road, each driven with the slosh off and on (common random numbers), the stage's tyre law
+        properties:
+          seeds: {type: integer, minimum: 2, default: 100, description: "road records (seeds 1 .. N) per road"}
+          duration: {type: number, minimum: 2, default: 200.0, description: "length of each record, s"}
+          dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005, default: 0.002,
+               description: "time step of the ensemble's records, s (below 5 ms: the ISO 2631 weightings' band limit)"}
+          batches: {type: integer, minimum: 1, default: 2, description: "jobs per source, each a contiguous slice of the seeds"}
       vehicle:
         type: object
         additionalProperties: false

@@ -152,7 +152,15 @@ def integrate(f: np.ndarray, w: np.ndarray, f_lo: float, f_hi: float, psd: np.nd
     The tails take their constants from the first and last node ``f_1``, ``f_F`` (``f`` is increasing):
     ``psd(f_1) f_lo`` and ``psd(f_F) f_F^2 / f_hi``.
     """
-    return psd @ w + psd[..., 0] * f_lo + psd[..., -1] * f[-1] ** 2 / f_hi
+    return psd @ rule_weights(f, w, f_lo, f_hi)
+
+
+def rule_weights(f: np.ndarray, w: np.ndarray, f_lo: float, f_hi: float) -> np.ndarray:
+    """The weights of :func:`integrate`: Gauss-Legendre weights plus the tails on the first and last node."""
+    out = np.array(w, dtype=float)
+    out[0] += f_lo
+    out[-1] += f[-1] ** 2 / f_hi
+    return out
 
 
 @dataclass(frozen=True)
@@ -183,18 +191,15 @@ def band_integral(f: np.ndarray, w: np.ndarray, f_lo: float, g: np.ndarray, max_
     return float(g[inside] @ w[inside] + g[0] * f_lo)
 
 
-def output_psd(system: HalfCarSystem, tracks: TwoTrackRoad, *, order: int = PANEL_ORDER,
-               per_decade: int = PANELS_PER_DECADE) -> Spectra:
-    """PSDs of every spectral output of `system` on `tracks` on the quadrature nodes.
+def response_rows(system: HalfCarSystem, f: np.ndarray) -> dict[str, np.ndarray]:
+    """Rows ``(H_L, H_R)`` (F, 2) of the frequency response of every spectral output at frequencies `f`.
 
-    ``G_y = G (|H_L|^2 + |H_R|^2 + 2 gamma Re(H_L conj(H_R)))`` for each row ``(H_L, H_R)`` of H; the weighted
-    rows carry ``|W(f)|^2``; the load transfer ratio is linearised about the static loads ``F_s``::
+    The weighted rows carry the analytic ISO 2631-1 weighting ``|W(f)|`` (its phase does not enter a PSD); the
+    load transfer ratio is linearised about the static loads ``F_s``::
 
         dLTR = (dF_R - dF_L) / (F_sL + F_sR) - (F_sR - F_sL) (dF_L + dF_R) / (F_sL + F_sR)^2.
     """
-    a, b, c, d = active_state_space(system)
-    f, w, f_lo, f_hi = frequency_grid(np.linalg.eigvals(a), tracks.corner, order=order, per_decade=per_decade)
-    h = frequency_response(a, b, c, d, f)  # (F, p, 2)
+    h = frequency_response(*active_state_space(system), f)  # (F, p, 2)
     rows = {name: h[:, i] for i, name in enumerate(LINEAR_OUTPUTS)}
     for name, (base, weighting) in WEIGHTED_OUTPUTS.items():
         rows[name] = rows[base] * metrics.iso2631_weighting(f, weighting)[:, None]
@@ -203,10 +208,50 @@ def output_psd(system: HalfCarSystem, tracks: TwoTrackRoad, *, order: int = PANE
     rows["load_transfer_ratio"] = ((rows["tyre_load_dynamic_right"] - rows["tyre_load_dynamic_left"]) / total
                                    - (fr - fl) * (rows["tyre_load_dynamic_left"] + rows["tyre_load_dynamic_right"])
                                    / total**2)
-    g, gamma = tracks.psd(f), tracks.gamma(f)
-    psd = {name: g * (np.abs(r[:, 0]) ** 2 + np.abs(r[:, 1]) ** 2 + 2 * gamma * (r[:, 0] * r[:, 1].conj()).real)
-           for name, r in rows.items()}
-    return Spectra(frequency=f, weights=w, f_lo=f_lo, f_hi=f_hi, psd=psd)
+    return rows
+
+
+def _auto_and_cross(rows: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """``|H_L|^2 + |H_R|^2`` and ``2 Re(H_L conj(H_R))``, each (F, outputs) in the order of `rows`."""
+    r = np.stack(list(rows.values()), axis=-1)  # (F, 2, p)
+    return np.abs(r[:, 0]) ** 2 + np.abs(r[:, 1]) ** 2, 2 * (r[:, 0] * r[:, 1].conj()).real
+
+
+def output_psd(system: HalfCarSystem, tracks: TwoTrackRoad, *, order: int = PANEL_ORDER,
+               per_decade: int = PANELS_PER_DECADE) -> Spectra:
+    """PSDs ``G_y = G (|H_L|^2 + |H_R|^2 + 2 gamma Re(H_L conj(H_R)))`` of every spectral output on the nodes."""
+    f, w, f_lo, f_hi = frequency_grid(np.linalg.eigvals(active_state_space(system)[0]), tracks.corner,
+                                      order=order, per_decade=per_decade)
+    return Spectra(frequency=f, weights=w, f_lo=f_lo, f_hi=f_hi, psd=psd_at(system, tracks, f))
+
+
+def psd_at(system: HalfCarSystem, tracks: TwoTrackRoad, f: np.ndarray) -> dict[str, np.ndarray]:
+    """One-sided PSD (units^2/Hz) of every spectral output at frequencies `f` (Hz, > 0)."""
+    rows = response_rows(system, np.asarray(f, dtype=float))
+    auto, cross = _auto_and_cross(rows)
+    psd = tracks.psd(f)[:, None] * (auto + tracks.gamma(f)[:, None] * cross)
+    return dict(zip(rows, psd.T))
+
+
+def variances_over_speeds(system: HalfCarSystem, road_class: str, speeds: np.ndarray, *,
+                          coherence: str | float = "isotropic", track_width: float | None = None
+                          ) -> dict[str, np.ndarray]:
+    """Variance of every spectral output at each speed (n_speed,), from one frequency response of `system`.
+
+    The rule of :func:`frequency_grid` for the slowest speed (lowest road corner) serves every speed (its grid
+    reaches below each faster road's corner); only ``G`` and ``gamma`` change with the speed.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    road_of = [TwoTrackRoad(road_class, float(u), coherence=coherence, track_width=track_width) for u in speeds]
+    f, w, f_lo, f_hi = frequency_grid(np.linalg.eigvals(active_state_space(system)[0]),
+                                      min(r.corner for r in road_of))
+    rows = response_rows(system, f)
+    auto, cross = _auto_and_cross(rows)
+    g = np.stack([r.psd(f) for r in road_of])  # (n_speed, F)
+    gamma = np.stack([r.gamma(f) for r in road_of])
+    weights = rule_weights(f, w, f_lo, f_hi)
+    var = (g * weights) @ auto + (g * gamma * weights) @ cross  # (n_speed, p)
+    return dict(zip(rows, var.T))
 
 
 def gaussian_exceedance(level: np.ndarray, sigma: np.ndarray) -> np.ndarray:
@@ -236,7 +281,7 @@ def davenport_peak_factor(crossings: np.ndarray) -> np.ndarray:
     return root + EULER_GAMMA / root
 
 
-#: Indicators of :func:`expected_indicators`: name -> (output, side-reduction, units, long name).
+#: Expected r.m.s. indicators: name -> (output, or its stem for "worse side" left/right, units, long name).
 RMS_INDICATORS = {
     "body_acceleration_rms": ("body_acceleration", "m/s^2", "r.m.s. body vertical acceleration"),
     "body_acceleration_wk_rms": ("body_acceleration_wk", "m/s^2",
@@ -250,6 +295,22 @@ RMS_INDICATORS = {
                                 "r.m.s. load transfer ratio, linearised about the static loads"),
     "slosh_displacement_rms": ("slosh_displacement", "m", "r.m.s. slosh displacement"),
 }
+
+
+def rms_indicators(variances: Mapping[str, np.ndarray], static_tyre_load: float | np.ndarray
+                   ) -> dict[str, tuple[np.ndarray, str, str]]:
+    """:data:`RMS_INDICATORS` and ``relative_dynamic_tyre_load`` from output variances (worse side: the larger).
+
+    `static_tyre_load` is each tyre's static load (the laterally centred body loads both alike).
+    """
+    sig = {name: np.sqrt(np.asarray(v, dtype=float)) for name, v in variances.items()}
+    out = {}
+    for name, (base, unit, long_name) in RMS_INDICATORS.items():
+        value = np.maximum(sig[f"{base}_left"], sig[f"{base}_right"]) if base + "_left" in sig else sig[base]
+        out[name] = (value, unit, long_name)
+    out["relative_dynamic_tyre_load"] = (out["tyre_load_dynamic_rms"][0] / static_tyre_load, "1",
+                                         "r.m.s. dynamic tyre load / static tyre load (about 1/3 is the usual limit)")
+    return out
 
 
 def expected_indicators(system: HalfCarSystem, tracks: TwoTrackRoad, *, duration: float,
@@ -267,15 +328,12 @@ def expected_indicators(system: HalfCarSystem, tracks: TwoTrackRoad, *, duration
     - ``roll_angle_peak``: Davenport's expected largest |roll| in `duration` s.
     """
     sp = output_psd(system, tracks)
-    sig = {name: np.sqrt(sp.variance(name)) for name in sp.psd}
-    out: dict[str, tuple[float, str, str]] = {}
-    for name, (base, unit, long_name) in RMS_INDICATORS.items():
-        value = max(sig[f"{base}_left"], sig[f"{base}_right"]) if base + "_left" in sig else sig[base]
-        out[name] = (float(value), unit, long_name)
+    variances = {name: sp.variance(name) for name in sp.psd}
+    sig = {name: np.sqrt(v) for name, v in variances.items()}
     static = system.static_tyre_load
+    out = {name: (float(v), unit, long_name)
+           for name, (v, unit, long_name) in rms_indicators(variances, static[0]).items()}
     tyre = np.array([sig["tyre_load_dynamic_left"], sig["tyre_load_dynamic_right"]])
-    out["relative_dynamic_tyre_load"] = (float(np.max(tyre / static)), "1",
-                                         "r.m.s. dynamic tyre load / static tyre load (about 1/3 is the usual limit)")
     cut = rate_spatial_cutoff * tracks.speed
     rates = []
     for i, side in enumerate(("left", "right")):

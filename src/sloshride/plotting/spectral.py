@@ -1,0 +1,60 @@
+"""Figures of the expected (random-vibration theory) half-car response: slosh changes against fill, roll PSDs."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
+
+#: Slosh changes drawn against fill: (variable, axis label).
+CURVES = (("roll_angle_rms_slosh_change", "slosh change of r.m.s. roll angle (%)"),
+          ("roll_acceleration_we_rms_slosh_change", "slosh change of We r.m.s. roll acc. (%)"))
+
+
+def slosh_change_curves(curves: xr.Dataset) -> Figure:
+    """Expected slosh change (on / off - 1) of r.m.s. roll and We roll acceleration against fill, one line per speed,
+    one column per ISO 8608 road."""
+    roads = list(curves.road.values)
+    fig = Figure(figsize=(5.2 * len(roads), 6.5), layout="constrained")
+    axes = np.atleast_2d(fig.subplots(len(CURVES), len(roads), sharex=True, squeeze=False))
+    for j, road in enumerate(roads):
+        for i, (var, label) in enumerate(CURVES):
+            ax = axes[i, j]
+            for k, speed in enumerate(curves.speed.values):
+                ax.plot(curves.fill, 100 * curves[var].sel(road=road, speed=speed), "-", color=f"C{k}",
+                        label=f"{speed:g} m/s")
+            ax.axhline(0.0, color="0.5", lw=0.6)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        axes[0, j].set_title(f"road {road}", fontsize=9)
+        axes[-1, j].set_xlabel("fill (liquid depth / tank diameter)")
+    axes[0, 0].legend(fontsize=8, title="speed")
+    fig.suptitle(f"Expected slosh change, linear tyre (random-vibration theory) - parameters: "
+                 f"{curves.attrs.get('parameter_source', '?')}", fontsize=10)
+    return fig
+
+
+def roll_psd(expected: xr.Dataset) -> Figure:
+    """One-sided roll-angle PSD with the slosh off and on, per fill (rows) and ISO 8608 road (columns); the first
+    sloshing frequency of the equivalent model marked."""
+    fills, roads = expected.fill.values, list(expected.road.values)
+    fig = Figure(figsize=(5.2 * len(roads), 2.6 * fills.size), layout="constrained")
+    axes = fig.subplots(fills.size, len(roads), sharex=True, squeeze=False)
+    f = expected.frequency
+    for i, fill in enumerate(fills):
+        f1 = float(expected.equivalent_natural_frequency.sel(fill=fill)) / (2 * np.pi)
+        for j, road in enumerate(roads):
+            ax = axes[i, j]
+            for s, name in ((0, "slosh off (rigid liquid)"), (1, "slosh on (equivalent model)")):
+                ax.loglog(f, np.degrees(1.0) ** 2 * expected.roll_angle_psd.sel(fill=fill, road=road, slosh=s),
+                          color=f"C{s}", lw=1.0, label=name)
+            ax.axvline(f1, color="k", ls="--", lw=0.8, label=f"first sloshing frequency {f1:.2f} Hz")
+            ax.set_ylabel("roll PSD (deg$^2$/Hz)")
+            ax.set_title(f"fill {fill:.2f}, road {road}", fontsize=9)
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=7)
+        for ax in axes[-1]:
+            ax.set_xlabel("frequency (Hz)")
+    fig.suptitle(f"Expected roll PSD at {expected.attrs.get('speed', '?')} m/s - parameters: "
+                 f"{expected.attrs.get('parameter_source', '?')}", fontsize=10)
+    return fig
