@@ -26,6 +26,7 @@ halfcar:
   gravity_roll_stiffness: true
   settle_band: 0.05
   figure_fill: 0.5
+  ensemble: {seeds: 3, duration: 4.0, dt: 0.004, batches: 1}   # a few short records: the machinery, not the numbers
 roads:
   bump: {type: bump, shape: cosine, height: 0.05, length: 0.5, left_start: 0.5, right_start: 1.0}
   iso_E: {type: iso8608, class: E, seed: 1, coherence: isotropic}

@@ -112,10 +112,25 @@ def get_halfcar_outputs():
         out += [f"results/halfcar/{source}.nc", f"results/halfcar/{source}_metrics.nc"]
         out += [f"results/halfcar/{source}_expected.nc", f"results/halfcar/{source}_expected_curves.nc"]
         out += [f"results/halfcar/{source}/expected_{kind}.png" for kind in ("slosh_change", "roll_psd")]
+        out += [f"results/halfcar/{source}_ensemble.nc"]
         out += [
             f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")
         ]
     return out
+
+
+#: CPU time of an ensemble record per scenario-second, s (a 10 % fill with wheel lift-off at 2 ms steps: about
+#: 0.02 s measured on the loaded 2-core machine, docs/timings.md; asked for twice that), and the least runtime, min.
+ENSEMBLE_SECONDS_PER_SCENARIO_SECOND = 0.04
+ENSEMBLE_MIN_RUNTIME = 5
+
+
+def ensemble_batch_runtime(wildcards):
+    """resources.runtime (min) of one ensemble batch: its scenario-seconds at the measured CPU cost."""
+    e = config["halfcar"]["ensemble"]
+    iso = [r for r in config["roads"].values() if r.get("type") == "iso8608"]
+    scenario_seconds = e["seeds"] / e["batches"] * len(iso) * len(config["halfcar"]["fills"]) * 2 * e["duration"]
+    return max(ENSEMBLE_MIN_RUNTIME, math.ceil(scenario_seconds * ENSEMBLE_SECONDS_PER_SCENARIO_SECOND / 60))
 
 
 def get_drain_outputs():

@@ -118,3 +118,53 @@ rule expected_halfcar:
         grid_fills=theory_fills(),
     script:
         "../scripts/expected_halfcar.py"
+
+
+rule ensemble_batch:
+    input:
+        parameters="results/parameters/{source}.nc",
+    output:
+        "results/halfcar/ensemble/{source}/batch_{batch}.nc",
+    log:
+        "logs/ensemble_batch/{source}/batch_{batch}.log",
+    benchmark:
+        "benchmarks/ensemble_batch/{source}/batch_{batch}.tsv"
+    wildcard_constraints:
+        batch=r"\d+",
+    resources:
+        runtime=ensemble_batch_runtime,
+        mem_mb=2000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        fills=config["halfcar"]["fills"],
+        vehicle=config["halfcar"]["vehicle"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+        settle_band=config["halfcar"]["settle_band"],
+        ensemble=config["halfcar"]["ensemble"],
+        roads=config["roads"],
+        tank=config["tank"],
+    script:
+        "../scripts/ensemble_batch.py"
+
+
+rule ensemble_gather:
+    input:
+        batches=lambda w: [
+            f"results/halfcar/ensemble/{w.source}/batch_{b}.nc"
+            for b in range(config["halfcar"]["ensemble"]["batches"])
+        ],
+    output:
+        "results/halfcar/{source}_ensemble.nc",
+    log:
+        "logs/ensemble_gather/{source}.log",
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        ensemble=config["halfcar"]["ensemble"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+    script:
+        "../scripts/ensemble_gather.py"
