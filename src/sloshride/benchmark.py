@@ -25,6 +25,11 @@ paper's Table 4 parameters. It prints the wall and CPU time in simulation
 (:func:`sloshride.stages.ride.indicators`) and in the rest (roads, systems,
 bookkeeping), the scenarios per second, and as its last line
 ``sim_fraction=<simulation wall time / total wall time>``.
+
+``python -m sloshride.benchmark --spectral`` times expected values by random-vibration theory
+(:mod:`sloshride.vehicle.spectral`): one expected-r.m.s. point (every output, one fill, slosh state and speed), a
+100 x 100 fill x speed map of expected r.m.s. values, and, side by side, the time-domain simulation of the same
+point at the ensemble's N records of T s (``halfcar.ensemble`` defaults), linear and unilateral tyre.
 """
 
 from __future__ import annotations
@@ -270,9 +275,71 @@ def main_sweep(repeats: int = 3) -> float:
     return fraction
 
 
+#: Spectral benchmark: the fine fill x speed map (fills of the Table 4 range, speeds in m/s) and the records of the
+#: time-domain point measured (scaled to the ensemble's N).
+MAP_FILLS, MAP_SPEEDS = np.linspace(0.1, 0.9, 100), np.linspace(0.5, 5.0, 100)
+TIME_DOMAIN_RECORDS = 4
+
+
+def time_spectral(repeats: int = 20) -> dict[str, float]:
+    """Seconds of one expected-r.m.s. point (every output and estimate, one fill, slosh state and speed), of a
+    100 x 100 fill x speed map of expected r.m.s. values (both slosh states) and of the same point in the time
+    domain at the ensemble's N and T (``halfcar.ensemble`` defaults; :data:`TIME_DOMAIN_RECORDS` records timed,
+    scaled to N), with the linear tyre and with the unilateral tyre."""
+    from .stages import expected
+    from .vehicle import road as road_module
+    from .vehicle import spectral
+
+    tank, stage = config.from_block(Tank, "tank"), config.defaults("halfcar")
+    vehicle, ens = VehicleParameters.from_config(), stage["ensemble"]
+    table = extraction.table4_parameters(extraction.paper_table(TABLE4), tank=tank, attrs={})
+    point = ride.select_parameters(table, method="paper_table4", fills=[0.5], tank=tank, allow_flagged=True,
+                                   source="paper_table4")
+    system = expected.systems_at(point, 0.5, tank=tank, vehicle=vehicle, gravity_roll_stiffness=True,
+                                 fixed_liquid_inertia=stage["fixed_liquid_inertia"])[1]
+    tracks = spectral.TwoTrackRoad("E", vehicle.speed, coherence="isotropic", track_width=vehicle.track_width)
+    one, _, _ = _timed(lambda: spectral.expected_indicators(system, tracks, duration=ens["duration"]), repeats)
+    grid = ride.select_parameters(table, method="paper_table4", fills=MAP_FILLS, tank=tank, allow_flagged=True,
+                                  source="paper_table4")
+    start = time.perf_counter()
+    expected.speed_map(grid, tank=tank, vehicle=vehicle, road_class="E", coherence="isotropic", speeds=MAP_SPEEDS,
+                       gravity_roll_stiffness=True, fixed_liquid_inertia=stage["fixed_liquid_inertia"], attrs={})
+    map_wall = time.perf_counter() - start
+    roads = np.stack([road_module.two_track_profiles("E", vehicle.speed, ens["duration"], ens["dt"], seed,
+                                                     track_width=vehicle.track_width)
+                      for seed in range(1, TIME_DOMAIN_RECORDS + 1)])
+    out = {"point": one, "map": map_wall}
+    for contact in ("linear", "unilateral"):
+        start = time.perf_counter()
+        simulate([system] * TIME_DOMAIN_RECORDS, roads, ens["dt"], tyre_contact=contact)
+        out[contact] = (time.perf_counter() - start) * ens["seeds"] / TIME_DOMAIN_RECORDS
+    return out
+
+
+def main_spectral() -> float:
+    """Print the spectral benchmark; return the seconds of one point."""
+    ens = config.defaults("halfcar")["ensemble"]
+    t = time_spectral()
+    print(_machine())
+    print("expected r.m.s. by random-vibration theory (sloshride.vehicle.spectral), paper Table 4 parameters, "
+          "class E isotropic, 1.4 m/s")
+    print(f"one point (all outputs, one fill, slosh state and speed), best of 20: {1e3 * t['point']:.2f} ms")
+    print(f"{MAP_FILLS.size} x {MAP_SPEEDS.size} fill x speed map, both slosh states, one process: {t['map']:.1f} s")
+    print(f"the same point in the time domain at the ensemble's N = {ens['seeds']}, T = {ens['duration']:g} s, "
+          f"dt = {ens['dt']:g} s (simulation only, {TIME_DOMAIN_RECORDS} records timed and scaled): linear tyre "
+          f"{t['linear']:.1f} s, unilateral tyre {t['unilateral']:.1f} s")
+    print(f"spectral_point_ms={1e3 * t['point']:.2f} map_s={t['map']:.1f} time_domain_linear_s={t['linear']:.1f}")
+    return t["point"]
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(prog="python -m sloshride.benchmark", description=__doc__.split("\n")[0])
     parser.add_argument("--sweep", action="store_true", help="time one ride-sweep batch instead (see module docstring)")
     parser.add_argument("--repeats", type=int, default=3, help="runs of the sweep batch; the fastest is reported")
+    parser.add_argument("--spectral", action="store_true",
+                        help="time expected values by random-vibration theory against the time domain instead")
     args = parser.parse_args()
-    main_sweep(args.repeats) if args.sweep else main()
+    if args.spectral:
+        main_spectral()
+    else:
+        main_sweep(args.repeats) if args.sweep else main()

@@ -338,6 +338,8 @@ properties:
           duration: {type: number, minimum: 2, default: 200.0, description: "length of each record, s"}
           dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005, default: 0.002,
                description: "time step of the ensemble's records, s (below 5 ms: the ISO 2631 weightings' band limit)"}
+          unilateral_seeds: {type: integer, minimum: 2, default: 20,
+                             description: "records (spread over the seeds) also driven with halfcar.tyre_contact; the others with the linear tyre (two-level Monte-Carlo, docs/model/spectral.md)"}
           batches: {type: integer, minimum: 1, default: 2, description: "jobs per source, each a contiguous slice of the seeds"}
       vehicle:
         type: object
