@@ -19,16 +19,18 @@ def test_ratio_interval_covers_the_true_ratio():
 
 
 def test_two_level_mean_is_unbiased_and_its_interval_covers():
-    """x_stage = x_lin + a rare, positive jump; the stage tyre on 15 of 120 records: the two-level mean covers
-    E[x_stage] = 1 + 0.1 * 0.5 in 95 % of 2000 ensembles, with a narrower interval than 15 stage records alone."""
+    """x_stage = x_lin + a positive jump in 20 % of the records; the stage tyre on 20 of 120 records: the two-level
+    mean covers E[x_stage] = 1 + 0.2 in 95 % of 2000 ensembles (the jump's share of the variance, 0.16 / 20 against
+    1 / 120, must be counted at its weight N / n), with a narrower interval than 20 stage records alone."""
     rng = np.random.default_rng(7)
     lin = 1.0 + rng.standard_normal((120, 2000))
-    stage = lin + 0.5 * (rng.random((120, 2000)) < 0.1)
-    subset = np.isin(np.arange(1, 121), ensemble.unilateral_seeds(120, 15))
+    stage = lin + 1.0 * (rng.random((120, 2000)) < 0.2)
+    subset = np.isin(np.arange(1, 121), ensemble.unilateral_seeds(120, 20))
     m, lo, hi = ensemble.interval(*ensemble.two_level(lin, np.where(subset[:, None], stage, np.nan)))
-    assert 0.93 <= np.mean((lo <= 1.05) & (hi >= 1.05)) <= 0.97
+    assert 0.93 <= np.mean((lo <= 1.2) & (hi >= 1.2)) <= 0.97
     _, lo_alone, hi_alone = ensemble.interval(*ensemble.two_level(stage[subset], stage[subset]))
-    assert np.median(hi - lo) < 0.5 * np.median(hi_alone - lo_alone)
+    # expected width ratio sqrt(1 / 120 + 0.16 / 20) / sqrt(1.16 / 20) = 0.53
+    assert np.median(hi - lo) < 0.6 * np.median(hi_alone - lo_alone)
     # all records nonlinear: the plain mean; proportional pairs: a point
     m, lo, hi = ensemble.interval(*ensemble.two_level(lin, stage))
     np.testing.assert_allclose(m, stage.mean(axis=0), rtol=1e-13)

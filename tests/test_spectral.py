@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 from scipy.signal import tf2ss
+from scipy.special import erfc
 
 from sloshride import GRAVITY
 from sloshride.tank import Tank
@@ -208,3 +209,27 @@ def test_variances_over_speeds_match_single_speeds():
                                                               track_width=VEHICLE.track_width))
         for name in spectral.SPECTRAL_OUTPUTS:
             assert many[name][i] == pytest.approx(one.variance(name), rel=spectral.QUADRATURE_RTOL), name
+
+
+def test_expected_indicators_wire_the_estimates():
+    """The indicators from the variances: worse side, relative tyre load, Davenport with N = 2 nu0 T (both signs of
+    |roll|), P(F_dyn < -F_s) per tyre, Rice's rate on the band-limited load rate, Poisson probability in T."""
+    sys_ = system(0.1)
+    tracks = spectral.TwoTrackRoad("F", 1.4, coherence="isotropic", track_width=VEHICLE.track_width)
+    got = {k: v[0] for k, v in spectral.expected_indicators(sys_, tracks, duration=40.0).items()}
+    sp = spectral.output_psd(sys_, tracks)
+    sig, rate = np.sqrt(sp.variance("roll_angle")), np.sqrt(sp.variance("roll_rate"))
+    n = 2 * 40.0 * rate / (2 * np.pi * sig)
+    assert got["roll_angle_peak"] == pytest.approx(
+        sig * (np.sqrt(2 * np.log(n)) + 0.5772156649015329 / np.sqrt(2 * np.log(n))), rel=1e-12)
+    fs = sys_.static_tyre_load[0]
+    tyre = np.sqrt(sp.variance("tyre_load_dynamic_left"))
+    assert got["tyre_lift_off_left"] == pytest.approx(0.5 * erfc(fs / tyre / np.sqrt(2)), rel=1e-12)
+    assert got["relative_dynamic_tyre_load"] == pytest.approx(
+        max(tyre, np.sqrt(sp.variance("tyre_load_dynamic_right"))) / fs, rel=1e-12)
+    band = sp.frequency <= spectral.ISO8608_N_MAX * 1.4
+    load_rate = np.sqrt(np.sum((sp.psd["tyre_load_dynamic_left"] * (2 * np.pi * sp.frequency) ** 2 * sp.weights)[band])
+                        + sp.psd["tyre_load_dynamic_left"][0] * (2 * np.pi * sp.frequency[0]) ** 2 * sp.f_lo)
+    one = load_rate / (2 * np.pi * tyre) * np.exp(-0.5 * (fs / tyre) ** 2)
+    assert got["lift_off_rate"] == pytest.approx(2 * one, rel=1e-6)  # both tyres alike
+    assert got["lift_off"] == pytest.approx(1 - np.exp(-got["lift_off_rate"] * 40.0), rel=1e-12)

@@ -12,6 +12,8 @@ rule findings:
         drains=expand("results/drain/{scenario}.nc", scenario=config["drain"]["scenarios"]),
         moments=f"results/moments/{config['dataset']}.nc",
         road_histories=f"results/halfcar/{findings_road_source()}.nc",
+        expected=f"results/halfcar/{findings_road_source()}_expected.nc",
+        ensemble=f"results/halfcar/{findings_road_source()}_ensemble.nc",
         table3="data/paper/table3_coefficients.csv",
         table4="results/parameters/paper_table4.nc",
         coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),

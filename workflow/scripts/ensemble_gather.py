@@ -8,10 +8,12 @@ from sloshride.stages import ensemble
 
 def main(batches: list[str], output: str, *, name: str, settings: dict, tyre_contact: str) -> None:
     records = ensemble.gather([xr.open_dataset(b) for b in batches], seeds=settings["seeds"])
-    attrs = dict(records.attrs, stage="halfcar_ensemble",
+    attrs = dict(records.attrs, stage="halfcar_ensemble", record_duration=settings["duration"], dt=settings["dt"],
+                 unilateral_seeds=settings["unilateral_seeds"],
                  method=(f"paired Monte-Carlo: seeds 1..{settings['seeds']}, records of {settings['duration']:g} s at "
-                         f"dt = {settings['dt']:g} s, each driven with the slosh off and on (common random numbers), "
-                         f"tyre {tyre_contact}"))
+                         f"dt = {settings['dt']:g} s, each driven with the slosh off and on (common random numbers); "
+                         f"linear tyre on every record, {tyre_contact} tyre also on {settings['unilateral_seeds']} "
+                         "of them (two-level mean, sloshride.stages.ensemble)"))
     attrs.pop("batch", None)
     results.write_netcdf(ensemble.statistics(records, attrs=attrs), output)
 

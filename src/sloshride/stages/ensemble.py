@@ -111,8 +111,9 @@ def two_level(linear: np.ndarray, stage: np.ndarray) -> tuple[np.ndarray, np.nda
 
     ``m = mean_N(x_lin) + mean_n(x_stage - x_lin)`` with the difference over the n records that have both
     (``stage`` NaN elsewhere): unbiased for ``E[x_stage]``, and the paired difference (zero wherever no tyre
-    lifts) has a small variance. Influence ``psi_i = (x_lin,i - mean_N) + (N / n) [i in n] (d_i - mean_n(d))``, so
-    ``var(m) = sum psi_i^2 / N^2`` to first order (exact for the mean). With n = N it is the plain mean of `stage`.
+    lifts) has a small variance. Influence ``psi_i = c_N (x_lin,i - mean_N) + c_n (N / n) [i in n] (d_i - mean_n(d))``
+    with ``c_k = sqrt(k / (k - 1))`` (the unbiased sample variances), so ``var(m) = sum psi_i^2 / N^2`` (exact for
+    the mean). With n = N it is the plain mean of `stage`.
     Records where `linear` is NaN (no value in that record) are dropped from both levels.
     """
     lin = np.asarray(linear, dtype=float)
@@ -122,7 +123,8 @@ def two_level(linear: np.ndarray, stage: np.ndarray) -> tuple[np.ndarray, np.nda
     with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN slices (no value in any record): NaN
         m_lin, m_d = np.nanmean(lin, axis=0), np.nanmean(d, axis=0)
-        psi = np.where(big, lin - m_lin, 0.0) + np.where(small, (n_big / n_small) * (d - m_d), 0.0)
+        psi = (np.where(big, np.sqrt(n_big / (n_big - 1)) * (lin - m_lin), 0.0)
+               + np.where(small, np.sqrt(n_small / (n_small - 1)) * (n_big / n_small) * (d - m_d), 0.0))
     return m_lin + m_d, psi / np.where(n_big > 0, n_big, np.nan)
 
 

@@ -21,6 +21,7 @@ generated header (docs/findings.md) becomes a copy of the whole generated file.
 from __future__ import annotations
 
 import argparse
+import itertools
 import re
 import sys
 from collections.abc import Mapping, Sequence
@@ -68,10 +69,16 @@ def _pct(x: float, digits: int = 1) -> str:
     return "n/a" if not np.isfinite(x) else f"{100 * x:+.{digits}f} %"
 
 
-def halfcar_table(m: xr.Dataset) -> str:
-    """Slosh on vs off, per road and fill, from ``results/halfcar/<source>_metrics.nc``."""
+def halfcar_table(m: xr.Dataset, roads: Mapping[str, Mapping] | None = None) -> str:
+    """Slosh on vs off, per road and fill, from ``results/halfcar/<source>_metrics.nc``.
+
+    With `roads` (config.yaml ``roads``), the ISO 8608 roads are left out: one record's slosh change is not the
+    effect there (their expected values and ensembles are :func:`random_road_table`).
+    """
     rows = []
     for road in m.road.values:
+        if roads is not None and roads[str(road)].get("type") == "iso8608":
+            continue
         for fill in m.fill.values:
             q = m.sel(road=road, fill=fill)
             ltr = q.load_transfer_ratio_peak
@@ -99,7 +106,7 @@ def road_table(h: xr.Dataset, m: xr.Dataset, roads: Mapping[str, Mapping], *, tr
             model = np.sqrt(road_model.cross_level_variance(spec["class"], track_width, coherence=spec["coherence"]))
             level = (f"{1e3 * cross:.1f} mm, {np.degrees(np.arctan(cross / track_width)):.2f} deg "
                      f"(model {1e3 * model:.1f} mm, {np.degrees(np.arctan(model / track_width)):.2f} deg)")
-            kind = f"class {spec['class']}, {spec['coherence']}"
+            kind = f"class {spec['class']}, {spec['coherence']}; one record (seed {spec['seed']})"
         else:
             level, kind = f"{1e3 * cross:.1f} mm (bump, {spec['height']:g} m)", "bump"
         for fill in m.fill.values:
@@ -109,8 +116,8 @@ def road_table(h: xr.Dataset, m: xr.Dataset, roads: Mapping[str, Mapping], *, tr
             rows.append([str(name), kind, level, f"{fill:g}", f"{roll[0]:.2f} -> {roll[1]:.2f}",
                          f"{ltr[0]:.2f} -> {ltr[1]:.2f}", f"{off[0]:.2f} -> {off[1]:.2f}"])
     return _table(["road", "road model", "r.m.s. cross-level over the track (this record; model)", "fill",
-                   "r.m.s. roll, deg (off -> on)", "peak LTR (off -> on)",
-                   "wheel off the ground, % of time, worse side (off -> on)"], rows)
+                   "r.m.s. roll, deg (off -> on), this record", "peak LTR (off -> on), this record",
+                   "wheel off the ground, % of time, worse side (off -> on), this record"], rows)
 
 
 CHANGES = ("roll_angle_rms_slosh_change", "suspension_deflection_rms_slosh_change",
@@ -123,6 +130,108 @@ def halfcar_agreement(a: xr.Dataset, b: xr.Dataset, *, names: tuple[str, str]) -
     diff = max(float(np.nanmax(np.abs(a[v] - b[v]))) for v in CHANGES)
     return (f"`{names[1]}` and `{names[0]}` differ by at most {100 * diff:.1f} percentage points in the slosh change "
             "of r.m.s. roll, suspension deflection and dynamic tyre load (every road and fill).")
+
+
+#: Random-road indicators of the expected-value and ensemble blocks: (slosh change, label).
+RANDOM_ROAD = (("roll_angle_rms_slosh_change", "r.m.s. roll"),
+               ("roll_acceleration_we_rms_slosh_change", "We r.m.s. roll acc."),
+               ("body_acceleration_wk_rms_slosh_change", "Wk r.m.s. body acc. (comfort)"),
+               ("suspension_deflection_rms_slosh_change", "r.m.s. susp. deflection"),
+               ("tyre_load_dynamic_rms_slosh_change", "r.m.s. dyn. tyre load"))
+
+
+def _bracket(stat: xr.DataArray, scale: float = 1.0, fmt: str = ".2f") -> str:
+    """``mean [low, high]`` of an ensemble statistic, times `scale`."""
+    m, lo, hi = (scale * float(stat.sel(statistic=k)) for k in ("mean", "ci_low", "ci_high"))
+    return f"{m:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+
+
+def _ci(stat: xr.DataArray) -> str:
+    """``mean % [low, high]`` of an ensemble slosh change."""
+    return _bracket(stat, 100.0, "+.1f").replace(" [", " % [", 1)
+
+
+def _distinct(stat: xr.DataArray) -> str:
+    """Whether the 95 % interval of an ensemble statistic excludes zero."""
+    lo, hi = float(stat.sel(statistic="ci_low")), float(stat.sel(statistic="ci_high"))
+    return "yes" if lo > 0 or hi < 0 else "no"
+
+
+def random_road_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
+    """Slosh changes on each ISO 8608 road per fill and indicator: the expected value (random-vibration theory,
+    linear tyre, exact) beside the ensemble mean and its 95 % interval (the stage's tyre law), whether that
+    interval excludes zero, and the difference (percentage points)."""
+    rows = []
+    for road in expected.road.values:
+        for fill in expected.fill.values:
+            for name, label in RANDOM_ROAD:
+                e = float(expected[name].sel(road=road, fill=fill))
+                stat = ensemble[name].sel(road=road, fill=fill)
+                rows.append([str(road), f"{fill:g}", label, _pct(e), _ci(stat), _distinct(stat),
+                             f"{100 * (e - float(stat.sel(statistic='mean'))):+.1f}"])
+    n, t = ensemble.attrs.get("n_records", "?"), ensemble.attrs.get("record_duration", "?")
+    return _table(["road", "fill", "slosh change of", "expected (linear tyre, exact)",
+                   f"ensemble mean [95 % CI] ({n} records{'' if t == '?' else f' of {t} s'})",
+                   "ensemble distinguishable from 0", "expected - ensemble (pp)"], rows)
+
+
+def lift_off_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
+    """Wheel lift-off and largest roll per ISO road and fill, slosh on: the linear (Gaussian) estimates beside
+    the ensemble (the stage's tyre law)."""
+    rows = []
+    for road in expected.road.values:
+        for fill in expected.fill.values:
+            e = expected.sel(road=road, fill=fill, slosh=1)
+            q = ensemble.sel(road=road, fill=fill, slosh=1)
+            worse = max(float(e.tyre_lift_off_left), float(e.tyre_lift_off_right))
+            side = "left" if float(q.tyre_lift_off_left.sel(statistic="mean")) >= float(
+                q.tyre_lift_off_right.sel(statistic="mean")) else "right"
+            off = q[f"tyre_lift_off_{side}"]
+            peak = q.roll_angle_peak
+            rows.append([str(road), f"{fill:g}", f"{100 * worse:.2f}",
+                         _bracket(off, 100.0),
+                         f"{float(e.lift_off_rate):.3f}", f"{float(e.lift_off):.2f}",
+                         f"{float(q.lift_off.sel(statistic='mean')):.2f}",
+                         f"{np.degrees(float(e.roll_angle_peak)):.2f}",
+                         _bracket(peak, np.degrees(1.0))])
+    t = expected.attrs.get("record_duration", "?")
+    return _table(["road", "fill", "tyre load < 0, % of time, linear Gaussian estimate (worse side)",
+                   "wheel off the ground, % of time, ensemble [95 % CI] (worse side)",
+                   "Rice rate of lift-offs, 1/s", f"P(lift-off in {t} s), Poisson at the Rice rate",
+                   "records with a lift-off, ensemble (fraction)", f"largest abs(roll) in {t} s, deg, Davenport",
+                   "largest abs(roll), deg, ensemble [95 % CI]"], rows)
+
+
+def _fill_list(values: Sequence[float], fills: Sequence[float]) -> str:
+    return ", ".join(f"{_pct(v)} at {f:g}" for v, f in zip(values, fills))
+
+
+def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: str) -> str:
+    """What the expected values and the ensemble say about "the influence of sloshing grows with the liquid
+    mass", per indicator, on `road`; and where the linear model and the ensemble disagree, by how much."""
+    e, q = expected.sel(road=road), ensemble.sel(road=road)
+    fills = [float(f) for f in e.fill.values]
+    lines = []
+    for name, label in RANDOM_ROAD:
+        ev = [float(e[name].sel(fill=f)) for f in fills]
+        stat = q[name]
+        grows = all(abs(b) > abs(a) for a, b in itertools.pairwise(ev))
+        distinct = [f"{f:g}" for f in fills if _distinct(stat.sel(fill=f)) == "yes"]
+        lines.append(f"- {label}: expected {_fill_list(ev, fills)} (fill); ensemble "
+                     f"{', '.join(_ci(stat.sel(fill=f)) for f in fills)}; distinguishable from zero at fill "
+                     f"{', '.join(distinct) if distinct else 'none'}. The expected effect "
+                     f"{'grows' if grows else 'does not grow'} in size with the fill (the liquid mass).")
+    gaps = []
+    for f in fills:
+        worst = max(RANDOM_ROAD, key=lambda r: abs(float(e[r[0]].sel(fill=f))
+                                                   - float(q[r[0]].sel(fill=f, statistic="mean"))))
+        diff = float(e[worst[0]].sel(fill=f)) - float(q[worst[0]].sel(fill=f, statistic="mean"))
+        off = max(float(q[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1, statistic="mean")) for s in ("left", "right"))
+        gaps.append(f"{f:g}: {100 * abs(diff):.1f} pp ({worst[1]}; wheel off the ground {100 * off:.2f} % of the "
+                    "time)")
+    lines.append(f"- Largest gap between the expected value (linear tyre) and the ensemble mean, per fill: "
+                 f"{'; '.join(gaps)}.")
+    return "\n".join(lines)
 
 
 #: Models of ``ride_metrics.nc`` that are CFD references, not models judged against them.
@@ -352,13 +461,25 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
                       road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
                       track_width: float | None = None, coupled: xr.Dataset | None = None,
-                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None) -> str:
-    """The whole findings file: the generated header, then every block with a heading."""
+                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None,
+                      expected: xr.Dataset | None = None, ensemble: xr.Dataset | None = None) -> str:
+    """The whole findings file: the generated header, then every block with a heading.
+
+    `expected` and `ensemble` (``results/halfcar/<road_source>_expected.nc`` and ``_ensemble.nc``) give the
+    random-road blocks; the half-car tables then leave the ISO 8608 roads out.
+    """
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
     for source, m in halfcar.items():
+        table = halfcar_table(m, roads if expected is not None else None)
         parts += [f"## Half-car, slosh on vs off: parameter source `{source}`", "", block(f"halfcar-{source}",
-                                                                                        halfcar_table(m)), ""]
+                                                                                        table), ""]
+    if expected is not None and ensemble is not None:
+        first = str(expected.road.values[0])
+        parts += [f"## Random roads: expected values and ensembles, parameter source `{road_source}`", "",
+                  block("random-road", random_road_table(expected, ensemble)), "",
+                  block("random-road-lift-off", lift_off_table(expected, ensemble)), "",
+                  block("random-road-conclusion", random_road_conclusion(expected, ensemble, road=first)), ""]
     if road_histories is not None:
         parts += [f"## Roads, roll and wheel lift-off: parameter source `{road_source}`", "",
                   block("roads", road_table(road_histories, halfcar[road_source], roads, track_width=track_width)),
