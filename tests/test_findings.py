@@ -126,8 +126,8 @@ def test_road_table_reads_the_record_the_model_and_the_indicators():
         m[name] = (("fill", "road", "slosh"), [[[off, on]]])
     roads = {"rough": {"type": "iso8608", "class": "E", "seed": 1, "coherence": "isotropic"}}
     row = findings.road_table(h, m, roads, track_width=0.75).splitlines()[2]
-    assert row == ("| rough | class E, isotropic | 21.2 mm, 1.62 deg (model 24.3 mm, 1.86 deg) | 0.5 | 2.00 -> 2.50 | "
-                   "0.50 -> 1.00 | 0.20 -> 1.00 |")
+    assert row == ("| rough | class E, isotropic; one record (seed 1) | 21.2 mm, 1.62 deg (model 24.3 mm, 1.86 deg) "
+                   "| 0.5 | 2.00 -> 2.50 | 0.50 -> 1.00 | 0.20 -> 1.00 |")
 
 
 def test_coupled_blocks_judge_each_model_by_the_named_thresholds():

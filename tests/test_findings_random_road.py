@@ -1,0 +1,51 @@
+"""Random-road findings blocks: they read the expected values and ensemble statistics they name."""
+
+import numpy as np
+import xarray as xr
+
+from sloshride.stages import findings
+
+
+def datasets():
+    coords = {"fill": [0.1, 0.5], "road": ["iso_E"], "slosh": [0, 1]}
+    e = xr.Dataset(coords=coords, attrs={"record_duration": 20.0})
+    q = xr.Dataset(coords={"statistic": ["mean", "ci_low", "ci_high"], **coords}, attrs={"n_records": 8,
+                                                                                        "record_duration": 300.0})
+    for k, (name, _) in enumerate(findings.RANDOM_ROAD):
+        e[name] = (("fill", "road"), [[0.01 * (k + 1)], [0.02 * (k + 1)]])
+        # ensemble: (k + 1) / 10 pp below the expected value; the interval +-0.3 pp at fill 0.1, +-3 pp at fill 0.5
+        mean = e[name].values - 0.001 * (k + 1)
+        q[name] = (("statistic", "fill", "road"), np.stack([mean, mean - [[0.003], [0.03]], mean + [[0.003], [0.03]]]))
+    for name, v in {"tyre_lift_off_left": 0.02, "tyre_lift_off_right": 0.01, "lift_off_rate": 0.05, "lift_off": 0.6,
+                    "roll_angle_peak": np.radians(10.0)}.items():
+        e[name] = (("fill", "road", "slosh"), np.full((2, 1, 2), v))
+    for name, v in {"tyre_lift_off_left": 0.01, "tyre_lift_off_right": 0.03, "lift_off": 0.9,
+                    "roll_angle_peak": np.radians(9.0)}.items():
+        q[name] = (("statistic", "fill", "road", "slosh"), np.stack([np.full((2, 1, 2), v * f) for f in (1, 0.9, 1.1)]))
+    return e, q
+
+
+def test_random_road_table_rows():
+    e, q = datasets()
+    lines = findings.random_road_table(e, q).splitlines()
+    assert "8 records of 300.0 s" in lines[0]
+    assert lines[2] == "| iso_E | 0.1 | r.m.s. roll | +1.0 % | +0.9 % [+0.6, +1.2] | yes | +0.1 |"
+    assert lines[2 + len(findings.RANDOM_ROAD)] == "| iso_E | 0.5 | r.m.s. roll | +2.0 % | +1.9 % [-1.1, +4.9] | no | +0.1 |"
+
+
+def test_lift_off_table_rows():
+    e, q = datasets()
+    row = findings.lift_off_table(e, q).splitlines()[2]
+    assert row == ("| iso_E | 0.1 | 2.00 | 3.00 [2.70, 3.30] | 0.050 | 0.60 | 0.90 | 10.00 | 9.00 [8.10, 9.90] |")
+
+
+def test_conclusion_per_indicator():
+    e, q = datasets()
+    text = findings.random_road_conclusion(e, q, road="iso_E")
+    first = text.splitlines()[0]
+    assert first.startswith("- r.m.s. roll: expected +1.0 % at 0.1, +2.0 % at 0.5 (fill)")
+    assert "distinguishable from zero at fill 0.1." in first and "The expected effect grows" in first
+    assert text.splitlines()[-1] == ("- Largest gap between the expected value (linear tyre) and the ensemble mean, "
+                                     "per fill: 0.1: 0.5 pp (r.m.s. dyn. tyre load; wheel off the ground 3.00 % of "
+                                     "the time); 0.5: 0.5 pp (r.m.s. dyn. tyre load; wheel off the ground 3.00 % of "
+                                     "the time).")
