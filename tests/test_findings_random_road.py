@@ -30,7 +30,8 @@ def test_random_road_table_rows():
     lines = findings.random_road_table(e, q).splitlines()
     assert "8 records of 300.0 s" in lines[0]
     assert lines[2] == "| iso_E | 0.1 | r.m.s. roll | +1.0 % | +0.9 % [+0.6, +1.2] | yes | +0.1 |"
-    assert lines[2 + len(findings.RANDOM_ROAD)] == "| iso_E | 0.5 | r.m.s. roll | +2.0 % | +1.9 % [-1.1, +4.9] | no | +0.1 |"
+    half = lines[2 + len(findings.RANDOM_ROAD)]
+    assert half == "| iso_E | 0.5 | r.m.s. roll | +2.0 % | +1.9 % [-1.1, +4.9] | no | +0.1 |"
 
 
 def test_lift_off_table_rows():
