@@ -60,7 +60,8 @@ def records():
                                   {"units": "1", "long_name": "l"})},
                     coords={"tyre": list(ensemble.TYRES), "road": ["iso_E"], "seed": np.arange(1, n + 1),
                             "fill": [0.1, 0.5], "slosh": [0, 1]})
-    ds["lift_off"][0] = 0.0  # never "pulls" with the linear tyre, always lifts with the stage's
+    ds["lift_off"][0] = 0.0  # the linear tyre "pulls" only in seeds 1 and 5; the stage's always lifts
+    ds["lift_off"][0, :, [0, 4]] = 1.0
     ds["lift_off"][1, :, [0, 4]] = np.nan
     return ds
 
@@ -74,7 +75,7 @@ def test_statistics_pool_records_and_form_slosh_changes_from_the_pools():
     np.testing.assert_allclose(st.roll_angle_rms.sel(statistic="mean"), pooled.transpose("fill", "road", "slosh"))
     np.testing.assert_allclose(st.roll_angle_rms_slosh_change.sel(statistic="mean"), 0.1, rtol=1e-12)
     np.testing.assert_allclose(st.linear_roll_angle_rms_slosh_change.sel(statistic="mean"), 0.1, rtol=1e-12)
-    assert float(st.lift_off.sel(statistic="mean").min()) == 1.0  # from the stage-tyre records only
+    np.testing.assert_array_equal(st.lift_off.sel(statistic="mean"), 1.0)  # from the stage-tyre records only
     assert st.attrs["n_records"] == 5 and st.attrs["n_records_stage_tyre"] == 3
 
 

@@ -41,6 +41,11 @@ def weighting_ss(weighting: str):
     return ss
 
 
+#: ISO 2631-1 weightings of the half-car's outputs: Wk vertical, We rotational (Table 1 of the standard).
+ISO2631_AXES = {"body_acceleration_wk": ("body_acceleration", "Wk"),
+                "roll_acceleration_we": ("roll_acceleration", "We")}
+
+
 def lyapunov_variances(sys_: halfcar.HalfCarSystem, road_class: str, speed: float, rho: float) -> dict:
     """Exact stationary variances of every spectral output: half-car + first-order road filters (+ weightings).
 
@@ -57,7 +62,7 @@ def lyapunov_variances(sys_: halfcar.HalfCarSystem, road_class: str, speed: floa
              np.zeros((c.shape[0], r)))
     out = {}
     names = list(halfcar.LINEAR_OUTPUTS)
-    for name, (base, weighting) in {None: (None, None), **spectral.WEIGHTED_OUTPUTS}.items():
+    for name, (base, weighting) in {None: (None, None), **ISO2631_AXES}.items():
         if name is None:
             aa, gg, cc = plant[0], plant[1], plant[2]
         else:
@@ -186,9 +191,9 @@ def test_monte_carlo_with_linear_tyre_converges_to_spectral():
     roads = np.stack([road.two_track_profiles("F", 1.4, duration, dt, seed, track_width=VEHICLE.track_width)
                       for seed in range(n_rec)])
     out = simulate.simulate([sys_] * n_rec, roads, dt, outputs=list(halfcar.LINEAR_OUTPUTS), tyre_contact="linear")
-    for name, (base, weighting) in spectral.WEIGHTED_OUTPUTS.items():
+    for name, (base, weighting) in ISO2631_AXES.items():
         out[name] = metrics.weighted_signal(out[base], dt, weighting)
-    for name in [*halfcar.LINEAR_OUTPUTS, *spectral.WEIGHTED_OUTPUTS]:
+    for name in [*halfcar.LINEAR_OUTPUTS, *ISO2631_AXES]:
         ms = np.mean(out[name][:, skip:] ** 2, axis=1)
         se = ms.std(ddof=1) / np.sqrt(n_rec)
         assert abs(ms.mean() - sp.variance(name)) < 4 * se, name

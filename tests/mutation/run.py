@@ -40,6 +40,9 @@ LIFT = ("tests/test_liftoff.py",)
 ROAD = ("tests/test_road.py",)
 FINDINGS_HALFCAR = ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)
 FINDINGS_ROAD = ("tests/test_findings.py::test_road_table_reads_the_record_the_model_and_the_indicators",)
+SPECTRAL = ("tests/test_spectral.py",)
+ENSEMBLE = ("tests/test_ensemble.py",)
+FINDINGS_RANDOM = ("tests/test_findings_random_road.py",)
 MUTATIONS = (
     # --- the eight of issue 12
     Mutation("worse side taken with min", "stages/ride.py",
@@ -182,6 +185,60 @@ MUTATIONS = (
     Mutation("theory damping: omega in place of 2 omega", "theory/modes.py",
              "np.sqrt(nu / (2 * modes.natural_frequency))", "np.sqrt(nu / (modes.natural_frequency))",
              ("tests/test_theory.py",)),
+    # --- expected values by random-vibration theory (issue 22)
+    Mutation("spectral: cross-spectrum sign flipped", "vehicle/spectral.py",
+             "2 * (r[:, 0] * r[:, 1].conj()).real", "-2 * (r[:, 0] * r[:, 1].conj()).real", SPECTRAL),
+    Mutation("spectral: Wk weighting left out", "vehicle/spectral.py",
+             "rows[name] = rows[base] * metrics.iso2631_weighting(f, weighting)[:, None]",
+             "rows[name] = rows[base] * (1.0 if weighting == 'Wk' else metrics.iso2631_weighting(f, weighting)[:, None])",
+             SPECTRAL),
+    Mutation("spectral: roll acceleration weighted with Wd", "vehicle/spectral.py",
+             '"roll_acceleration_we": ("roll_acceleration", "We")}', '"roll_acceleration_we": ("roll_acceleration", "Wd")}',
+             SPECTRAL),
+    Mutation("spectral: high-frequency tail dropped", "vehicle/spectral.py",
+             "out[-1] += f[-1] ** 2 / f_hi", "out[-1] += 0.0", SPECTRAL),
+    Mutation("spectral: low-frequency tail dropped", "vehicle/spectral.py", "out[0] += f_lo", "out[0] += 0.0",
+             SPECTRAL),
+    Mutation("spectral: no breakpoints at the resonances", "vehicle/spectral.py",
+             "for lam in poles[poles.imag > 0]:", "for lam in poles[poles.imag > 1e300]:", SPECTRAL),
+    Mutation("spectral: LTR from the sum of the tyre loads", "vehicle/spectral.py",
+             '((rows["tyre_load_dynamic_right"] - rows["tyre_load_dynamic_left"]) / total',
+             '((rows["tyre_load_dynamic_right"] + rows["tyre_load_dynamic_left"]) / total', SPECTRAL),
+    Mutation("spectral: coherence of the spatial frequency f, not f / u", "vehicle/spectral.py",
+             "road.isotropic_coherence(np.asarray(f) / self.speed, self.track_width, n00=self.n00)",
+             "road.isotropic_coherence(np.asarray(f), self.track_width, n00=self.n00)", SPECTRAL),
+    Mutation("spectral: Gaussian exceedance at twice the level", "vehicle/spectral.py",
+             "return ndtr(-np.asarray(level, dtype=float) / np.asarray(sigma, dtype=float))",
+             "return ndtr(-2 * np.asarray(level, dtype=float) / np.asarray(sigma, dtype=float))", SPECTRAL),
+    Mutation("spectral: Rice rate in rad/s", "vehicle/spectral.py",
+             "return sigma_rate / (2 * np.pi * sigma) * np.exp", "return sigma_rate / sigma * np.exp", SPECTRAL),
+    Mutation("spectral: Davenport's second term halved", "vehicle/spectral.py",
+             "return root + EULER_GAMMA / root", "return root + 0.5 * EULER_GAMMA / root", SPECTRAL),
+    Mutation("spectral: peak over one sign's crossings", "vehicle/spectral.py",
+             'davenport_peak_factor(2 * nu0 * duration)', 'davenport_peak_factor(nu0 * duration)', SPECTRAL),
+    Mutation("spectral: lift-off rate of one tyre", "vehicle/spectral.py",
+             'out["lift_off_rate"] = (sum(rates), "1/s",', 'out["lift_off_rate"] = (rates[0], "1/s",', SPECTRAL),
+    Mutation("spectral: relative tyre load of the better side", "vehicle/spectral.py",
+             'out["tyre_load_dynamic_rms"][0] / static_tyre_load', 'np.sqrt(variances["tyre_load_dynamic_left"]) '
+             '/ static_tyre_load / 2', SPECTRAL),
+    Mutation("expected stage: slosh change as off / on", "stages/expected.py",
+             "change = v.sel(slosh=1, drop=True) / v.sel(slosh=0, drop=True) - 1",
+             "change = v.sel(slosh=0, drop=True) / v.sel(slosh=1, drop=True) - 1", ("tests/test_expected.py",)),
+    Mutation("ensemble: small level counted at weight 1", "stages/ensemble.py",
+             "* (n_big / n_small) * (d - m_d)", "* (d - m_d)", ENSEMBLE),
+    Mutation("ensemble: pooled r.m.s. ratio not square-rooted", "stages/ensemble.py",
+             "ratio = tuple(np.sqrt(r) for r in ratio) if rms else ratio", "ratio = ratio", ENSEMBLE),
+    Mutation("ensemble: pair covariance ignored", "stages/ensemble.py",
+             "pn / mn - pd / md", "np.hypot(pn / mn, pd / md)", ENSEMBLE),
+    Mutation("ensemble: lift-off from the linear tyre", "stages/ensemble.py",
+             "lin = stage  # the nonlinear records only", "lin = lin  # the nonlinear records only", ENSEMBLE),
+    Mutation("findings random road: expected - ensemble sign", "stages/findings.py",
+             "f\"{100 * (e - float(stat.sel(statistic='mean'))):+.1f}\"",
+             "f\"{100 * (float(stat.sel(statistic='mean')) - e):+.1f}\"", FINDINGS_RANDOM),
+    Mutation("findings random road: distinguishable when the interval holds 0", "stages/findings.py",
+             'return "yes" if lo > 0 or hi < 0 else "no"', 'return "yes" if lo < 0 < hi else "no"', FINDINGS_RANDOM),
+    Mutation("findings random road: peak roll in rad", "stages/findings.py",
+             'f"{np.degrees(float(e.roll_angle_peak)):.2f}"', 'f"{float(e.roll_angle_peak):.2f}"', FINDINGS_RANDOM),
 )
 
 

@@ -119,9 +119,10 @@ def get_halfcar_outputs():
     return out
 
 
-#: CPU time of an ensemble record per scenario-second, s (a 10 % fill with wheel lift-off at 2 ms steps: about
-#: 0.02 s measured on the loaded 2-core machine, docs/timings.md; asked for twice that), and the least runtime, min.
-ENSEMBLE_SECONDS_PER_SCENARIO_SECOND = 0.04
+#: Wall time of an ensemble batch per scenario-second, s (two-level ensemble, 2 ms steps, lift-off at 10 % fill:
+#: 2.0e-3 s measured at load average 13 on the 2-core machine, docs/timings.md; asked for twice that), and the
+#: least runtime, min.
+ENSEMBLE_SECONDS_PER_SCENARIO_SECOND = 0.004
 ENSEMBLE_MIN_RUNTIME = 5
 
 

@@ -133,7 +133,7 @@ rule ensemble_batch:
         batch=r"\d+",
     resources:
         runtime=ensemble_batch_runtime,
-        mem_mb=2000,
+        mem_mb=3000,
     params:
         source=lambda w: halfcar_source(w.source),
         fills=config["halfcar"]["fills"],

@@ -334,8 +334,9 @@ properties:
           Monte-Carlo ensembles (results/halfcar/<source>_ensemble.nc): `seeds` road records of `duration` s per ISO
           8608 road, each driven with the slosh off and on (common random numbers), the stage's tyre law
         properties:
-          seeds: {type: integer, minimum: 2, default: 100, description: "road records (seeds 1 .. N) per road"}
-          duration: {type: number, minimum: 2, default: 200.0, description: "length of each record, s"}
+          seeds: {type: integer, minimum: 2, default: 160,
+                  description: "road records (seeds 1 .. N) per road; with duration 300 s the 95 % interval of the slosh change of r.m.s. roll is within +-1 pp at every default fill on iso_E (docs/model/spectral.md)"}
+          duration: {type: number, minimum: 2, default: 300.0, description: "length of each record, s"}
           dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005, default: 0.002,
                description: "time step of the ensemble's records, s (below 5 ms: the ISO 2631 weightings' band limit)"}
           unilateral_seeds: {type: integer, minimum: 2, default: 20,

@@ -124,12 +124,17 @@ CHANGES = ("roll_angle_rms_slosh_change", "suspension_deflection_rms_slosh_chang
            "tyre_load_dynamic_rms_slosh_change")
 
 
-def halfcar_agreement(a: xr.Dataset, b: xr.Dataset, *, names: tuple[str, str]) -> str:
-    """Largest difference (percentage points) between two sources' slosh changes of :data:`CHANGES`."""
+def halfcar_agreement(a: xr.Dataset, b: xr.Dataset, *, names: tuple[str, str],
+                      roads: Sequence[str] | None = None) -> str:
+    """Largest difference (percentage points) between two sources' slosh changes of :data:`CHANGES`, over every
+    road or over `roads`."""
     a, b = xr.align(a[list(CHANGES)], b[list(CHANGES)], join="inner")
+    if roads is not None:
+        a, b = a.sel(road=list(roads)), b.sel(road=list(roads))
     diff = max(float(np.nanmax(np.abs(a[v] - b[v]))) for v in CHANGES)
+    where = "every road and fill" if roads is None else f"{', '.join(roads)}, every fill"
     return (f"`{names[1]}` and `{names[0]}` differ by at most {100 * diff:.1f} percentage points in the slosh change "
-            "of r.m.s. roll, suspension deflection and dynamic tyre load (every road and fill).")
+            f"of r.m.s. roll, suspension deflection and dynamic tyre load ({where}).")
 
 
 #: Random-road indicators of the expected-value and ensemble blocks: (slosh change, label).
@@ -486,8 +491,10 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                   ""]
     if dataset in halfcar and "theory" in halfcar:
         parts += ["## Half-car: two sources", "",
-                  block("halfcar-agreement", halfcar_agreement(halfcar[dataset], halfcar["theory"],
-                                                               names=(dataset, "theory"))), ""]
+                  block("halfcar-agreement", halfcar_agreement(
+                      halfcar[dataset], halfcar["theory"], names=(dataset, "theory"),
+                      roads=None if expected is None else [str(r) for r in halfcar[dataset].road.values
+                                                           if roads[str(r)].get("type") != "iso8608"])), ""]
     if coupled is not None:
         c = coupled_settings
         thresholds = {"roll_rms": c["agreement_roll_rms"], "peak_ltr": c["agreement_peak_ltr"]}
