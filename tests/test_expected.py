@@ -64,3 +64,10 @@ def test_curves_and_grid_fills(params):
     for name in ("roll_angle_rms", "tyre_load_dynamic_rms", "roll_acceleration_we_rms_slosh_change"):
         np.testing.assert_allclose(curves[name].sel(speed=1.4), ds[name].transpose("road", ...),
                                    rtol=spectral.QUADRATURE_RTOL)
+
+
+def test_map_fills_leave_out_flagged_brackets(params):
+    table, _ = params
+    fills = expected.map_fills(table, method="paper_table4", step=0.05, allow_flagged=False)
+    assert fills == [0.4]  # Table 4 is usable at 0.4 only: every other bracket holds a flagged fill
+    assert expected.map_fills(table, method="paper_table4", step=0.2, allow_flagged=True) == [0.1, 0.3, 0.5, 0.7, 0.9]

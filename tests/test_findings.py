@@ -9,8 +9,10 @@ from sloshride.stages import findings
 
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
-    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution"},
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
+                  "random-road", "random-road-lift-off", "random-road-conclusion"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
+                        "random-road", "random-road-lift-off", "random-road-conclusion",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
                         "coupled-verdict"},
     "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way", "coupled-resolution"},
@@ -45,7 +47,9 @@ def test_findings_of_the_test_run_are_complete(workdir):
     text = (workdir / "results/summary/findings.md").read_text()
     made = findings.blocks(text)
     assert {"roads", "halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain",
-            "frequencies", "paper-tables", "paper-method"} <= set(made)
+            "frequencies", "paper-tables", "paper-method", "random-road", "random-road-lift-off",
+            "random-road-conclusion"} <= set(made)
+    assert "iso_E |" not in made["halfcar-paper_table4"]  # one record's slosh change is not shown as the effect
     assert "n/a" not in made["identification"]
     assert "(SYNTHETIC data, not CFD output or measurements)" in text.splitlines()[2]  # the test dataset says so
 

@@ -111,7 +111,8 @@ def get_halfcar_outputs():
     for source in config["halfcar"]["sources"]:
         out += [f"results/halfcar/{source}.nc", f"results/halfcar/{source}_metrics.nc"]
         out += [f"results/halfcar/{source}_expected.nc", f"results/halfcar/{source}_expected_curves.nc"]
-        out += [f"results/halfcar/{source}/expected_{kind}.png" for kind in ("slosh_change", "roll_psd")]
+        out += [f"results/halfcar/{source}/expected_{kind}.png" for kind in ("slosh_change", "roll_psd", "map")]
+        out += [f"results/halfcar/{source}_expected_map.nc"]
         out += [f"results/halfcar/{source}_ensemble.nc"]
         out += [
             f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")

@@ -168,3 +168,33 @@ rule ensemble_gather:
         tyre_contact=config["halfcar"]["tyre_contact"],
     script:
         "../scripts/ensemble_gather.py"
+
+
+rule expected_map:
+    input:
+        parameters="results/parameters/{source}.nc",
+    output:
+        map="results/halfcar/{source}_expected_map.nc",
+        figure=report(
+            "results/halfcar/{source}/expected_map.png",
+            caption="../report/halfcar_expected_map.rst",
+            category="Half-car",
+            subcategory="{source}",
+        ),
+    log:
+        "logs/expected_map/{source}.log",
+    benchmark:
+        "benchmarks/expected_map/{source}.tsv"
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        vehicle=config["halfcar"]["vehicle"],
+        expected=config["halfcar"]["expected"],
+        roads=config["roads"],
+        tank=config["tank"],
+    script:
+        "../scripts/expected_map.py"

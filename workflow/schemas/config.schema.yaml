@@ -326,6 +326,18 @@ properties:
             uniqueItems: true
             default: [1.0, 1.4, 2.0, 3.0]
             description: "speeds, m/s, of the curves against fill (results/halfcar/<source>_expected_curves.nc)"
+          map:
+            type: object
+            additionalProperties: false
+            default: {}
+            description: >-
+              the spectral fill x speed map of the first ISO 8608 road of `roads:` (results/halfcar/<source>_expected_map.nc,
+              expected_map.png): fills every `fill_step` over the identified range, `speed_count` speeds
+            properties:
+              fill_step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.01, description: "fill spacing (fraction)"}
+              speed_start: {$ref: "#/$defs/positive", default: 0.5, description: "lowest speed, m/s"}
+              speed_stop: {$ref: "#/$defs/positive", default: 5.0, description: "highest speed, m/s"}
+              speed_count: {type: integer, minimum: 2, default: 46, description: "speeds, evenly spaced"}
       ensemble:
         type: object
         additionalProperties: false

@@ -58,3 +58,36 @@ def roll_psd(expected: xr.Dataset) -> Figure:
     fig.suptitle(f"Expected roll PSD at {expected.attrs.get('speed', '?')} m/s - parameters: "
                  f"{expected.attrs.get('parameter_source', '?')}", fontsize=10)
     return fig
+
+
+#: Panels of the spectral fill x speed map: (variable, title, scale, colour-bar label, diverging).
+MAP_PANELS = (("roll_angle_rms_slosh_change", "slosh change of r.m.s. roll", 100.0, "%", True),
+              ("roll_acceleration_we_rms_slosh_change", "slosh change of We r.m.s. roll acc.", 100.0, "%", True),
+              ("roll_angle_rms", "r.m.s. roll, slosh on", float(np.degrees(1.0)), "deg", False))
+
+
+def speed_fill_map(expected_map: xr.Dataset) -> Figure:
+    """Expected values over fill x speed (random-vibration theory, linear tyre) for one ISO 8608 road: the slosh
+    changes of r.m.s. roll and We roll acceleration (diverging colours, zero white) and the r.m.s. roll."""
+    fig = Figure(figsize=(15, 4.6), layout="constrained")
+    axes = fig.subplots(1, len(MAP_PANELS))
+    speed, fill = expected_map.speed.values, expected_map.fill.values
+    if fill.size > 1:  # fills left out (flagged parameters) stay blank: onto the uniform grid of the finest step
+        step = float(np.min(np.diff(fill)))
+        fill = np.round(np.arange(fill[0], fill[-1] + step / 2, step), 9)
+    for ax, (var, title, scale, unit, diverging) in zip(axes, MAP_PANELS):
+        da = expected_map[var].reindex(fill=fill, method="nearest", tolerance=1e-6)
+        v = scale * (da.sel(slosh=1) if "slosh" in da.dims else da).transpose("fill", "speed").values
+        if diverging:
+            top = float(np.nanmax(np.abs(v)))
+            mesh = ax.pcolormesh(speed, fill, v, cmap="RdBu_r", vmin=-top, vmax=top, shading="nearest")
+            ax.contour(speed, fill, v, levels=[0.0], colors="k", linewidths=0.8)
+        else:
+            mesh = ax.pcolormesh(speed, fill, v, cmap="viridis", shading="nearest")
+        fig.colorbar(mesh, ax=ax, label=unit)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("speed (m/s)")
+        ax.set_ylabel("fill (liquid depth / tank diameter)")
+    fig.suptitle(f"Expected values, road {expected_map.attrs.get('road_name', '?')}, linear tyre (random-vibration "
+                 f"theory) - parameters: {expected_map.attrs.get('parameter_source', '?')}", fontsize=10)
+    return fig

@@ -168,3 +168,11 @@ def curves_dataset(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
                    data_vars="different", coords="minimal", compat="equals")
     ds.attrs.update(dict(attrs), method=METHOD, tyre_contact="linear")
     return ds
+
+
+def map_fills(params: xr.Dataset, *, method: str, step: float, allow_flagged: bool) -> list[float]:
+    """Fills every `step` across the identified range of `method`, those a curve may show (:func:`grid_fills`)."""
+    known = params.sel({"identification": method}).fill.values
+    fills = np.round(np.arange(known.min(), known.max() + step / 2, step), 6)
+    return grid_fills(params, method=method, fills=[float(f) for f in fills if f <= known.max() + 1e-9],
+                      allow_flagged=allow_flagged)
