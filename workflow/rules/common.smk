@@ -110,10 +110,10 @@ def get_halfcar_outputs():
     out = []
     for source in config["halfcar"]["sources"]:
         out += [f"results/halfcar/{source}.nc", f"results/halfcar/{source}_metrics.nc"]
-        out += [f"results/halfcar/{source}_expected.nc", f"results/halfcar/{source}_expected_curves.nc"]
-        out += [f"results/halfcar/{source}/expected_{kind}.png" for kind in ("slosh_change", "roll_psd", "map")]
-        out += [f"results/halfcar/{source}_expected_map.nc"]
-        out += [f"results/halfcar/{source}_ensemble.nc"]
+        if has_iso_roads():  # expected values and ensembles exist for ISO 8608 roads only
+            out += [f"results/halfcar/{source}_expected.nc", f"results/halfcar/{source}_expected_curves.nc"]
+            out += [f"results/halfcar/{source}/expected_{kind}.png" for kind in ("slosh_change", "roll_psd", "map")]
+            out += [f"results/halfcar/{source}_expected_map.nc", f"results/halfcar/{source}_ensemble.nc"]
         out += [
             f"results/halfcar/{source}/{kind}_{road}.png" for road in config["roads"] for kind in ("slosh", "fills")
         ]
@@ -133,6 +133,11 @@ def ensemble_batch_runtime(wildcards):
     iso = [r for r in config["roads"].values() if r.get("type") == "iso8608"]
     scenario_seconds = e["seeds"] / e["batches"] * len(iso) * len(config["halfcar"]["fills"]) * 2 * e["duration"]
     return max(ENSEMBLE_MIN_RUNTIME, math.ceil(scenario_seconds * ENSEMBLE_SECONDS_PER_SCENARIO_SECOND / 60))
+
+
+def has_iso_roads():
+    """Whether `roads:` has an ISO 8608 road (the expected values and ensembles are taken on those)."""
+    return any(spec.get("type") == "iso8608" for spec in config["roads"].values())
 
 
 def get_drain_outputs():

@@ -26,8 +26,14 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
                           "agreement_peak_ltr": agreement_peak_ltr},
         resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None,
-        expected=xr.open_dataset(inputs.expected), ensemble=xr.open_dataset(inputs.ensemble))
+        expected=_optional(inputs.expected), ensemble=_optional(inputs.ensemble))
     Path(output).write_text(text)
+
+
+def _optional(paths) -> xr.Dataset | None:
+    """The one file of an input that may be absent (no ISO 8608 road configured)."""
+    paths = [paths] if isinstance(paths, str) else list(paths)
+    return xr.open_dataset(paths[0]) if paths else None
 
 
 if __name__ == "__main__":
