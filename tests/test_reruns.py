@@ -27,6 +27,10 @@ def scheduled(workdir, tmp_path, key: str, value) -> Counter:
     return Counter(re.findall(r"^(?:local)?rule (\w+):$", proc.stdout, re.M))
 
 
+#: Jobs of the random-road answers (expected values, map, ensembles) that every half-car setting reaches.
+RANDOM_ROAD_JOBS = ("expected_halfcar", "expected_map", "ensemble_batch", "ensemble_gather")
+
+
 def test_unchanged_config_schedules_nothing(workdir, tmp_path):
     config = yaml.safe_load((workdir / "config.yaml").read_text())
     path = tmp_path / "same.yaml"
@@ -46,10 +50,16 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
         # a vehicle parameter: every half-car and drain simulation and what reads them; no extraction, theory
         # or validation job
         ("halfcar.vehicle.suspension_stiffness", 17000.0,
-         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings"}),
+         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings", *RANDOM_ROAD_JOBS}),
         # the fixed liquid's roll inertia: every half-car and drain simulation (each builds a half-car) and readers
         ("halfcar.fixed_liquid_inertia", "proportional",
-         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings"}),
+         {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "findings", *RANDOM_ROAD_JOBS}),
+        # the ensemble's size: its batches, their gathering and the findings that quote it; no expected value
+        ("halfcar.ensemble.seeds", 4, {"ensemble_batch", "ensemble_gather", "findings"}),
+        # the speeds of the expected curves: that job (it writes expected.nc too) and the findings
+        ("halfcar.expected.speeds", [1.4], {"expected_halfcar", "findings"}),
+        # the spectral map's grid: the map only
+        ("halfcar.expected.map.speed_count", 5, {"expected_map"}),
         # the number of theory modes: the mode table and its figure, not the first-mode parameter source
         ("theory.n_modes", 3, {"theory_modes", "plot_theory"}),
     ],

@@ -112,7 +112,7 @@ rule expected_halfcar:
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
         fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         vehicle=config["halfcar"]["vehicle"],
-        expected=config["halfcar"]["expected"],
+        expected_speeds=config["halfcar"]["expected"]["speeds"],
         roads=config["roads"],
         tank=config["tank"],
         grid_fills=theory_fills(),
@@ -193,7 +193,7 @@ rule expected_map:
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
         fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         vehicle=config["halfcar"]["vehicle"],
-        expected=config["halfcar"]["expected"],
+        expected_map=config["halfcar"]["expected"]["map"],
         roads=config["roads"],
         tank=config["tank"],
     script:

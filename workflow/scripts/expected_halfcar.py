@@ -9,7 +9,7 @@ from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
 
 #: The halfcar config keys this job reads (rule expected_halfcar passes each as its own param).
-SETTINGS = ("fills", "duration", "gravity_roll_stiffness", "fixed_liquid_inertia", "vehicle", "expected")
+SETTINGS = ("fills", "duration", "gravity_roll_stiffness", "fixed_liquid_inertia", "vehicle", "expected_speeds")
 
 
 def main(parameters: str, out: dict, *, name: str, source: dict, settings: dict, roads: dict, tank: dict,
@@ -30,7 +30,7 @@ def main(parameters: str, out: dict, *, name: str, source: dict, settings: dict,
                                    attrs=attrs, **common)
     fills = expected.grid_fills(params, method=source["method"], fills=grid_fills,
                                 allow_flagged=source["allow_flagged"])
-    curves = expected.curves_dataset(select(fills), roads=roads, speeds=settings["expected"]["speeds"], attrs=attrs,
+    curves = expected.curves_dataset(select(fills), roads=roads, speeds=settings["expected_speeds"], attrs=attrs,
                                      **common)
     results.write_netcdf(ds, out["expected"])
     results.write_netcdf(curves, out["curves"])

@@ -10,12 +10,12 @@ from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
 
 #: The halfcar config keys this job reads (rule expected_map passes each as its own param).
-SETTINGS = ("gravity_roll_stiffness", "fixed_liquid_inertia", "vehicle", "expected")
+SETTINGS = ("gravity_roll_stiffness", "fixed_liquid_inertia", "vehicle", "expected_map")
 
 
 def main(parameters: str, output: str, figure: str, *, name: str, source: dict, settings: dict, roads: dict,
          tank: dict) -> None:
-    tank_, params, grid = Tank(**tank), xr.open_dataset(parameters), settings["expected"]["map"]
+    tank_, params, grid = Tank(**tank), xr.open_dataset(parameters), settings["expected_map"]
     fills = expected.map_fills(params, method=source["method"], step=grid["fill_step"],
                                allow_flagged=source["allow_flagged"])
     p = ride.select_parameters(params, method=source["method"], fills=fills, tank=tank_,
