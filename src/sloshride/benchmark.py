@@ -310,9 +310,9 @@ def time_spectral(repeats: int = 20) -> dict[str, float]:
                       for seed in range(1, TIME_DOMAIN_RECORDS + 1)])
     out = {"point": one, "map": map_wall}
     for contact in ("linear", "unilateral"):
-        start = time.perf_counter()
-        simulate([system] * TIME_DOMAIN_RECORDS, roads, ens["dt"], tyre_contact=contact)
-        out[contact] = (time.perf_counter() - start) * ens["seeds"] / TIME_DOMAIN_RECORDS
+        wall, _, _ = _timed(lambda contact=contact: simulate([system] * TIME_DOMAIN_RECORDS, roads, ens["dt"],
+                                                             tyre_contact=contact), 2)
+        out[contact] = wall * ens["seeds"] / TIME_DOMAIN_RECORDS
     return out
 
 
@@ -326,8 +326,8 @@ def main_spectral() -> float:
     print(f"one point (all outputs, one fill, slosh state and speed), best of 20: {1e3 * t['point']:.2f} ms")
     print(f"{MAP_FILLS.size} x {MAP_SPEEDS.size} fill x speed map, both slosh states, one process: {t['map']:.1f} s")
     print(f"the same point in the time domain at the ensemble's N = {ens['seeds']}, T = {ens['duration']:g} s, "
-          f"dt = {ens['dt']:g} s (simulation only, {TIME_DOMAIN_RECORDS} records timed and scaled): linear tyre "
-          f"{t['linear']:.1f} s, unilateral tyre {t['unilateral']:.1f} s")
+          f"dt = {ens['dt']:g} s (simulation only, {TIME_DOMAIN_RECORDS} records timed, best of 2, scaled): linear "
+          f"tyre {t['linear']:.1f} s, unilateral tyre {t['unilateral']:.1f} s")
     print(f"spectral_point_ms={1e3 * t['point']:.2f} map_s={t['map']:.1f} time_domain_linear_s={t['linear']:.1f}")
     return t["point"]
 
