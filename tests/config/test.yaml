@@ -27,6 +27,7 @@ halfcar:
   settle_band: 0.05
   figure_fill: 0.5
   ensemble: {seeds: 3, duration: 4.0, dt: 0.004, batches: 1}   # a few short records: the machinery, not the numbers
+  expected: {speeds: [1.4, 2.8], map: {fill_step: 0.1, speed_count: 4}}   # a coarse spectral map
 roads:
   bump: {type: bump, shape: cosine, height: 0.05, length: 0.5, left_start: 0.5, right_start: 1.0}
   iso_E: {type: iso8608, class: E, seed: 1, coherence: isotropic}
