@@ -23,8 +23,7 @@ def main(parameters: str, output: str, *, name: str, batch: int, source: dict, s
                                    gravity_roll_stiffness=settings["gravity_roll_stiffness"],
                                    settle_band=settings["settle_band"], tyre_contact=settings["tyre_contact"],
                                    fixed_liquid_inertia=settings["fixed_liquid_inertia"])
-    ds.attrs.update(dict(p.attrs), title=f"sloshride half-car Monte-Carlo ensemble: parameter source {name}",
-                    stage="halfcar_ensemble_batch", batch=batch, parameter_source=f"{name} ({source['method']})",
+    ds.attrs.update(stage="halfcar_ensemble_batch", batch=batch, parameter_source=f"{name} ({source['method']})",
                     settings=results.json_attr({"halfcar": settings, "roads": roads}))
     results.write_netcdf(ds, output)
 
