@@ -10,8 +10,10 @@ from sloshride.stages import findings
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
     "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
-                  "rollover-static", "rollover-dynamic", "rollover-equivalent"},
+                  "rollover-static", "rollover-dynamic", "rollover-equivalent", "random-road", "random-road-lift-off",
+                  "random-road-conclusion"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
+                        "random-road", "random-road-lift-off", "random-road-conclusion",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
                         "coupled-verdict"},
     "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way", "coupled-resolution"},
@@ -67,7 +69,8 @@ def test_findings_of_the_test_run_are_complete(workdir):
     made = findings.blocks(text)
     assert {"roads", "halfcar-paper_table4", "halfcar-theory", "identification", "validation", "drain",
             "frequencies", "paper-tables", "paper-method", "rollover-static", "rollover-dynamic",
-            "rollover-equivalent"} <= set(made)
+            "rollover-equivalent", "random-road", "random-road-lift-off", "random-road-conclusion"} <= set(made)
+    assert "iso_E |" not in made["halfcar-paper_table4"]  # one record's slosh change is not shown as the effect
     assert "n/a" not in made["identification"]
     assert "(SYNTHETIC data, not CFD output or measurements)" in text.splitlines()[2]  # the test dataset says so
 
@@ -148,8 +151,8 @@ def test_road_table_reads_the_record_the_model_and_the_indicators():
         m[name] = (("fill", "road", "slosh"), [[[off, on]]])
     roads = {"rough": {"type": "iso8608", "class": "E", "seed": 1, "coherence": "isotropic"}}
     row = findings.road_table(h, m, roads, track_width=0.75).splitlines()[2]
-    assert row == ("| rough | class E, isotropic | 21.2 mm, 1.62 deg (model 24.3 mm, 1.86 deg) | 0.5 | 2.00 -> 2.50 | "
-                   "0.50 -> 1.00 | 0.20 -> 1.00 |")
+    assert row == ("| rough | class E, isotropic; one record (seed 1) | 21.2 mm, 1.62 deg (model 24.3 mm, 1.86 deg) "
+                   "| 0.5 | 2.00 -> 2.50 | 0.50 -> 1.00 | 0.20 -> 1.00 |")
 
 
 def test_coupled_blocks_judge_each_model_by_the_named_thresholds():

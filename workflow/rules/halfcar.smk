@@ -78,3 +78,123 @@ rule plot_halfcar_road:
         figure_fill=config["halfcar"]["figure_fill"],
     script:
         "../scripts/plot_halfcar_road.py"
+
+
+rule expected_halfcar:
+    input:
+        parameters="results/parameters/{source}.nc",
+    output:
+        expected="results/halfcar/{source}_expected.nc",
+        curves="results/halfcar/{source}_expected_curves.nc",
+        curves_figure=report(
+            "results/halfcar/{source}/expected_slosh_change.png",
+            caption="../report/halfcar_expected_curves.rst",
+            category="Half-car",
+            subcategory="{source}",
+        ),
+        psd_figure=report(
+            "results/halfcar/{source}/expected_roll_psd.png",
+            caption="../report/halfcar_expected_psd.rst",
+            category="Half-car",
+            subcategory="{source}",
+        ),
+    log:
+        "logs/expected_halfcar/{source}.log",
+    benchmark:
+        "benchmarks/expected_halfcar/{source}.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        fills=config["halfcar"]["fills"],
+        duration=config["halfcar"]["duration"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        vehicle=config["halfcar"]["vehicle"],
+        expected_speeds=config["halfcar"]["expected"]["speeds"],
+        roads=config["roads"],
+        tank=config["tank"],
+        grid_fills=theory_fills(),
+    script:
+        "../scripts/expected_halfcar.py"
+
+
+rule ensemble_batch:
+    input:
+        parameters="results/parameters/{source}.nc",
+    output:
+        "results/halfcar/ensemble/{source}/batch_{batch}.nc",
+    log:
+        "logs/ensemble_batch/{source}/batch_{batch}.log",
+    benchmark:
+        "benchmarks/ensemble_batch/{source}/batch_{batch}.tsv"
+    wildcard_constraints:
+        batch=r"\d+",
+    resources:
+        runtime=ensemble_batch_runtime,
+        mem_mb=3000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        fills=config["halfcar"]["fills"],
+        vehicle=config["halfcar"]["vehicle"],
+        hold=config["halfcar"]["hold"],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+        settle_band=config["halfcar"]["settle_band"],
+        ensemble=config["halfcar"]["ensemble"],
+        roads=config["roads"],
+        tank=config["tank"],
+    script:
+        "../scripts/ensemble_batch.py"
+
+
+rule ensemble_gather:
+    input:
+        batches=lambda w: [
+            f"results/halfcar/ensemble/{w.source}/batch_{b}.nc"
+            for b in range(config["halfcar"]["ensemble"]["batches"])
+        ],
+    output:
+        "results/halfcar/{source}_ensemble.nc",
+    log:
+        "logs/ensemble_gather/{source}.log",
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        ensemble=config["halfcar"]["ensemble"],
+        tyre_contact=config["halfcar"]["tyre_contact"],
+    script:
+        "../scripts/ensemble_gather.py"
+
+
+rule expected_map:
+    input:
+        parameters="results/parameters/{source}.nc",
+    output:
+        map="results/halfcar/{source}_expected_map.nc",
+        figure=report(
+            "results/halfcar/{source}/expected_map.png",
+            caption="../report/halfcar_expected_map.rst",
+            category="Half-car",
+            subcategory="{source}",
+        ),
+    log:
+        "logs/expected_map/{source}.log",
+    benchmark:
+        "benchmarks/expected_map/{source}.tsv"
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        source=lambda w: halfcar_source(w.source),
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        vehicle=config["halfcar"]["vehicle"],
+        expected_map=config["halfcar"]["expected"]["map"],
+        roads=config["roads"],
+        tank=config["tank"],
+    script:
+        "../scripts/expected_map.py"

@@ -310,6 +310,50 @@ properties:
       settle_band: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05,
                     description: "roll settling band after the bump, fraction of the peak"}
       figure_fill: {$ref: "#/$defs/fill", default: 0.9, description: "fill shown in the slosh on/off figures"}
+      expected:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          expected random-road values by random-vibration theory (linear tyre, exact up to the stated quadrature
+          error): results/halfcar/<source>_expected.nc over (fill, road, slosh) for every ISO 8608 road, and
+          continuous curves over the theory grid of fills (docs/model/spectral.md)
+        properties:
+          speeds:
+            type: array
+            items: {$ref: "#/$defs/positive"}
+            minItems: 1
+            uniqueItems: true
+            default: [1.0, 1.4, 2.0, 3.0]
+            description: "speeds, m/s, of the curves against fill (results/halfcar/<source>_expected_curves.nc)"
+          map:
+            type: object
+            additionalProperties: false
+            default: {}
+            description: >-
+              the spectral fill x speed map of the first ISO 8608 road of `roads:` (results/halfcar/<source>_expected_map.nc,
+              expected_map.png): fills every `fill_step` over the identified range, `speed_count` speeds
+            properties:
+              fill_step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.01, description: "fill spacing (fraction)"}
+              speed_start: {$ref: "#/$defs/positive", default: 0.5, description: "lowest speed, m/s"}
+              speed_stop: {$ref: "#/$defs/positive", default: 5.0, description: "highest speed, m/s"}
+              speed_count: {type: integer, minimum: 2, default: 46, description: "speeds, evenly spaced"}
+      ensemble:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >-
+          Monte-Carlo ensembles (results/halfcar/<source>_ensemble.nc): `seeds` road records of `duration` s per ISO
+          8608 road, each driven with the slosh off and on (common random numbers), the stage's tyre law
+        properties:
+          seeds: {type: integer, minimum: 2, default: 160,
+                  description: "road records (seeds 1 .. N) per road; with duration 300 s the 95 % interval of the slosh change of r.m.s. roll is within +-1 pp at every default fill on iso_E (docs/model/spectral.md)"}
+          duration: {type: number, minimum: 2, default: 300.0, description: "length of each record, s"}
+          dt: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.005, default: 0.002,
+               description: "time step of the ensemble's records, s (below 5 ms: the ISO 2631 weightings' band limit)"}
+          unilateral_seeds: {type: integer, minimum: 2, default: 20,
+                             description: "records (spread over the seeds) also driven with halfcar.tyre_contact; the others with the linear tyre (two-level Monte-Carlo, docs/model/spectral.md)"}
+          batches: {type: integer, minimum: 1, default: 2, description: "jobs per source, each a contiguous slice of the seeds"}
       vehicle:
         type: object
         additionalProperties: false

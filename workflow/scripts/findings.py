@@ -28,8 +28,15 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
                           "agreement_peak_ltr": agreement_peak_ltr, "tolerance": coupled_tolerance},
         resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None,
         rollover={s: xr.open_dataset(p) for s, p in zip(sources, inputs.rollover, strict=True)},
-        rollover_fills=rollover_fills, equivalent_tolerance=equivalent_tolerance)
+        rollover_fills=rollover_fills, equivalent_tolerance=equivalent_tolerance,
+        expected=_optional(inputs.expected), ensemble=_optional(inputs.ensemble))
     Path(output).write_text(text)
+
+
+def _optional(paths) -> xr.Dataset | None:
+    """The one file of an input that may be absent (no ISO 8608 road configured)."""
+    paths = [paths] if isinstance(paths, str) else list(paths)
+    return xr.open_dataset(paths[0]) if paths else None
 
 
 if __name__ == "__main__":
