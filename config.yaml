@@ -146,10 +146,15 @@ roads:
 # Roll stability (docs/model/rollover.md): quasi-static rollover thresholds per fill and liquid model, and the dynamic
 # thresholds of lateral manoeuvres; results/rollover/<source>.nc for every halfcar source. The blocks `rollover:` and
 # `manoeuvres:` (steady_ramp, path_change, lane_change, headland_turn) take their defaults from the schema (print
-# them: `sloshride defaults rollover`, `sloshride defaults`); set here only what differs, e.g.
-#   manoeuvres:
-#     path_change_4s: {type: path_change, period: 4.0}
-#     headland_slope: {type: headland_turn, radius: 8.0, slope: 10.0}   # replaces the default four
+# them: `sloshride defaults rollover`, `sloshride defaults`); set here only what differs. A `manoeuvres:` block
+# replaces the default four: here they are named again (with the schema's settings) and a fifth is added, the
+# issue's optional class-E road on a side slope (the headland turn on `iso_E` across a 5 deg slope).
+manoeuvres:
+  steady_ramp: {type: steady_ramp}
+  path_change: {type: path_change}
+  lane_change: {type: lane_change}
+  headland_turn: {type: headland_turn}
+  headland_turn_iso_E_slope: {type: headland_turn, road: iso_E, slope: 5.0}
 
 # A sprayer that empties while it drives (time-varying liquid mass). One run per scenario: results/drain/<name>.nc.
 drain:

@@ -220,6 +220,11 @@ def test_steady_ramp_threshold_is_the_quasi_static_one(slosh):
         assert hi[0] == pytest.approx(manoeuvres.linear_static_threshold(system), rel=2e-3)
 
 
+def test_bisection_is_zero_where_a_wheel_lifts_without_the_manoeuvre():
+    lo, hi = manoeuvres.bisect_threshold(lambda a: a >= np.array([0.0, 0.3]), 2, upper=1.0, tolerance=1e-3)
+    assert lo[0] == hi[0] == 0.0 and lo[1] < 0.3 <= hi[1] and hi[1] - lo[1] <= 1e-3
+
+
 def test_bisection_agrees_with_superposition():
     """The half-car is linear until a wheel lifts: the threshold is min F_s / max(-load per unit amplitude)."""
     system = halfcar.build_system(VEHICLE, liquid(0.5), slosh=True, lateral=True)
@@ -298,6 +303,27 @@ def test_stage_histories_lie_just_below_the_threshold():
         assert np.all(hist[name]["tyre_contact_left"] == 1) and np.all(hist[name]["tyre_contact_right"] == 1)
         assert np.max(np.abs(hist[name]["lateral_acceleration"]), axis=1) == pytest.approx(
             below[i].ravel() * GRAVITY, rel=2e-4)  # the samples miss the sine's crest by 1 - cos(pi dt / P) ~ 8e-5
+
+
+def test_class_e_road_on_a_side_slope_lowers_the_threshold():
+    roads = {"iso_E": {"type": "iso8608", "class": "E", "seed": 8608, "coherence": "isotropic"}}
+    specs = {"flat": spec("headland_turn"), "slope": spec("headland_turn", slope=10.0),
+             "rough_slope": spec("headland_turn", slope=10.0, road="iso_E")}
+    thresholds, _, hist = stage.dynamic_thresholds(
+        VEHICLE, [liquid(0.5)], specs, dt=0.01, settle=1.0, tolerance=0.002, max_amplitude=1.0,
+        gravity_roll_stiffness=True, fixed_liquid_inertia="point_mass", roads=roads)
+    flat, slope, rough = thresholds[:, 0, 1]
+    # the slope adds about g sin(10 deg) = 0.17 g of lateral gravity and takes g (1 - cos) of the normal one;
+    # class E across it lifts a wheel without any turn: threshold 0
+    assert slope < flat - 0.1 and rough == 0.0
+    assert np.abs(hist["rough_slope"]["road_left"]).max() > 0.01 and not np.any(hist["slope"]["road_left"])
+
+
+def test_a_manoeuvre_road_must_be_a_configured_road():
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["manoeuvres"] = {"turn": {"type": "headland_turn", "road": "iso_X"}}
+    with pytest.raises(config.ConfigError, match=r"manoeuvres.turn.road = 'iso_X' is not a key of roads"):
+        config.validate(cfg, config.load_schema())
 
 
 # --- the stage's results (pipeline fixture, test config)

@@ -24,6 +24,7 @@ rule rollover:
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
         fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         tank=config["tank"],
+        roads={m["road"]: config["roads"][m["road"]] for m in config["manoeuvres"].values() if "road" in m},
     script:
         "../scripts/rollover.py"
 

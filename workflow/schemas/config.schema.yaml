@@ -454,6 +454,7 @@ properties:
             duration: {$ref: "#/$defs/positive", default: 20.0, description: "ramp time from 0 to the amplitude, s"}
             direction: {enum: [right, left], default: right, description: "right: a_y towards +y (the right wheel inside)"}
             slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+            road: {type: string, description: "optional: a key of roads (e.g. the class-E iso_E) driven during the manoeuvre at halfcar.vehicle.speed, on the cross-slope; absent: a flat road"}
         - type: object
           additionalProperties: false
           required: [type]
@@ -462,6 +463,7 @@ properties:
             period: {$ref: "#/$defs/positive", default: 2.5, description: "period of the sine, s (0.4 Hz)"}
             direction: {enum: [right, left], default: right, description: "right: a_y towards +y first"}
             slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+            road: {type: string, description: "optional: a key of roads (e.g. the class-E iso_E) driven during the manoeuvre at halfcar.vehicle.speed, on the cross-slope; absent: a flat road"}
         - type: object
           additionalProperties: false
           required: [type]
@@ -471,6 +473,7 @@ properties:
             gap: {type: number, minimum: 0, default: 1.0, description: "straight run between the two periods, s"}
             direction: {enum: [right, left], default: right, description: "right: a_y towards +y first"}
             slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+            road: {type: string, description: "optional: a key of roads (e.g. the class-E iso_E) driven during the manoeuvre at halfcar.vehicle.speed, on the cross-slope; absent: a flat road"}
         - type: object
           additionalProperties: false
           required: [type]
@@ -481,6 +484,7 @@ properties:
             hold: {type: number, minimum: 0, default: 4.0, description: "time held at u^2 / R, s"}
             direction: {enum: [right, left], default: right, description: "right: a turn towards +y"}
             slope: {type: number, minimum: 0, exclusiveMaximum: 45, default: 0.0, description: "road cross-slope, deg, the right side up"}
+            road: {type: string, description: "optional: a key of roads (e.g. the class-E iso_E) driven during the manoeuvre at halfcar.vehicle.speed, on the cross-slope; absent: a flat road"}
   sweep:
     type: object
     description: >-

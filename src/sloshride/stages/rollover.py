@@ -120,7 +120,8 @@ def manoeuvre_settings(spec: Mapping, *, settle: float, dt: float) -> tuple[np.n
 
 def dynamic_thresholds(vehicle: halfcar.VehicleParameters, liquids: Sequence[halfcar.LiquidParameters],
                        specs: Mapping[str, Mapping], *, dt: float, settle: float, tolerance: float,
-                       max_amplitude: float, gravity_roll_stiffness: bool, fixed_liquid_inertia: str
+                       max_amplitude: float, gravity_roll_stiffness: bool, fixed_liquid_inertia: str,
+                       roads: Mapping[str, Mapping] | None = None
                        ) -> tuple[np.ndarray, np.ndarray, dict[str, dict[str, np.ndarray]]]:
     """Thresholds (g) over (manoeuvre, fill, slosh) by bisection, and each manoeuvre's histories at them.
 
@@ -129,7 +130,8 @@ def dynamic_thresholds(vehicle: halfcar.VehicleParameters, liquids: Sequence[hal
     0). The threshold is the bracket's upper end (a wheel lifts there). The histories are simulated with the
     unilateral tyre at its lower end (no wheel lifts, |LTR| within the tolerance of 1: past a lift-off the
     linear roll model would capsize without bound); NaN amplitudes at `max_amplitude`.
-    Returns the thresholds, the histories' amplitudes and the histories.
+    A manoeuvre with a ``road`` (a key of `roads`, config ``roads``) drives it at ``vehicle.speed``
+    (:func:`sloshride.stages.ride.road_tracks`). Returns the thresholds, the histories' amplitudes and the histories.
     """
     n = len(liquids) * len(SLOSH)
     thresholds = np.full((len(specs), len(liquids), len(SLOSH)), np.nan)
@@ -140,16 +142,19 @@ def dynamic_thresholds(vehicle: halfcar.VehicleParameters, liquids: Sequence[hal
                                              gravity_roll_stiffness=gravity_roll_stiffness,
                                              fixed_liquid_inertia=fixed_liquid_inertia)
         t, shape = manoeuvre_settings(spec, settle=settle, dt=dt)
+        road = None if "road" not in spec else ride.road_tracks(
+            roads[spec["road"]], name=spec["road"], speed=vehicle.speed, duration=float(t[-1]), dt=dt,
+            track_width=vehicle.track_width)
 
-        def lifts(amplitude: np.ndarray, systems=systems, shape=shape, spec=spec) -> np.ndarray:
-            u = manoeuvres.inputs(shape, amplitude, slope=spec["slope"])
+        def lifts(amplitude: np.ndarray, systems=systems, shape=shape, spec=spec, road=road) -> np.ndarray:
+            u = manoeuvres.inputs(shape, amplitude, slope=spec["slope"], road=road)
             return manoeuvres.lowest_tyre_load(systems, u, dt, hold=HOLD) <= 0
 
         lo, hi = manoeuvres.bisect_threshold(lifts, n, upper=max_amplitude, tolerance=tolerance)
         thresholds[i], below[i] = hi.reshape(len(liquids), len(SLOSH)), lo.reshape(len(liquids), len(SLOSH))
-        u = manoeuvres.inputs(shape, np.nan_to_num(lo, nan=max_amplitude), slope=spec["slope"])
+        u = manoeuvres.inputs(shape, np.nan_to_num(lo, nan=max_amplitude), slope=spec["slope"], road=road)
         out = simulate.simulate(systems, u, dt, hold=HOLD, tyre_contact="unilateral", outputs=list(HISTORIES))
-        out["lateral_acceleration"] = u[:, 2]
+        out["lateral_acceleration"], out["road_left"], out["road_right"] = u[:, 2], u[:, 0], u[:, 1]
         histories[name] = {"time": t, **out}
     return thresholds, below, histories
 
@@ -161,11 +166,13 @@ def _histories_dataset(histories: Mapping[str, Mapping[str, np.ndarray]], fills:
     n_time = max(h["time"].size for h in histories.values())
     longest = next(h["time"] for h in histories.values() if h["time"].size == n_time)
     units = {**{k: v[:2] for k, v in halfcar.OUTPUTS.items()},
-             "lateral_acceleration": ("m/s^2", "lateral acceleration of the vehicle plus g sin(cross-slope)")}
+             "lateral_acceleration": ("m/s^2", "lateral acceleration of the vehicle plus g sin(cross-slope)"),
+             "road_left": ("m", "left road displacement (0 on a flat road)"),
+             "road_right": ("m", "right road displacement (0 on a flat road)")}
     ds = xr.Dataset(coords={"manoeuvre": ("manoeuvre", names, MANOEUVRE_ATTRS),
                             "fill": fill_coord(fills), "slosh": ("slosh", list(SLOSH), ride.SLOSH_ATTRS),
                             "time": ("time", longest, TIME_ATTRS)})
-    for var in ("lateral_acceleration", *HISTORIES):
+    for var in ("lateral_acceleration", "road_left", "road_right", *HISTORIES):
         data = np.full((len(names), len(fills) * len(SLOSH), n_time), np.nan)
         for i, name in enumerate(names):
             values = histories[name][var]
@@ -183,11 +190,12 @@ def _histories_dataset(histories: Mapping[str, Mapping[str, np.ndarray]], fills:
 def rollover_stage(params: xr.Dataset, *, source: str, method: str, allow_flagged: bool, tank: Tank,
                    vehicle: halfcar.VehicleParameters, static_fills: Sequence[float], fills: Sequence[float],
                    slopes: Sequence[float], specs: Mapping[str, Mapping], settings: Mapping,
-                   gravity_roll_stiffness: bool, fixed_liquid_inertia: str, attrs: Mapping
-                   ) -> tuple[xr.Dataset, xr.Dataset]:
+                   gravity_roll_stiffness: bool, fixed_liquid_inertia: str, attrs: Mapping,
+                   roads: Mapping[str, Mapping] | None = None) -> tuple[xr.Dataset, xr.Dataset]:
     """The stage's two Datasets: thresholds (``<source>.nc``) and histories (``<source>_histories.nc``).
 
-    `settings` is config ``rollover`` (dt, settle, tolerance, max_amplitude); `fills` the dynamic fills, which
+    `settings` is config ``rollover`` (dt, settle, tolerance, max_amplitude); `roads` config ``roads`` (for
+    manoeuvres with a ``road``); `fills` the dynamic fills, which
     the source must span (a ``ValueError`` names the source and fill otherwise).
     """
     all_fills = sorted({round(float(f), 6) for f in [*static_fills, *fills]})
@@ -203,7 +211,7 @@ def rollover_stage(params: xr.Dataset, *, source: str, method: str, allow_flagge
     amplitudes, below, hist = dynamic_thresholds(
         vehicle, dyn_liquids, specs, dt=settings["dt"], settle=settings["settle"], tolerance=settings["tolerance"],
         max_amplitude=settings["max_amplitude"], gravity_roll_stiffness=gravity_roll_stiffness,
-        fixed_liquid_inertia=fixed_liquid_inertia)
+        fixed_liquid_inertia=fixed_liquid_inertia, roads=roads)
     dyn = xr.DataArray(amplitudes, dims=("manoeuvre", "fill", "slosh"),
                        coords={"manoeuvre": list(specs), "fill": fill_coord(fills), "slosh": list(SLOSH)})
     ds = ds.assign_coords(manoeuvre=("manoeuvre", list(specs)), slosh=("slosh", list(SLOSH)))

@@ -77,12 +77,23 @@ def _sine_period(tau: np.ndarray, period: float) -> np.ndarray:
     return np.where((tau > 0) & (tau < period), np.sin(2 * np.pi * tau / period), 0.0)
 
 
-def inputs(shape: np.ndarray, amplitude: np.ndarray, *, slope: float, g: float = GRAVITY) -> np.ndarray:
-    """Half-car inputs (S, 3, N): flat roads and ``a_y = A g s(t) + g sin(slope)`` for amplitudes `A` (in g)."""
+def inputs(shape: np.ndarray, amplitude: np.ndarray, *, slope: float, road: np.ndarray | None = None,
+           g: float = GRAVITY) -> np.ndarray:
+    """Half-car inputs (S, 3, N): the `road` tracks (2, N), m (default flat) and ``a_y = A g s(t) + g sin(slope)``
+    for amplitudes `A` (in g)."""
     amplitude = np.asarray(amplitude, dtype=float)
     u = np.zeros((amplitude.size, 3, shape.size))
+    if road is not None:
+        u[:, :2] = road
     u[:, 2] = g * (amplitude[:, None] * shape[None, :] + np.sin(np.radians(slope)))
     return u
+
+
+def config_problems(config: Mapping, source: str) -> list[str]:
+    """Cross-key checks of the ``manoeuvres`` block (`config` with its defaults): each ``road`` is a key of roads."""
+    roads = config.get("roads", {})
+    return [f"{source}: manoeuvres.{name}.road = {spec['road']!r} is not a key of roads; allowed: {', '.join(roads)}"
+            for name, spec in config.get("manoeuvres", {}).items() if "road" in spec and spec["road"] not in roads]
 
 
 def lowest_tyre_load(systems: Sequence[halfcar.HalfCarSystem], u: np.ndarray, dt: float, *, hold: str) -> np.ndarray:
@@ -100,11 +111,12 @@ def bisect_threshold(lifts: Callable[[np.ndarray], np.ndarray], n: int, *, upper
     """Bracket ``(lo, hi)`` of the smallest amplitude in (0, `upper`] at which ``lifts`` is true, by bisection.
 
     ``lifts(amplitudes (n,)) -> bool (n,)`` for `n` scenarios at once. A wheel lifts at ``hi`` and not at
-    ``lo``, ``hi - lo <= tolerance``; both NaN where nothing lifts at `upper`. Assumes the lift-off is monotone
-    in the amplitude.
+    ``lo``, ``hi - lo <= tolerance``; both NaN where nothing lifts at `upper`, both 0 where a wheel lifts at
+    amplitude 0 already (a rough road on a slope). Assumes the lift-off is monotone in the amplitude.
     """
     lo, hi = np.zeros(n), np.full(n, float(upper))
     found = lifts(hi)
+    hi[lifts(lo)] = 0.0
     while np.any(hi - lo > tolerance):
         mid = 0.5 * (lo + hi)
         up = lifts(mid)
