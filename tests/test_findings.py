@@ -190,7 +190,7 @@ def _rollover_dataset():
                      "roll_angle_at_threshold": (("fill", "liquid_model"), np.full((2, 4), 7.0)),
                      "dynamic_rollover_threshold": (("manoeuvre", "fill", "slosh"),
                                                     np.array([[[0.40, 0.38], [0.30, 0.27]],
-                                                              [[0.25, 0.20], [np.nan, np.nan]]])),
+                                                              [[0.25, 0.20], [0.0, 0.0]]])),
                      "dynamic_threshold_speed": (("manoeuvre", "fill", "slosh"),
                                                  np.array([[[5.0, 4.0], [3.0, 2.5]], [[np.nan] * 2] * 2]))},
                     coords={"fill": [0.3, 0.5], "liquid_model": models, "manoeuvre": ["steady_ramp", "path_change"],
@@ -207,6 +207,7 @@ def test_rollover_tables_read_the_thresholds_they_name():
     dynamic = findings.rollover_dynamic_table(ds)
     assert "| path_change | 0.3 | 0.250 | 0.200 | -20.0 % | -47.4 % |  |" in dynamic
     assert "| steady_ramp | 0.5 | 0.300 | 0.270 | -10.0 % | +0.0 % | 3.00 -> 2.50 |" in dynamic
+    assert "| path_change | 0.5 | 0.000 | 0.000 | n/a | -100.0 % |  |" in dynamic  # the road alone lifts a wheel
     assert "tolerance 0.001 g" in dynamic
     equivalent = findings.rollover_equivalent({"src": ds}, tolerance=0.028)
     assert "| src | 0.3-0.5 | +3.0 % at 0.5 | 0.5 | 0.0e+00 |" in equivalent

@@ -231,7 +231,7 @@ MUTATIONS = (
     Mutation("findings: equivalent against rigid", "stages/findings.py",
              "_g(eq), _pct(eq / exact - 1)", "_g(eq), _pct(eq / rigid - 1)", FINDINGS_ROLLOVER),
     Mutation("findings: dynamic slosh change inverted", "stages/findings.py",
-             "_pct(on / off - 1), _pct(on / static - 1)", "_pct(off / on - 1), _pct(on / static - 1)",
+             "_pct(_change(on, off)), _pct(_change(on, static))", "_pct(_change(off, on)), _pct(_change(on, static))",
              FINDINGS_ROLLOVER),
     Mutation("findings: equivalent tolerance not applied", "stages/findings.py",
              "bad = error.fill.values[np.abs(error.values) > tolerance]",

@@ -350,6 +350,11 @@ def _g(x: float) -> str:
     return "n/a" if not np.isfinite(x) else f"{x:.3f}"
 
 
+def _change(new: float, old: float) -> float:
+    """``new / old - 1``; NaN (printed n/a) where `old` is 0 (a threshold of 0: the road alone lifts a wheel)."""
+    return new / old - 1 if old != 0 else np.nan
+
+
 def rollover_static_table(ds: xr.Dataset, fills: Sequence[float]) -> str:
     """Quasi-static thresholds per fill, rigid vs liquid, from ``results/rollover/<source>.nc``."""
     rows = []
@@ -385,7 +390,8 @@ def rollover_dynamic_table(ds: xr.Dataset) -> str:
             speed = ds.dynamic_threshold_speed.sel(manoeuvre=name, fill=fill)
             speeds = ("" if not np.isfinite(float(speed.sel(slosh=0))) else
                       f"{float(speed.sel(slosh=0)):.2f} -> {float(speed.sel(slosh=1)):.2f}")
-            rows.append([str(name), f"{fill:g}", _g(off), _g(on), _pct(on / off - 1), _pct(on / static - 1), speeds])
+            rows.append([str(name), f"{fill:g}", _g(off), _g(on), _pct(_change(on, off)), _pct(_change(on, static)),
+                         speeds])
     return (_table(["manoeuvre", "fill", "threshold slosh off (g)", "slosh on (g)", "slosh on vs off",
                     "slosh on vs quasi-static exact", "turn speed at threshold, off -> on (m/s)"], rows)
             + f"\n\nBisection tolerance {ds.attrs['bisection_tolerance_g']:g} g (the threshold lies at most that "
