@@ -44,7 +44,7 @@ def threshold_against_fill(ds: xr.Dataset) -> Figure:
 
 def dynamic_against_fill(ds: xr.Dataset) -> Figure:
     """Dynamic threshold per manoeuvre against fill, slosh off (dashed) and on (solid); static ones in grey."""
-    fig = Figure(figsize=(7, 4.5), layout="constrained")
+    fig = Figure(figsize=(10, 4.8), layout="constrained")
     ax = fig.subplots()
     dyn = ds.dynamic_rollover_threshold.dropna("fill", how="all")
     for i, name in enumerate(ds.manoeuvre.values):
@@ -56,7 +56,7 @@ def dynamic_against_fill(ds: xr.Dataset) -> Figure:
                 label=f"quasi-static, {model}")
     ax.set_xlabel("fill (liquid depth / diameter)")
     ax.set_ylabel("dynamic rollover threshold (g)")
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(f"Smallest a_y amplitude lifting a wheel - {_note(ds)}", fontsize=10)
     return fig
 
