@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import ROOT, circular_wall_liquid
+from conftest import ROOT, circular_wall_liquid, run_snakemake
 
 from sloshride import GRAVITY, config
 from sloshride.stages import rollover as stage
@@ -319,11 +319,17 @@ def test_class_e_road_on_a_side_slope_lowers_the_threshold():
     assert np.abs(hist["rough_slope"]["road_left"]).max() > 0.01 and not np.any(hist["slope"]["road_left"])
 
 
-def test_a_manoeuvre_road_must_be_a_configured_road():
+def test_a_manoeuvre_road_must_be_a_configured_road(tmp_path):
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    assert manoeuvres.config_problems(cfg, "config.yaml") == []
     cfg["manoeuvres"] = {"turn": {"type": "headland_turn", "road": "iso_X"}}
-    with pytest.raises(config.ConfigError, match=r"manoeuvres.turn.road = 'iso_X' is not a key of roads"):
-        config.validate(cfg, config.load_schema())
+    assert manoeuvres.config_problems(cfg, "config.yaml") == [
+        "config.yaml: manoeuvres.turn.road = 'iso_X' is not a key of roads; allowed: bump, iso_E, iso_E_independent"]
+    # the workflow stops before any job (rule rollover's params)
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    proc = run_snakemake(tmp_path, "-n", "--configfile", str(path))
+    assert proc.returncode != 0 and "manoeuvres.turn.road = 'iso_X' is not a key of roads" in proc.stdout + proc.stderr
 
 
 # --- the stage's results (pipeline fixture, test config)

@@ -239,10 +239,8 @@ def _coupled_checks(config: Mapping, source: str) -> list[str]:
 
 def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
-    from .vehicle.manoeuvres import config_problems as manoeuvre_checks  # here: the vehicle modules import config
-
     problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
-        config, source) + manoeuvre_checks(config, source)
+        config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

@@ -1,5 +1,15 @@
 # Roll stability: parameter sources -> quasi-static thresholds (fill x liquid model) and dynamic thresholds
 # (manoeuvre x fill x slosh) -> figures. docs/model/rollover.md.
+from sloshride.vehicle import manoeuvres as sloshride_manoeuvres
+
+
+def manoeuvre_roads():
+    """The roads the manoeuvres drive (rule rollover's param); a `road` that is not a key of `roads` stops the
+    run before any job starts."""
+    problems = sloshride_manoeuvres.config_problems(config, "config.yaml")
+    if problems:
+        raise WorkflowError("invalid configuration:\n" + "\n".join(problems))
+    return {m["road"]: config["roads"][m["road"]] for m in config["manoeuvres"].values() if "road" in m}
 
 
 rule rollover:
@@ -24,7 +34,7 @@ rule rollover:
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
         fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         tank=config["tank"],
-        roads={m["road"]: config["roads"][m["road"]] for m in config["manoeuvres"].values() if "road" in m},
+        roads=manoeuvre_roads(),
     script:
         "../scripts/rollover.py"
 
