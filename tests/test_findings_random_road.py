@@ -50,3 +50,12 @@ def test_conclusion_per_indicator():
                                      "per fill: 0.1: 0.5 pp (r.m.s. dyn. tyre load; wheel off the ground 3.00 % of "
                                      "the time); 0.5: 0.5 pp (r.m.s. dyn. tyre load; wheel off the ground 3.00 % of "
                                      "the time).")
+
+
+def test_round_off_is_not_an_effect():
+    """The heave of the symmetric car cannot change with the lateral slosh: a change of 1e-15 either side of the
+    separately solved systems is round-off, not distinguishable from zero, and prints without a sign."""
+    tiny = xr.DataArray([1e-15, 5e-16, 2e-15], dims="statistic", coords={"statistic": ["mean", "ci_low", "ci_high"]})
+    assert findings._distinct(tiny) == "no"
+    assert findings._ci(-tiny) == "+0.0 % [+0.0, +0.0]"
+    assert findings._distinct(tiny * 1e9) == "yes"

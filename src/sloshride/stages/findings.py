@@ -146,8 +146,9 @@ RANDOM_ROAD = (("roll_angle_rms_slosh_change", "r.m.s. roll"),
 
 
 def _bracket(stat: xr.DataArray, scale: float = 1.0, fmt: str = ".2f") -> str:
-    """``mean [low, high]`` of an ensemble statistic, times `scale`."""
-    m, lo, hi = (scale * float(stat.sel(statistic=k)) for k in ("mean", "ci_low", "ci_high"))
+    """``mean [low, high]`` of an ensemble statistic, times `scale` (no minus sign on a rounded zero)."""
+    digits = int(fmt.rstrip("f").split(".")[-1])
+    m, lo, hi = (round(scale * float(stat.sel(statistic=k)), digits) + 0.0 for k in ("mean", "ci_low", "ci_high"))
     return f"{m:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
 
 
@@ -156,10 +157,15 @@ def _ci(stat: xr.DataArray) -> str:
     return _bracket(stat, 100.0, "+.1f").replace(" [", " % [", 1)
 
 
+#: Slosh changes within this of zero are round-off: the slosh off and on systems are solved separately, so a
+#: quantity the slosh cannot change (the heave of the symmetric car) differs by about 1e-15 between them.
+ROUND_OFF_CHANGE = 1e-9
+
+
 def _distinct(stat: xr.DataArray) -> str:
-    """Whether the 95 % interval of an ensemble statistic excludes zero."""
+    """Whether the 95 % interval of an ensemble slosh change excludes zero (by more than round-off)."""
     lo, hi = float(stat.sel(statistic="ci_low")), float(stat.sel(statistic="ci_high"))
-    return "yes" if lo > 0 or hi < 0 else "no"
+    return "yes" if lo > ROUND_OFF_CHANGE or hi < -ROUND_OFF_CHANGE else "no"
 
 
 def random_road_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
@@ -172,8 +178,9 @@ def random_road_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
             for name, label in RANDOM_ROAD:
                 e = float(expected[name].sel(road=road, fill=fill))
                 stat = ensemble[name].sel(road=road, fill=fill)
-                rows.append([str(road), f"{fill:g}", label, _pct(e), _ci(stat), _distinct(stat),
-                             f"{100 * (e - float(stat.sel(statistic='mean'))):+.1f}"])
+                gap = round(100 * (e - float(stat.sel(statistic="mean"))), 1) + 0.0
+                rows.append([str(road), f"{fill:g}", label, _pct(round(e, 3) + 0.0), _ci(stat), _distinct(stat),
+                             f"{gap:+.1f}"])
     n, t = ensemble.attrs.get("n_records", "?"), ensemble.attrs.get("record_duration", "?")
     return _table(["road", "fill", "slosh change of", "expected (linear tyre, exact)",
                    f"ensemble mean [95 % CI] ({n} records{'' if t == '?' else f' of {t} s'})",
@@ -208,7 +215,7 @@ def lift_off_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
 
 
 def _fill_list(values: Sequence[float], fills: Sequence[float]) -> str:
-    return ", ".join(f"{_pct(v)} at {f:g}" for v, f in zip(values, fills))
+    return ", ".join(f"{_pct(round(v, 3) + 0.0)} at {f:g}" for v, f in zip(values, fills))
 
 
 def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: str) -> str:
