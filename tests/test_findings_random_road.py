@@ -45,11 +45,23 @@ def test_conclusion_per_indicator():
     text = findings.random_road_conclusion(e, q, road="iso_E")
     first = text.splitlines()[0]
     assert first.startswith("- r.m.s. roll: expected +1.0 % at 0.1, +2.0 % at 0.5 (fill)")
-    assert "distinguishable from zero at fill 0.1." in first and "The expected effect grows" in first
-    assert text.splitlines()[-1] == ("- Largest gap between the expected value (linear tyre) and the ensemble mean, "
+    assert "distinguishable from zero at fill 0.1." in first and "The size of the expected effect grows" in first
+    assert text.splitlines()[-2] == ("- Largest gap between the expected value (linear tyre) and the ensemble mean, "
                                      "per fill: 0.1: 0.5 pp (r.m.s. dyn. tyre load; wheel off the ground 3.00 % of "
                                      "the time); 0.5: 0.5 pp (r.m.s. dyn. tyre load; wheel off the ground 3.00 % of "
                                      "the time).")
+    assert text.splitlines()[-1] == ("- Time with a wheel off the ground, slosh on, worse side: 0.1: 2.00 % (linear "
+                                     "Gaussian estimate) against 3.00 [2.70, 3.30] % (ensemble); 0.5: 2.00 % (linear "
+                                     "Gaussian estimate) against 3.00 [2.70, 3.30] % (ensemble).")
+
+
+def test_trend_names_zero_and_sign_changes():
+    assert findings._trend([1e-12, -1e-11, 0.0], [0.1, 0.5, 0.9]).startswith("The expected effect is zero")
+    assert findings._trend([-0.016, -0.029, 0.035], [0.1, 0.5, 0.9]) == (
+        "The size of the expected effect grows with the fill (the liquid mass), changing sign between 0.5 and 0.9.")
+    assert findings._trend([0.009, 0.076, -0.013], [0.1, 0.5, 0.9]) == (
+        "The size of the expected effect does not grow with the fill (the liquid mass), changing sign between 0.5 "
+        "and 0.9.")
 
 
 def test_round_off_is_not_an_effect():

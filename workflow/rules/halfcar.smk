@@ -108,7 +108,7 @@ rule expected_halfcar:
     params:
         source=lambda w: halfcar_source(w.source),
         fills=config["halfcar"]["fills"],
-        duration=config["halfcar"]["duration"],
+        record_duration=config["halfcar"]["ensemble"]["duration"],
         gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
         fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
         vehicle=config["halfcar"]["vehicle"],
@@ -156,6 +156,7 @@ rule ensemble_gather:
             f"results/halfcar/ensemble/{w.source}/batch_{b}.nc"
             for b in range(config["halfcar"]["ensemble"]["batches"])
         ],
+        parameters="results/parameters/{source}.nc",
     output:
         "results/halfcar/{source}_ensemble.nc",
     log:

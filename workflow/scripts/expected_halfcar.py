@@ -9,7 +9,8 @@ from sloshride.tank import Tank
 from sloshride.vehicle import halfcar
 
 #: The halfcar config keys this job reads (rule expected_halfcar passes each as its own param).
-SETTINGS = ("fills", "duration", "gravity_roll_stiffness", "fixed_liquid_inertia", "vehicle", "expected_speeds")
+SETTINGS = ("fills", "record_duration", "gravity_roll_stiffness", "fixed_liquid_inertia", "vehicle",
+            "expected_speeds")
 
 
 def main(parameters: str, out: dict, *, name: str, source: dict, settings: dict, roads: dict, tank: dict,
@@ -26,7 +27,7 @@ def main(parameters: str, out: dict, *, name: str, source: dict, settings: dict,
         return ride.select_parameters(params, method=source["method"], fills=fills, tank=tank_,
                                       allow_flagged=source["allow_flagged"], source=name)
 
-    ds = expected.expected_dataset(select(settings["fills"]), roads=roads, duration=settings["duration"],
+    ds = expected.expected_dataset(select(settings["fills"]), roads=roads, duration=settings["record_duration"],
                                    attrs=attrs, **common)
     fills = expected.grid_fills(params, method=source["method"], fills=grid_fills,
                                 allow_flagged=source["allow_flagged"])

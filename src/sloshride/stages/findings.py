@@ -227,12 +227,10 @@ def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: 
     for name, label in RANDOM_ROAD:
         ev = [float(e[name].sel(fill=f)) for f in fills]
         stat = q[name]
-        grows = all(abs(b) > abs(a) for a, b in itertools.pairwise(ev))
         distinct = [f"{f:g}" for f in fills if _distinct(stat.sel(fill=f)) == "yes"]
         lines.append(f"- {label}: expected {_fill_list(ev, fills)} (fill); ensemble "
                      f"{', '.join(_ci(stat.sel(fill=f)) for f in fills)}; distinguishable from zero at fill "
-                     f"{', '.join(distinct) if distinct else 'none'}. The expected effect "
-                     f"{'grows' if grows else 'does not grow'} in size with the fill (the liquid mass).")
+                     f"{', '.join(distinct) if distinct else 'none'}. {_trend(ev, fills)}")
     gaps = []
     for f in fills:
         worst = max(RANDOM_ROAD, key=lambda r: abs(float(e[r[0]].sel(fill=f))
@@ -243,7 +241,32 @@ def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: 
                     "time)")
     lines.append(f"- Largest gap between the expected value (linear tyre) and the ensemble mean, per fill: "
                  f"{'; '.join(gaps)}.")
+    lifted = []
+    for f in fills:
+        side = max(("left", "right"), key=lambda s: float(q[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1,
+                                                                                      statistic="mean")))
+        est = max(float(e[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1)) for s in ("left", "right"))
+        if est > 0 or float(q[f"tyre_lift_off_{side}"].sel(fill=f, slosh=1, statistic="mean")) > 0:
+            lifted.append(f"{f:g}: {100 * est:.2f} % (linear Gaussian estimate) against "
+                          f"{_bracket(q[f'tyre_lift_off_{side}'].sel(fill=f, slosh=1), 100.0)} % (ensemble)")
+    if lifted:
+        lines.append("- Time with a wheel off the ground, slosh on, worse side: " + "; ".join(lifted) + ".")
     return "\n".join(lines)
+
+
+#: Expected slosh changes below this are zero to the quadrature's accuracy (spectral.QUADRATURE_RTOL).
+ZERO_CHANGE = 1e-6
+
+
+def _trend(values: Sequence[float], fills: Sequence[float]) -> str:
+    """Whether the size of the expected effect grows with the fill (the liquid mass), and where it changes sign."""
+    if all(abs(v) <= ZERO_CHANGE for v in values):
+        return "The expected effect is zero at every fill (within the quadrature's accuracy)."
+    grows = all(abs(b) > abs(a) for a, b in itertools.pairwise(values))
+    flips = [f"{a:g} and {b:g}" for (va, a), (vb, b) in itertools.pairwise(zip(values, fills)) if va * vb < 0]
+    sign = f", changing sign between {', '.join(flips)}" if flips else ""
+    verb = "grows" if grows else "does not grow"
+    return f"The size of the expected effect {verb} with the fill (the liquid mass){sign}."
 
 
 #: Models of ``ride_metrics.nc`` that are CFD references, not models judged against them.
