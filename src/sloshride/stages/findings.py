@@ -246,7 +246,7 @@ def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: 
         side = max(("left", "right"), key=lambda s: float(q[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1,
                                                                                       statistic="mean")))
         est = max(float(e[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1)) for s in ("left", "right"))
-        if est > 0 or float(q[f"tyre_lift_off_{side}"].sel(fill=f, slosh=1, statistic="mean")) > 0:
+        if max(est, float(q[f"tyre_lift_off_{side}"].sel(fill=f, slosh=1, statistic="mean"))) >= 5e-5:  # 0.01 %
             lifted.append(f"{f:g}: {100 * est:.2f} % (linear Gaussian estimate) against "
                           f"{_bracket(q[f'tyre_lift_off_{side}'].sel(fill=f, slosh=1), 100.0)} % (ensemble)")
     if lifted:
