@@ -60,6 +60,9 @@ def test_curves_and_grid_fills(params):
                                source="paper_table4")
     curves = expected.curves_dataset(p, roads=ROADS, speeds=[1.4, 3.0], **COMMON)
     assert curves.roll_angle_rms.dims == ("road", "fill", "speed", "slosh")
+    assert curves.equivalent_natural_frequency.dims == ("fill",)
+    one = expected.curves_dataset(p, roads={"iso_E": ROADS["iso_E"]}, speeds=[1.4], **COMMON)  # one ISO road
+    assert one.roll_angle_rms.dims == ("road", "fill", "speed", "slosh") and list(one.road.values) == ["iso_E"]
     ds = expected.expected_dataset(p, roads=ROADS, duration=20.0, **COMMON)
     for name in ("roll_angle_rms", "tyre_load_dynamic_rms", "roll_acceleration_we_rms_slosh_change"):
         np.testing.assert_allclose(curves[name].sel(speed=1.4), ds[name].transpose("road", ...),

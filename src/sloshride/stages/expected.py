@@ -163,9 +163,11 @@ def curves_dataset(params: xr.Dataset, *, tank: Tank, vehicle: halfcar.VehiclePa
     maps = [speed_map(params, tank=tank, vehicle=vehicle, road_class=spec["class"], coherence=spec["coherence"],
                       speeds=speeds, gravity_roll_stiffness=gravity_roll_stiffness,
                       fixed_liquid_inertia=fixed_liquid_inertia, attrs=attrs).drop_attrs(deep=False)
-            for spec in named.values()]
-    ds = xr.concat(maps, dim=xr.DataArray(list(named), dims="road", attrs={"long_name": "road profile"}),
-                   data_vars="different", coords="minimal", compat="equals")
+            .expand_dims(road=[name]) for name, spec in named.items()]
+    ds = xr.concat(maps, dim="road")
+    for name in [n for n in ds.data_vars if n.startswith("equivalent_")]:  # per fill, the same on every road
+        ds[name] = ds[name].isel(road=0, drop=True)
+    ds["road"].attrs["long_name"] = "road profile"
     ds.attrs.update(dict(attrs), method=METHOD, tyre_contact="linear")
     return ds
 
