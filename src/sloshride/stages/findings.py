@@ -177,8 +177,9 @@ RANDOM_ROAD = (("roll_angle_rms_slosh_change", "r.m.s. roll"),
 
 
 def _bracket(stat: xr.DataArray, scale: float = 1.0, fmt: str = ".2f") -> str:
-    """``mean [low, high]`` of an ensemble statistic, times `scale`."""
-    m, lo, hi = (scale * float(stat.sel(statistic=k)) for k in ("mean", "ci_low", "ci_high"))
+    """``mean [low, high]`` of an ensemble statistic, times `scale` (no minus sign on a rounded zero)."""
+    digits = int(fmt.rstrip("f").split(".")[-1])
+    m, lo, hi = (round(scale * float(stat.sel(statistic=k)), digits) + 0.0 for k in ("mean", "ci_low", "ci_high"))
     return f"{m:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
 
 
@@ -187,10 +188,15 @@ def _ci(stat: xr.DataArray) -> str:
     return _bracket(stat, 100.0, "+.1f").replace(" [", " % [", 1)
 
 
+#: Slosh changes within this of zero are round-off: the slosh off and on systems are solved separately, so a
+#: quantity the slosh cannot change (the heave of the symmetric car) differs by about 1e-15 between them.
+ROUND_OFF_CHANGE = 1e-9
+
+
 def _distinct(stat: xr.DataArray) -> str:
-    """Whether the 95 % interval of an ensemble statistic excludes zero."""
+    """Whether the 95 % interval of an ensemble slosh change excludes zero (by more than round-off)."""
     lo, hi = float(stat.sel(statistic="ci_low")), float(stat.sel(statistic="ci_high"))
-    return "yes" if lo > 0 or hi < 0 else "no"
+    return "yes" if lo > ROUND_OFF_CHANGE or hi < -ROUND_OFF_CHANGE else "no"
 
 
 def random_road_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
@@ -203,8 +209,9 @@ def random_road_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
             for name, label in RANDOM_ROAD:
                 e = float(expected[name].sel(road=road, fill=fill))
                 stat = ensemble[name].sel(road=road, fill=fill)
-                rows.append([str(road), f"{fill:g}", label, _pct(e), _ci(stat), _distinct(stat),
-                             f"{100 * (e - float(stat.sel(statistic='mean'))):+.1f}"])
+                gap = round(100 * (e - float(stat.sel(statistic="mean"))), 1) + 0.0
+                rows.append([str(road), f"{fill:g}", label, _pct(round(e, 3) + 0.0), _ci(stat), _distinct(stat),
+                             f"{gap:+.1f}"])
     n, t = ensemble.attrs.get("n_records", "?"), ensemble.attrs.get("record_duration", "?")
     return _table(["road", "fill", "slosh change of", "expected (linear tyre, exact)",
                    f"ensemble mean [95 % CI] ({n} records{'' if t == '?' else f' of {t} s'})",
@@ -239,7 +246,7 @@ def lift_off_table(expected: xr.Dataset, ensemble: xr.Dataset) -> str:
 
 
 def _fill_list(values: Sequence[float], fills: Sequence[float]) -> str:
-    return ", ".join(f"{_pct(v)} at {f:g}" for v, f in zip(values, fills))
+    return ", ".join(f"{_pct(round(v, 3) + 0.0)} at {f:g}" for v, f in zip(values, fills))
 
 
 def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: str) -> str:
@@ -251,12 +258,10 @@ def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: 
     for name, label in RANDOM_ROAD:
         ev = [float(e[name].sel(fill=f)) for f in fills]
         stat = q[name]
-        grows = all(abs(b) > abs(a) for a, b in itertools.pairwise(ev))
         distinct = [f"{f:g}" for f in fills if _distinct(stat.sel(fill=f)) == "yes"]
         lines.append(f"- {label}: expected {_fill_list(ev, fills)} (fill); ensemble "
                      f"{', '.join(_ci(stat.sel(fill=f)) for f in fills)}; distinguishable from zero at fill "
-                     f"{', '.join(distinct) if distinct else 'none'}. The expected effect "
-                     f"{'grows' if grows else 'does not grow'} in size with the fill (the liquid mass).")
+                     f"{', '.join(distinct) if distinct else 'none'}. {_trend(ev, fills)}")
     gaps = []
     for f in fills:
         worst = max(RANDOM_ROAD, key=lambda r: abs(float(e[r[0]].sel(fill=f))
@@ -267,7 +272,32 @@ def random_road_conclusion(expected: xr.Dataset, ensemble: xr.Dataset, *, road: 
                     "time)")
     lines.append(f"- Largest gap between the expected value (linear tyre) and the ensemble mean, per fill: "
                  f"{'; '.join(gaps)}.")
+    lifted = []
+    for f in fills:
+        side = max(("left", "right"), key=lambda s: float(q[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1,
+                                                                                      statistic="mean")))
+        est = max(float(e[f"tyre_lift_off_{s}"].sel(fill=f, slosh=1)) for s in ("left", "right"))
+        if max(est, float(q[f"tyre_lift_off_{side}"].sel(fill=f, slosh=1, statistic="mean"))) >= 5e-5:  # 0.01 %
+            lifted.append(f"{f:g}: {100 * est:.2f} % (linear Gaussian estimate) against "
+                          f"{_bracket(q[f'tyre_lift_off_{side}'].sel(fill=f, slosh=1), 100.0)} % (ensemble)")
+    if lifted:
+        lines.append("- Time with a wheel off the ground, slosh on, worse side: " + "; ".join(lifted) + ".")
     return "\n".join(lines)
+
+
+#: Expected slosh changes below this are zero to the quadrature's accuracy (spectral.QUADRATURE_RTOL).
+ZERO_CHANGE = 1e-6
+
+
+def _trend(values: Sequence[float], fills: Sequence[float]) -> str:
+    """Whether the size of the expected effect grows with the fill (the liquid mass), and where it changes sign."""
+    if all(abs(v) <= ZERO_CHANGE for v in values):
+        return "The expected effect is zero at every fill (within the quadrature's accuracy)."
+    grows = all(abs(b) > abs(a) for a, b in itertools.pairwise(values))
+    flips = [f"{a:g} and {b:g}" for (va, a), (vb, b) in itertools.pairwise(zip(values, fills)) if va * vb < 0]
+    sign = f", changing sign between {', '.join(flips)}" if flips else ""
+    verb = "grows" if grows else "does not grow"
+    return f"The size of the expected effect {verb} with the fill (the liquid mass){sign}."
 
 
 #: Models of ``ride_metrics.nc`` that are CFD references, not models judged against them.
