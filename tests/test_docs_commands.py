@@ -6,8 +6,10 @@ command are skipped): ``python -m sloshride...``, ``sloshride <subcommand>`` and
 be found (``importlib.util.find_spec``) and answer ``--help`` with exit status 0, and every ``--option`` the docs
 pass it must be in that help; a ``sloshride`` subcommand is checked as ``python -m sloshride.cli <subcommand>
 --help`` (this tree's code, not an installed script). Snakemake targets must be target rules of this Snakefile
-with config.yaml, ``--forcerun`` names rules, ``--profile``/``--workflow-profile`` name profile directories and
-``--config`` keys are config keys (one ``--list-target-rules`` and one ``--list-rules`` run for all of them).
+with config.yaml and a file target (a path) must be known to one dry run (``snakemake -n`` of all of them at
+once), ``--forcerun`` names rules, ``--profile``/``--workflow-profile`` name profile directories and ``--config``
+keys are config keys (one ``--list-target-rules`` and one ``--list-rules`` run for all of them). Placeholders
+(``...``, ``FILE...``) are skipped.
 """
 
 from __future__ import annotations
@@ -97,7 +99,7 @@ def _snakemake_arguments(words: tuple[str, ...]) -> dict[str, list[str]]:
                 out["profiles"].append(words[i + 1])
             i += 2
             continue
-        if not w.startswith("-"):
+        if not w.startswith("-") and not w.endswith("..."):  # "...": a placeholder
             out["targets"].append(w)
         i += 1
     return out
@@ -132,16 +134,23 @@ def test_documented_cli_subcommands_exist(command):
 
 def test_documented_snakemake_targets_rules_profiles_and_config_keys_exist():
     schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
-    problems = []
+    problems, files = [], {}
     for page, words in COMMANDS:
         if words[0] != "snakemake":
             continue
         args = _snakemake_arguments(words)
-        bad = ([f"target {t!r}" for t in args["targets"] if t not in _snakemake_list("--list-target-rules")]
+        files.update((t, f"{page}: `{shlex.join(words)}`") for t in args["targets"] if "/" in t)
+        bad = ([f"target {t!r}" for t in args["targets"]
+                if "/" not in t and t not in _snakemake_list("--list-target-rules")]
                + [f"rule {r!r}" for r in args["forcerun"] if r not in _snakemake_list("--list-rules")]
                + [f"profile {p!r}" for p in args["profiles"] if not (ROOT / p / "config.yaml").is_file()]
                + [f"config key {k!r}" for k in args["config"] if k not in schema["properties"]])
         problems += [f"{page}: `{shlex.join(words)}`: {b}" for b in bad]
+    if files:  # file targets: one dry run for all of them
+        proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", *files], cwd=ROOT, capture_output=True,
+                              text=True, timeout=300, check=False)
+        if proc.returncode != 0:
+            problems.append(f"dry run of the file targets {sorted(files.values())} failed: {proc.stderr[-2000:]}")
     assert not problems, "\n".join(problems)
 
 
@@ -149,6 +158,6 @@ def test_snakemake_arguments_are_told_apart():
     line = ("snakemake", "-j2", "--quiet", "--config", "dataset=paper", "--forcerun", "sweep_batch", "sweep")
     assert _snakemake_arguments(line) == {"targets": [], "forcerun": ["sweep_batch", "sweep"], "profiles": [],
                                           "config": ["dataset"]}
-    line = ("snakemake", "--profile", "workflow/profiles/slurm", "--report", "report.html", "all", "sweep")
+    line = ("snakemake", "--profile", "workflow/profiles/slurm", "--report", "report.html", "all", "sweep", "...")
     assert _snakemake_arguments(line) == {"targets": ["all", "sweep"], "forcerun": [],
                                           "profiles": ["workflow/profiles/slurm"], "config": []}
