@@ -85,3 +85,12 @@ def test_gather_needs_every_seed_once():
     assert list(gathered.seed.values) == [1, 2, 3, 4, 5]
     with pytest.raises(ValueError, match="expected 1 .. 5 once each"):
         ensemble.gather([rec.isel(seed=[0, 1])], seeds=5)
+
+
+def test_diverged_records_are_counted_and_left_out():
+    rec = records()
+    rec["roll_angle_rms"][1, 0, 1, 0, 1] = np.inf  # seed 2 rolls over with the stage tyre, fill 0.1, slosh on
+    st = ensemble.statistics(rec, attrs={})
+    assert int(st.diverged_records.sel(fill=0.1, road="iso_E", slosh=1)) == 1
+    assert int(st.diverged_records.sum()) == 1
+    assert np.isfinite(st.roll_angle_rms).all() and np.isfinite(st.roll_angle_rms_slosh_change).all()

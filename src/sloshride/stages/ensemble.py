@@ -114,10 +114,13 @@ def two_level(linear: np.ndarray, stage: np.ndarray) -> tuple[np.ndarray, np.nda
     lifts) has a small variance. Influence ``psi_i = c_N (x_lin,i - mean_N) + c_n (N / n) [i in n] (d_i - mean_n(d))``
     with ``c_k = sqrt(k / (k - 1))`` (the unbiased sample variances), so ``var(m) = sum psi_i^2 / N^2`` (exact for
     the mean). With n = N it is the plain mean of `stage`.
-    Records where `linear` is NaN (no value in that record) are dropped from both levels.
+    Records where `linear` is NaN (no value in that record) are dropped from both levels, non-finite values
+    (a diverged record: a roll-over) from their level.
     """
     lin = np.asarray(linear, dtype=float)
+    lin = np.where(np.isfinite(lin), lin, np.nan)
     d = np.asarray(stage, dtype=float) - lin
+    d = np.where(np.isfinite(d), d, np.nan)  # a diverged record (inf) is left out: counted by statistics()
     big, small = np.isfinite(lin), np.isfinite(d)
     n_big, n_small = big.sum(axis=0), small.sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
@@ -194,7 +197,13 @@ def statistics(records: xr.Dataset, *, attrs: Mapping) -> xr.Dataset:
         ("fill", "road"), spread.transpose("fill", "road").values,
         {"units": "1", "long_name": "standard deviation of one record's slosh change of r.m.s. roll, linear tyre "
                                     "(the spread of a single record)"})
-    n_stage = int(np.isfinite(records.roll_angle_rms.sel(tyre="stage")).any(["road", "fill", "slosh"]).sum())
+    stage = records.roll_angle_rms.sel(tyre="stage")
+    out["diverged_records"] = (
+        ("fill", "road", "slosh"), np.isinf(stage).sum("seed").transpose("fill", "road", "slosh").values,
+        {"units": "1", "long_name": "records with the stage's tyre law whose roll diverged (a wheel off the ground "
+                                    "and the weight's roll moment exceed the remaining roll stiffness: roll-over "
+                                    "of the linearised half-car); left out of every mean"})
+    n_stage = int(np.isfinite(stage).any(["road", "fill", "slosh"]).sum())
     out.attrs.update(n_records=records.seed.size, n_records_stage_tyre=n_stage, ci_method=CI_METHOD,
                      confidence=CONFIDENCE)
     return out
