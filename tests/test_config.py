@@ -26,7 +26,7 @@ def test_shipped_and_test_configs_are_valid():
     (lambda c: c["fills"].__setitem__(0, 0.0), r"fills\[0\] = 0.0"),
     (lambda c: c["tank"].__setitem__("radius", -0.3), r"tank.radius = -0.3"),
     (lambda c: c.__setitem__("colour", "red"), r"'colour' was unexpected"),
-    (lambda c: c["tank"].__setitem__("radiuss", 1), r"tank: .*'radiuss' was unexpected.*Known keys here: density"),
+    (lambda c: c["tank"].__setitem__("radiuss", 1), r"tank: .*'radiuss' was unexpected.*Known keys here: .*density"),
     (lambda c: c["fit"].__setitem__("loss", "lar"), r"fit.loss = 'lar': 'lar' is not one of"),
     (lambda c: c.__setitem__("dataset", "nope"), r"dataset = 'nope' is not a key of datasets; allowed: paper"),
     (lambda c: c["fit"].__setitem__("excitation", "harmonic"), r"fit.excitation = 'harmonic' must name a step"),

@@ -24,6 +24,8 @@ from typing import TYPE_CHECKING, TypeVar
 
 import yaml
 
+from sloshride import section
+
 if TYPE_CHECKING:
     import jsonschema
 
@@ -241,6 +243,7 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
     problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
         config, source)
+    problems += section.config_checks(config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

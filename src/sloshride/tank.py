@@ -13,9 +13,12 @@ angle ``theta = 2 acos((R - H) / R)`` for depth ``H``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+from sloshride import section as sections
 
 
 def check_fill(fill: ArrayLike, *, closed: bool = True, name: str = "fill") -> np.ndarray:
@@ -116,38 +119,76 @@ def polar_moment_about_bottom(fill: ArrayLike, radius: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Tank:
-    """A horizontal circular cylinder: radius and length in m, liquid density in kg/m^3."""
+    """A horizontal cylinder: radius and length in m, liquid density in kg/m^3.
+
+    The section is circular (of `radius`) unless `shape` names another one of :mod:`sloshride.section`
+    (``width``, ``height``, ``corner_radius``, ``vertices`` as in config ``tank.*``; ``compartments`` are
+    wall positions, m). ``None`` (the default of every section key here) is the circular section; the
+    config's defaults are in the schema. For another shape the geometry methods use :attr:`section` and
+    `radius` is not used by them.
+    """
 
     radius: float
     length: float
     density: float
+    shape: str | None = None
+    width: float | None = None
+    height: float | None = None
+    corner_radius: float | None = None
+    vertices: list | None = None
+    compartments: list | None = None
 
     def __post_init__(self) -> None:
         for name in ("radius", "length", "density"):
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"tank.{name} must be a positive number, got {value!r}")
+        if not self.circular:
+            _ = self.section  # validates the section keys (errors name tank.<key>)
+
+    @property
+    def circular(self) -> bool:
+        """True for the circular section without compartments (the closed forms of this module apply)."""
+        return (self.shape or "circular") == "circular" and not self.compartments
+
+    @cached_property
+    def section(self) -> sections.Section:
+        """The cross-section (:mod:`sloshride.section`) built from the section keys."""
+        keys = {k: getattr(self, k) for k in sections.SECTION_KEYS}
+        return sections.from_config({**keys, "shape": self.shape or "circular"})
 
     def depth(self, fill: ArrayLike) -> np.ndarray:
         """Liquid depth in m."""
+        if not self.circular:
+            return check_fill(fill) * self.section.height
         return depth(fill, self.radius)
 
     def liquid_mass(self, fill: ArrayLike) -> np.ndarray:
         """Liquid mass in kg."""
+        if not self.circular:
+            return self.density * self.length * self.section.liquid_area(check_fill(fill))
         return liquid_mass(fill, self.radius, self.length, self.density)
 
     def fill_from_mass(self, mass: ArrayLike) -> np.ndarray:
         """Fill fraction holding the liquid `mass` (kg)."""
+        if not self.circular:
+            return self.section.fill_from_area(np.asarray(mass, dtype=float) / (self.density * self.length))
         return fill_from_area(np.asarray(mass, dtype=float) / (self.density * self.length), self.radius)
 
     def centroid_height(self, fill: ArrayLike) -> np.ndarray:
         """Liquid centre-of-mass height above the bottom, m."""
+        if not self.circular:
+            return self.section.centroid_height(check_fill(fill))
         return centroid_height(fill, self.radius)
 
     def free_surface_width(self, fill: ArrayLike) -> np.ndarray:
         """Free-surface width, m."""
+        if not self.circular:
+            return self.section.free_surface_width(check_fill(fill))
         return free_surface_width(fill, self.radius)
 
     def rigid_roll_inertia(self, fill: ArrayLike) -> np.ndarray:
         """Roll inertia of the liquid frozen as a rigid body, about the tank bottom, kg m^2."""
+        if not self.circular:
+            return self.density * self.length * self.section.polar_moment_about_bottom(check_fill(fill))
         return self.density * self.length * polar_moment_about_bottom(fill, self.radius)

@@ -9,6 +9,31 @@ $defs:
     exclusiveMinimum: 0
     exclusiveMaximum: 1
     description: fill level as a fraction, liquid depth / tank diameter, strictly between 0 and 1
+  section_shape:
+    enum: [circular, elliptical, rounded_rectangle, polygon]
+    default: circular
+    description: >-
+      tank cross-section (docs/model/sections.md): circular (radius), elliptical (width, height: the axes,
+      semi-axes width/2 and height/2), rounded_rectangle (width, height, corner_radius) or polygon (vertices)
+  section_width: {$ref: "#/$defs/positive", description: "section width (lateral), m; elliptical and rounded_rectangle"}
+  section_height: {$ref: "#/$defs/positive", description: "section height, m; elliptical and rounded_rectangle"}
+  section_corner_radius: {type: number, minimum: 0,
+                          description: "corner radius of a rounded_rectangle, m, at most min(width, height)/2"}
+  section_vertices:
+    type: array
+    minItems: 3
+    items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+    description: >-
+      polygon section: vertices [y, z] in m in the tank frame (y lateral from the vertical through the bottom
+      centre O, z up; the lowest vertex at z = 0), either orientation, not self-intersecting
+  section_compartments:
+    type: array
+    items: {type: number}
+    uniqueItems: true
+    default: []
+    description: >-
+      lateral positions y (m, increasing) of vertical longitudinal walls splitting the section into chambers
+      filled to the same depth, each sloshing on its own; every wall inside the section
   positive:
     type: number
     exclusiveMinimum: 0
@@ -157,6 +182,12 @@ properties:
       radius: {$ref: "#/$defs/positive", description: "tank cross-section radius R, m", default: 0.3}
       length: {$ref: "#/$defs/positive", description: "tank length L, m", default: 1.0}
       density: {$ref: "#/$defs/positive", description: "liquid density, kg/m^3", default: 1000.0}
+      shape: {$ref: "#/$defs/section_shape"}
+      width: {$ref: "#/$defs/section_width"}
+      height: {$ref: "#/$defs/section_height"}
+      corner_radius: {$ref: "#/$defs/section_corner_radius"}
+      vertices: {$ref: "#/$defs/section_vertices"}
+      compartments: {$ref: "#/$defs/section_compartments"}
   fills:
     type: array
     description: fill levels simulated and identified, fractions in (0, 1)
@@ -382,6 +413,58 @@ properties:
             road: {type: string, description: "a key of roads"}
             speed: {$ref: "#/$defs/positive", description: "travel speed, m/s"}
             seed: {type: integer, minimum: 0, description: "overrides the road's seed"}
+  shapes:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >-
+      shape comparison (results/shapes/comparison.nc): tank cross-sections compared at the capacity and length
+      of `tank`, from linear theory (sloshride.theory.section_fem) and the exact geometry (sloshride.section)
+    properties:
+      fills:
+        type: array
+        items: {$ref: "#/$defs/fill"}
+        minItems: 1
+        uniqueItems: true
+        default: [0.1, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.9]
+        description: fills compared (liquid depth / section height)
+      resolution:
+        type: integer
+        minimum: 2
+        maximum: 64
+        default: 12
+        description: >-
+          finite elements per section height of the liquid mesh before the refinement toward the contact
+          points (docs/model/sections.md, convergence table)
+      sections:
+        type: object
+        description: >-
+          sections compared, by name; each takes the section keys of `tank` (shape, radius, width, height,
+          corner_radius, vertices, compartments; circular without radius: radius 1) and equal_area
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        minProperties: 1
+        default:
+          circular: {shape: circular}
+          elliptical: {shape: elliptical, width: 1.6, height: 1.0}
+          rounded_rectangle: {shape: rounded_rectangle, width: 1.6, height: 1.0, corner_radius: 0.25}
+          circular_compartments: {shape: circular, compartments: [0.0]}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            shape: {$ref: "#/$defs/section_shape"}
+            radius: {$ref: "#/$defs/positive", description: "circle radius, m (or a proportion with equal_area)"}
+            width: {$ref: "#/$defs/section_width"}
+            height: {$ref: "#/$defs/section_height"}
+            corner_radius: {$ref: "#/$defs/section_corner_radius"}
+            vertices: {$ref: "#/$defs/section_vertices"}
+            compartments: {$ref: "#/$defs/section_compartments"}
+            equal_area:
+              type: boolean
+              default: true
+              description: >-
+                scale the section (its lengths and wall positions, about O) to the cross-section area of `tank`:
+                the dimensions then give only the proportions
   theory:
     type: object
     additionalProperties: false
