@@ -140,7 +140,8 @@ def clip(pieces: Sequence, u: ArrayLike, c: float) -> tuple[list, list[Line]]:
     for i, piece in enumerate(kept):
         closed.append(piece)
         nxt = kept[(i + 1) % len(kept)]
-        if piece.end != nxt.start:
+        gap = np.subtract(piece.end, nxt.start)
+        if np.any(np.abs(gap) > 64 * np.finfo(float).eps * (1 + np.abs(piece.end))):  # not a rounding gap
             chords.append(Line(piece.end, nxt.start))
             closed.append(chords[-1])
     return closed, chords
@@ -266,15 +267,16 @@ class Section:
     # -- level liquid ---------------------------------------------------------------------------------
     def liquid(self, fill: float) -> list[Chamber]:
         """Liquid of every chamber at `fill` (depth / height), surface level ``z = fill * height``."""
-        level = float(fill) * self.height
-        u = self._reference_normal([0.0, 1.0])
-        out = []
-        for pieces in self.chambers():
-            clipped, chords = clip(pieces, u, level) if 0 < fill < 1 else (pieces if fill else [], [])
-            # a chord runs right to left (counter-clockwise, liquid below): [y_end, y_start] = [left, right]
-            ys = np.array([[p.end[0], p.start[0]] for p in chords]).reshape(-1, 2) * self.scale[0]
-            out.append(Chamber(_region(clipped, np.asarray(self.scale)), ys))
-        return out
+        return [self.chamber_liquid(pieces, fill) for pieces in self.chambers()]
+
+    def chamber_liquid(self, pieces: Sequence, fill: float) -> Chamber:
+        """Liquid of the chamber outline `pieces` (reference coordinates, :meth:`chambers`) at `fill`."""
+        level = float(fill) * self.height / self.scale[1]
+        u = np.array([0.0, 1.0])
+        clipped, chords = clip(pieces, u, level) if 0 < fill < 1 else (list(pieces) if fill else [], [])
+        # a chord runs right to left (counter-clockwise, liquid below): [y_end, y_start] = [left, right]
+        ys = np.array([[p.end[0], p.start[0]] for p in chords]).reshape(-1, 2) * self.scale[0]
+        return Chamber(_region(clipped, np.asarray(self.scale)), ys)
 
     def liquid_area(self, fill: ArrayLike) -> np.ndarray:
         """Liquid cross-section area, m^2."""

@@ -38,6 +38,7 @@ from sloshride import tank as tank_geometry
 from sloshride.results import FILL_ATTRS
 from sloshride.slosh.equivalent import PARAMETERS
 from sloshride.tank import Tank
+from sloshride.theory import section_fem
 from sloshride.theory.fem import (
     DEFAULT_RESOLUTION,
     SYMMETRIES,
@@ -278,8 +279,13 @@ def theory_dataset(fills: Sequence[float] | ArrayLike, tank: Tank, *, n_modes: i
 
 def first_mode_parameters(fills: Sequence[float] | ArrayLike, tank: Tank, *, gravity: float = GRAVITY,
                           resolution: int = DEFAULT_RESOLUTION,
-                          viscosity: float = WATER_VISCOSITY) -> xr.Dataset:
+                          viscosity: float = WATER_VISCOSITY,
+                          section_resolution: int = section_fem.DEFAULT_RESOLUTION) -> xr.Dataset:
     """First-mode equivalent model (shared conventions) over fill, named as in parameter extraction.
+
+    A tank whose section is not the plain circle (``tank.circular`` false) is solved by
+    :func:`sloshride.theory.section_fem.first_mode` (mesh `section_resolution`): h1 from the wall
+    pressure, h0 from the quasi-static moment, not the circular-wall values.
 
     ``natural_frequency`` (rad/s), ``damping_ratio`` (Stokes-layer estimate),
     ``sloshing_mass`` m1 (kg), ``sloshing_height`` h1 = R - g/omega1^2 (m),
@@ -292,6 +298,10 @@ def first_mode_parameters(fills: Sequence[float] | ArrayLike, tank: Tank, *, gra
     f = _check_fills(fills)
     rows = []
     for fill in f:
+        if not tank.circular:  # any other section: finite elements on the liquid domain
+            rows.append(_section_row(tank, fill, gravity=gravity, viscosity=viscosity,
+                                     resolution=section_resolution))
+            continue
         modes = sloshing_modes(fill, tank.radius, n_modes=1, gravity=gravity, resolution=resolution)
         omega = float(modes.natural_frequency[0])
         m1 = float(modes.sloshing_mass_ratio[0] * tank.liquid_mass(fill))
@@ -307,7 +317,18 @@ def first_mode_parameters(fills: Sequence[float] | ArrayLike, tank: Tank, *, gra
         coords={"fill": ("fill", f, FILL_ATTRS)},
     )
     ds.attrs = _provenance(tank, gravity=gravity, resolution=resolution, viscosity=viscosity)
+    if not tank.circular:
+        ds.attrs.update(section_fem.provenance(tank.section, resolution=section_resolution))
     return ds
+
+
+def _section_row(tank: Tank, fill: float, *, gravity: float, viscosity: float, resolution: int) -> tuple:
+    """One row of :func:`first_mode_parameters` from the section finite elements (per unit length -> kg)."""
+    p = section_fem.first_mode(tank.section, fill, gravity=gravity, viscosity=viscosity, resolution=resolution)
+    omega, zeta = p["natural_frequency"], p["damping_ratio"]
+    m1 = tank.density * tank.length * p["sloshing_area"]
+    return (omega, zeta, m1, p["sloshing_height"], m1 * omega**2, 2 * zeta * m1 * omega,
+            tank.density * tank.length * p["liquid_area"] - m1, p["fixed_height"])
 
 
 def _normalised_shapes(modes: SloshModes, y: np.ndarray) -> np.ndarray:

@@ -1,0 +1,107 @@
+"""Sloshing of any section (sloshride.theory.section_fem) against known answers.
+
+Tolerances: the issue's 1e-5 on lambda_1 for the circle (the conformal reference is good to 2.3e-7). For the
+rectangle (right-angle corners, a smooth solution) the error falls like h^4 (factor 16-20 from resolution 48
+to 96); at the default resolution 48 it is at most 3.5e-8 / 3.9e-6 in kappa_1 / kappa_3, 4.4e-8 / 7.0e-6 in
+m_1 / m_3, 2.2e-6 / 2.0e-5 in h_1 / h_3 and 6.8e-7 in the first symmetric kappa (docs/model/sections.md),
+asserted with a factor of about 10; other quantities of the circle likewise (measured error times 10).
+"""
+
+import numpy as np
+import pytest
+
+from sloshride import section
+from sloshride.tank import Tank
+from sloshride.theory import modes, section_fem
+
+G = modes.GRAVITY
+THEORY_FILLS = [round(0.05 * k, 6) for k in range(1, 20)]
+
+
+def _rectangle(width, height, walls=()):
+    return section.polygon([[-width / 2, 0], [width / 2, 0], [width / 2, height], [-width / 2, height]], walls)
+
+
+@pytest.mark.parametrize("fill", THEORY_FILLS)
+def test_circle_against_the_conformal_fem(fill):
+    (chamber, count), = section_fem.section_modes(section.circular(1.0), fill, n_modes=1)
+    reference = modes.sloshing_modes(fill, 1.0, n_modes=1)
+    assert count == 1
+    assert chamber.kappa[0] == pytest.approx(reference.frequency_parameter[0], rel=1e-5)
+    assert chamber.sloshing_mass[0] / chamber.area == pytest.approx(reference.sloshing_mass_ratio[0], rel=2e-4)
+    # the wall pressure passes through the centre: arm = R, so h1 = R - g / omega^2
+    assert chamber.wall_moment[0] / chamber.wall_force[0] == pytest.approx(1.0, rel=1e-5)
+
+
+def test_circle_half_fill_lambda():
+    (chamber, _), = section_fem.section_modes(section.circular(1.0), 0.5, n_modes=1)
+    assert round(float(chamber.kappa[0]), 4) == 1.3557
+
+
+@pytest.mark.parametrize("fill", [0.25, 0.5, 0.75])
+def test_circle_heights_and_damping(fill):
+    p = section_fem.first_mode(section.circular(0.3), fill, gravity=G, viscosity=1e-6)
+    reference = modes.sloshing_modes(fill, 0.3, n_modes=1)
+    assert p["fixed_height"] == pytest.approx(0.3, rel=1e-6)
+    assert p["metacentre_height"] == pytest.approx(0.3, rel=1e-13)
+    assert p["sloshing_height"] == pytest.approx(0.3 - G / p["natural_frequency"] ** 2, rel=1e-5)
+    assert p["damping_ratio"] == pytest.approx(modes.stokes_damping_ratio(reference)[0], rel=3e-3)
+
+
+@pytest.mark.parametrize("depth", [0.1, 0.3, 0.6])
+def test_rectangle_closed_forms(depth):
+    width, height = 1.0, 0.8
+    (chamber, _), = section_fem.section_modes(_rectangle(width, height), depth / height, n_modes=2)
+    n = np.array([1, 3])  # laterally excited: odd n
+    k = n * np.pi / width
+    assert np.all(np.abs(chamber.kappa / (k * np.tanh(k * depth)) - 1) < [5e-7, 5e-5])
+    mass = 8 * width * np.tanh(k * depth) / (depth * n**3 * np.pi**3)
+    assert np.all(np.abs(chamber.sloshing_mass / chamber.area / mass - 1) < [5e-7, 1e-4])
+    # h_n = M/F - g/omega^2 from side-wall and bottom pressure: h - (2/k) tanh(k h / 2)
+    h = depth - 2 / k * np.tanh(k * depth / 2)
+    assert np.all(np.abs(chamber.spring_height / h - 1) < [3e-5, 3e-4])
+    # symmetric (even n) modes are not excited laterally and lie in between
+    assert chamber.symmetric_kappa[0] == pytest.approx(2 * np.pi / width * np.tanh(2 * np.pi / width * depth),
+                                                       rel=1e-5)
+
+
+def test_compartmented_rectangle_is_rectangles_of_the_chamber_widths():
+    width, height, depth = 1.0, 0.8, 0.3
+    walls = (-0.1, 0.2)
+    chambers = section_fem.section_modes(_rectangle(width, height, walls), depth / height, n_modes=1)
+    widths = np.diff([-width / 2, *walls, width / 2])
+    assert [count for _, count in chambers] == [1, 1, 1]
+    for (chamber, _), w in zip(chambers, widths):
+        # the mesh size is fixed by the section height: relative to a chamber of width w the error grows like
+        # (width / w)^4 (measured 9e-7 for w = 0.3)
+        k = np.pi / w
+        assert chamber.kappa[0] == pytest.approx(k * np.tanh(k * depth), rel=1e-5)
+        assert chamber.sloshing_mass[0] == pytest.approx(8 * np.tanh(k * depth) / (w * k**3), rel=1e-5)
+    p = section_fem.first_mode(_rectangle(width, height, walls), depth / height, gravity=G, viscosity=1e-6)
+    k = np.pi / widths.max()
+    assert p["natural_frequency"] == pytest.approx(np.sqrt(G * k * np.tanh(k * depth)), rel=1e-5)
+
+
+def test_mirror_chambers_are_solved_once_and_counted_twice():
+    whole = section_fem.first_mode(section.circular(0.3, [0.0]), 0.5, gravity=G, viscosity=1e-6)
+    (half, count), = section_fem.section_modes(section.circular(0.3, [0.0]), 0.5, n_modes=1)
+    assert count == 2
+    assert whole["sloshing_area"] == 2 * half.sloshing_mass[0]
+    assert whole["liquid_area"] == pytest.approx(np.pi * 0.09 / 2, rel=1e-14)
+
+
+def test_theory_source_for_a_non_circular_tank():
+    tank = Tank(0.3, 1.0, 1000.0, shape="elliptical", width=0.76, height=0.47)
+    p = modes.first_mode_parameters([0.5], tank)
+    mass = float(tank.liquid_mass(0.5))
+    assert float(p.fixed_mass[0] + p.sloshing_mass[0]) == pytest.approx(mass, rel=1e-14)
+    assert p.attrs["section_shape"] == "elliptical"
+    # the circle through the same path gives the circular-wall heights
+    circle = modes.first_mode_parameters([0.5], Tank(0.3, 1.0, 1000.0, shape="circular", compartments=[0.0]))
+    assert float(circle.fixed_height[0]) != pytest.approx(0.3, rel=1e-3)  # walls: no longer through the axis
+
+
+def test_default_circular_tank_is_unchanged():
+    plain = modes.first_mode_parameters([0.3, 0.5], Tank(0.3, 1.0, 1000.0))
+    configured = modes.first_mode_parameters([0.3, 0.5], Tank(0.3, 1.0, 1000.0, shape="circular", compartments=[]))
+    assert plain.identical(configured)
