@@ -105,3 +105,32 @@ def test_default_circular_tank_is_unchanged():
     plain = modes.first_mode_parameters([0.3, 0.5], Tank(0.3, 1.0, 1000.0))
     configured = modes.first_mode_parameters([0.3, 0.5], Tank(0.3, 1.0, 1000.0, shape="circular", compartments=[]))
     assert plain.identical(configured)
+
+
+def test_constrained_identification_uses_the_section_heights():
+    """Synthetic moment of the equivalent model with the elliptical section's theory heights (step 5 m/s^2,
+    0.1 s): the fit tied to the section's wall (a1, z_M) recovers the model; the circular ties cannot."""
+    from sloshride.slosh import equivalent, excitation
+
+    tank = Tank(0.3, 1.0, 1000.0, shape="elliptical", width=0.76, height=0.47)
+    fill = 0.5
+    p = section_fem.first_mode(tank.section, fill, gravity=G, viscosity=1e-6)
+    mass = float(tank.liquid_mass(fill))
+    m1 = tank.density * tank.length * p["sloshing_area"]
+    spec = {"type": "step", "acceleration": 5.0, "duration": 0.1}
+    time = np.arange(0.0, 4.0, 1e-3)
+    accel = excitation.acceleration(spec, time + 0.5e-3)
+    moment = equivalent.moment_response(time, accel, omega=p["natural_frequency"], xi=0.02, m1=m1,
+                                        h1=p["sloshing_height"], m0=mass - m1, h0=p["fixed_height"], g=G,
+                                        hold="zoh")
+    guess = {"natural_frequency": 1.1 * p["natural_frequency"], "damping_ratio": 0.05}
+    kwargs = {"spec": spec, "liquid_mass": mass, "centroid_height": float(tank.centroid_height(fill)),
+              "radius": 0.3, "guess": guess, "g": G}
+    fit, _, _, r2 = equivalent.constrained_method(time, moment, wall=(p["wall_arm"], p["metacentre_height"]),
+                                                  **kwargs)
+    assert fit["sloshing_mass"] == pytest.approx(m1, rel=1e-6)
+    assert fit["natural_frequency"] == pytest.approx(p["natural_frequency"], rel=1e-8)
+    assert fit["fixed_height"] == pytest.approx(p["fixed_height"], rel=1e-6)
+    assert fit["sloshing_height"] == pytest.approx(p["sloshing_height"], rel=1e-6)
+    circular, _, _, r2_circular = equivalent.constrained_method(time, moment, **kwargs)
+    assert r2_circular < r2 and circular["fixed_height"] == 0.3

@@ -158,7 +158,7 @@ HEIGHTS = ("circular", "free")
 def constrained_method(time: np.ndarray, moment: np.ndarray, *, spec: Mapping, liquid_mass: float,
                        centroid_height: float, radius: float, guess: Mapping[str, float],
                        options: Mapping | None = None, min_r2: float = 0.95, g: float = GRAVITY,
-                       max_dt: float = 1e-3, heights: str = "circular"
+                       max_dt: float = 1e-3, heights: str = "circular", wall: tuple[float, float] | None = None
                        ) -> tuple[dict[str, float], dict[str, float], list[str], float]:
     """Fit the equivalent model's simulated moment (from rest at t = 0) to the data.
 
@@ -172,7 +172,10 @@ def constrained_method(time: np.ndarray, moment: np.ndarray, *, spec: Mapping, l
     ``heights="circular"`` imposes what the circular wall implies (wall
     pressure acts through the circle's centre, so the inviscid moment about O
     is R times the lateral force): ``h0 = R`` and ``h1 = R - g / omega^2``;
-    only omega, xi and m1 are fitted. Without it (``"free"``) a nearly undamped
+    only omega, xi and m1 are fitted. For another section `wall` = (a1, z_M) gives the theory's wall-pressure
+    arm ``a1 = h1 + g/omega^2`` and metacentre height ``z_M`` (:func:`sloshride.theory.section_fem.first_mode`),
+    and the ties become ``h1 = a1 - g/omega^2``, ``h0 = (m z_M - m1 a1) / (m - m1)`` (a1 = z_M = R for the
+    circle). Without it (``"free"``) a nearly undamped
     free decay fixes only ``m1 (g + h1 omega^2)`` and the excitation phase only
     ``m0 h0``: the heights trade off against m1 and end on their bounds.
 
@@ -200,7 +203,7 @@ def constrained_method(time: np.ndarray, moment: np.ndarray, *, spec: Mapping, l
     best = None
     starts = (0.1 * radius, radius, 1.8 * radius) if heights == "free" else (None,)
     for h1_start in starts:  # multi-start: the phase makes a free h1 multimodal
-        params = _constrained_start(guess, liquid_mass, radius, h1_start, h0_free, g=g)
+        params = _constrained_start(guess, liquid_mass, radius, h1_start, h0_free, g=g, wall=wall)
         result = lmfit.minimize(lambda p: model(p) - moment, params, method=opts["method"],
                                 max_nfev=opts["max_nfev"], loss=opts["loss"], ftol=opts["ftol"],
                                 xtol=opts["xtol"])
@@ -223,8 +226,9 @@ def constrained_method(time: np.ndarray, moment: np.ndarray, *, spec: Mapping, l
 
 
 def _constrained_start(guess: Mapping[str, float], liquid_mass: float, radius: float, h1: float | None,
-                       h0_free: bool, *, g: float) -> lmfit.Parameters:
-    """Starting parameters; `h1` None ties h1 = R - g/omega^2 and h0 = R (circular wall)."""
+                       h0_free: bool, *, g: float, wall: tuple[float, float] | None = None) -> lmfit.Parameters:
+    """Starting parameters; `h1` None ties h1 = R - g/omega^2 and h0 = R (circular wall), or the ties of
+    the section's `wall` = (a1, z_M) (see :func:`constrained_method`)."""
     params = lmfit.Parameters()
     w0 = float(guess["natural_frequency"])
     params.add("omega", value=w0, min=0.2 * w0, max=5 * w0)
@@ -235,6 +239,10 @@ def _constrained_start(guess: Mapping[str, float], liquid_mass: float, radius: f
     else:
         params.add("h1", value=h1, min=0.0, max=2 * radius)
     params.add("h0", value=radius, min=0.0, max=2 * radius, vary=h0_free)
+    if h1 is None and wall is not None:
+        arm, z_m = (float(v) for v in wall)
+        params["h1"].set(expr=f"{arm!r} - {g!r} / omega**2")
+        params["h0"].set(expr=f"({liquid_mass * z_m!r} - m1 * {arm!r}) / ({liquid_mass!r} - m1)")
     return params
 
 

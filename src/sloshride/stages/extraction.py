@@ -23,6 +23,7 @@ from ..results import TIME_ATTRS, fill_coord, json_attr
 from ..slosh import equivalent, excitation, fitting
 from ..tank import Tank
 from ..theory import modes as theory
+from ..theory import section_fem
 
 log = logging.getLogger(__name__)
 
@@ -238,7 +239,8 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
                 p, se, fl, _ = equivalent.constrained_method(
                     m.time.values, m.values, spec=spec, liquid_mass=mass, centroid_height=hg,
                     radius=tank.radius, guess={"natural_frequency": w, "damping_ratio": -coeffs["B"] / w},
-                    options=options, min_r2=min_r2, max_dt=max_dt, heights=heights)
+                    options=options, min_r2=min_r2, max_dt=max_dt, heights=heights,
+                    wall=None if tank.circular else section_wall(tank, fill))
             else:
                 raise ValueError(f"method {method!r} is not known; allowed: paper, constrained")
             if fl:
@@ -321,3 +323,9 @@ def audit_table(params: xr.Dataset, table4: pd.DataFrame) -> pd.DataFrame:
 def paper_table(path: str) -> pd.DataFrame:
     """Read one of the paper's transcribed tables (``data/paper/*.csv``, '#' comment lines)."""
     return pd.read_csv(path, comment="#")
+
+
+def section_wall(tank: Tank, fill: float) -> tuple[float, float]:
+    """(wall-pressure arm a1, metacentre height z_M) of a non-circular section from linear theory, m."""
+    p = section_fem.first_mode(tank.section, fill, gravity=theory.GRAVITY, viscosity=theory.WATER_VISCOSITY)
+    return p["wall_arm"], p["metacentre_height"]
