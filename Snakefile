@@ -16,6 +16,7 @@ include: "workflow/rules/drain.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/findings.smk"
+include: "workflow/rules/shapes.smk"
 
 
 # The coupled CFD-vehicle reference exists only with a `coupled:` block; its CFD target also needs `cfd:`.
@@ -40,4 +41,5 @@ rule all:
         get_final_outputs()
         + get_validation_outputs()
         + ["results/summary/findings.md"]
+        + ["results/shapes/comparison.nc", "results/shapes/comparison.png"]
         + (coupled_outputs() if "coupled" in config else []),

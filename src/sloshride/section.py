@@ -96,6 +96,8 @@ class Arc:
                 k = np.arange(np.floor((self.t0 - root) / (2 * np.pi)), np.ceil((self.t1 - root) / (2 * np.pi)) + 1)
                 cuts += [r for r in root + 2 * np.pi * k if self.t0 < r < self.t1]
         cuts = np.unique(cuts)
+        cuts = cuts[np.concatenate([[True], np.diff(cuts) > 1e-12])]  # a root at an end point: no sliver arc
+        cuts[-1] = self.t1
         kept = [Arc(self.centre, self.radius, a, b) for a, b in pairwise(cuts)
                 if d + amp * np.cos(0.5 * (a + b) - phi) <= 0]
         merged: list[Arc] = []

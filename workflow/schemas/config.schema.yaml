@@ -430,9 +430,9 @@ properties:
         description: fills compared (liquid depth / section height)
       resolution:
         type: integer
-        minimum: 2
-        maximum: 64
-        default: 12
+        minimum: 24
+        maximum: 96
+        default: 48
         description: >-
           finite elements per section height of the liquid mesh before the refinement toward the contact
           points (docs/model/sections.md, convergence table)

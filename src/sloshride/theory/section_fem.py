@@ -85,7 +85,7 @@ def _boundary(sec: sections.Section, pieces: list, level: float, h: float):
             xy = p.point(np.linspace(p.t0, p.t1, n + 1)[:-1]) * scale[:, None]
         else:
             length = float(np.hypot(*((np.subtract(p.end, p.start)) * scale)))
-            if length == 0:
+            if length <= 1e-12 * sec.height:  # a rounding gap, not a piece
                 continue
             n = max(1, int(np.ceil(length / h)))
             xy = p.point(np.linspace(0, 1, n + 1)[:-1]) * scale[:, None]

@@ -1,0 +1,22 @@
+# Shape comparison: tank cross-sections at the capacity and length of `tank`, from linear theory.
+
+
+rule shapes_comparison:
+    output:
+        data="results/shapes/comparison.nc",
+        figure=report("results/shapes/comparison.png", caption="../report/shapes_comparison.rst", category="Shapes"),
+    log:
+        "logs/shapes_comparison/comparison.log",
+    benchmark:
+        "benchmarks/shapes_comparison/comparison.tsv"
+    resources:
+        runtime=20,
+        mem_mb=1500,
+    params:
+        sections=config["shapes"]["sections"],
+        tank=config["tank"],
+        fills=config["shapes"]["fills"],
+        resolution=config["shapes"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
+    script:
+        "../scripts/shapes_comparison.py"
