@@ -9,7 +9,8 @@ from sloshride.stages import findings
 
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
-    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution"},
+    "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
+                  "shapes"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
                         "coupled-verdict"},
@@ -176,3 +177,14 @@ def test_coupled_resolution_block_reports_the_largest_change_per_variant():
     assert ("- `fine` (cell 6.6 mm, scale 20, motion x 1; bump/fill_0.100, iso_E/fill_0.900): sloshing moment "
             "NRMSE <= 3.00 %, r.m.s. roll -2.00 %, peak abs(LTR) -0.40 %.") in text
     assert "- `probe` (cell 10 mm, scale 20, motion x 1.0001; bump/fill_0.500): sloshing moment NRMSE <= 0.25 %" in text
+
+
+def test_shapes_block_names_the_least_sloshing_section():
+    ds = xr.Dataset(
+        {"natural_frequency": (("shape", "fill"), [[6.0, 7.0], [5.0, 8.0]]),
+         "sloshing_mass_fraction": (("shape", "fill"), [[0.5, 0.2], [0.6, 0.1]]),
+         "section_width": ("shape", [0.6, 0.7]), "section_height": ("shape", [0.6, 0.5])},
+        coords={"shape": ["a", "b"], "fill": [0.25, 0.5]})
+    text = findings.shapes_table(ds)
+    assert "Least sloshing mass: a at 25 %, b at 50 %; lowest first frequency: b at 25 %, a at 50 %." in text
+    assert "| a | 0.600 x 0.600 | 6.000 | 7.000 | 0.500 | 0.200 |" in text

@@ -54,3 +54,6 @@ sweep:
     duration: 2.0
     dt: 0.004
     batches: 1
+
+# the shape comparison at two fills only (the default compares eleven)
+shapes: {fills: [0.25, 0.5]}

@@ -16,6 +16,7 @@ rule findings:
         table4="results/parameters/paper_table4.nc",
         coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),
         resolution=coupled_resolution_file(),
+        shapes="results/shapes/comparison.nc",
     output:
         report(
             "results/summary/findings.md",

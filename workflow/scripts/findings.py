@@ -25,7 +25,8 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         coupled=xr.open_dataset(inputs.coupled[0]) if inputs.coupled else None,
         coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
                           "agreement_peak_ltr": agreement_peak_ltr},
-        resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None)
+        resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None,
+        shapes=xr.open_dataset(inputs.shapes))
     Path(output).write_text(text)
 
 

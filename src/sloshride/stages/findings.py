@@ -346,13 +346,36 @@ def paper_table(table3, table4: xr.Dataset, params: xr.Dataset, theory: xr.Datas
                    "Table 4 h1 (m)", "theory h1 (m)"], rows)
 
 
+#: Fills the shape-comparison block reports (those of them that the comparison has).
+SHAPE_FILLS = (0.25, 0.5, 0.75)
+
+
+def shapes_table(ds: xr.Dataset) -> str:
+    """First natural frequency and sloshing mass fraction of each compared section, and the answer."""
+    fills = [f for f in SHAPE_FILLS if np.any(np.isclose(ds.fill.values, f, rtol=0, atol=1e-9))]
+    q = ds.sel(fill=fills, method="nearest")
+    rows = [[str(name), f"{float(q.section_width.sel(shape=name)):.3f} x {float(q.section_height.sel(shape=name)):.3f}",
+             *[f"{float(q.natural_frequency.sel(shape=name, fill=f)):.3f}" for f in q.fill.values],
+             *[f"{float(q.sloshing_mass_fraction.sel(shape=name, fill=f)):.3f}" for f in q.fill.values]]
+            for name in q.shape.values]
+    pct = [f"{100 * f:g} %" for f in q.fill.values]
+    table = _table(["section", "width x height (m)", *[f"omega1 (rad/s) at {p}" for p in pct],
+                    *[f"m1/m at {p}" for p in pct]], rows)
+    least = [str(q.shape.values[int(np.argmin(q.sloshing_mass_fraction.sel(fill=f).values))]) for f in q.fill.values]
+    lowest = [str(q.shape.values[int(np.argmin(q.natural_frequency.sel(fill=f).values))]) for f in q.fill.values]
+    answer = ("Least sloshing mass: " + ", ".join(f"{n} at {p}" for n, p in zip(least, pct)) +
+              "; lowest first frequency: " + ", ".join(f"{n} at {p}" for n, p in zip(lowest, pct)) + ".")
+    return table + "\n\n" + answer
+
+
 def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr.Dataset], params: xr.Dataset,
                       theory: xr.Dataset, method: str, equivalent: xr.Dataset, bench: xr.Dataset | None,
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
                       table3=None, table4: xr.Dataset | None = None, road_source: str | None = None,
                       road_histories: xr.Dataset | None = None, roads: Mapping[str, Mapping] | None = None,
                       track_width: float | None = None, coupled: xr.Dataset | None = None,
-                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None) -> str:
+                      coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None,
+                      shapes: xr.Dataset | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading."""
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -390,6 +413,9 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
     if table3 is not None and table4 is not None:
         parts += ["## The paper's Tables 3 and 4 beside the identification and theory", "",
                   block("paper-tables", paper_table(table3, table4, params, theory, method=method)), ""]
+    if shapes is not None:
+        parts += ["## Tank cross-sections at equal capacity (linear theory)", "", block("shapes", shapes_table(shapes)),
+                  ""]
     return "\n".join(parts)
 
 
