@@ -191,3 +191,12 @@ def test_config_refuses_a_non_circular_tank_and_bad_comparison_entries():
                                                                                       [0, 1]]}}}}
     with pytest.raises(config.ConfigError, match="shapes.sections.mine.vertices"):
         config.validate(bad, schema)
+
+
+def test_surface_inertia_of_an_off_centre_chamber():
+    w, h = 1.0, 0.6
+    sec = section.polygon([[-w / 2, 0], [w / 2, 0], [w / 2, h], [-w / 2, h]], [0.1])
+    left, right = sec.liquid(0.5)
+    assert left.surface_width == pytest.approx(0.6, rel=16 * EPS)
+    assert left.surface_inertia == pytest.approx(0.6**3 / 12, rel=64 * EPS)
+    assert right.surface_inertia == pytest.approx(0.4**3 / 12, rel=64 * EPS)

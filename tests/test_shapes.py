@@ -32,6 +32,8 @@ def test_comparison_dataset():
     circle = modes.first_mode_parameters([0.5], TANK)
     assert float(ds.natural_frequency.sel(shape="circular", fill=0.5)) == pytest.approx(
         float(circle.natural_frequency[0]), rel=1e-5)
+    assert float(ds.sloshing_mass_fraction.sel(shape="circular", fill=0.5)) == pytest.approx(
+        float(circle.sloshing_mass[0] / TANK.liquid_mass(0.5)), rel=2e-4)
     # a central wall: two half-circles, each narrower, so a higher frequency and a smaller sloshing mass
     split = ds.sel(shape="circular_compartments", fill=0.5)
     whole = ds.sel(shape="circular", fill=0.5)

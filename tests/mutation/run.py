@@ -40,6 +40,9 @@ LIFT = ("tests/test_liftoff.py",)
 ROAD = ("tests/test_road.py",)
 FINDINGS_HALFCAR = ("tests/test_findings.py::test_halfcar_table_reads_the_indicators_it_names",)
 FINDINGS_ROAD = ("tests/test_findings.py::test_road_table_reads_the_record_the_model_and_the_indicators",)
+SECTION = ("tests/test_section.py",)
+SECTION_FEM = ("tests/test_section_fem.py",)
+SHAPES = ("tests/test_shapes.py",)
 MUTATIONS = (
     # --- the eight of issue 12
     Mutation("worse side taken with min", "stages/ride.py",
@@ -182,6 +185,44 @@ MUTATIONS = (
     Mutation("theory damping: omega in place of 2 omega", "theory/modes.py",
              "np.sqrt(nu / (2 * modes.natural_frequency))", "np.sqrt(nu / (modes.natural_frequency))",
              ("tests/test_theory.py",)),
+    # --- issue 24: sections (geometry, section finite elements, shape comparison)
+    Mutation("section arc integral: sine terms with the wrong sign", "section.py",
+             "return coef[:, 0].real * (self.t1 - self.t0) + a @ s - b @ cc",
+             "return coef[:, 0].real * (self.t1 - self.t0) + a @ s + b @ cc", SECTION),
+    Mutation("section Green integrand: int y from dy", "section.py",
+             "0.5 * (y * dz - z * dy), 0.5 * y**2 * dz,", "0.5 * (y * dz - z * dy), -0.5 * y**2 * dy,", SECTION),
+    Mutation("tilted gravity toward -y", "section.py",
+             "u = np.array([-np.sin(angle), np.cos(angle)])", "u = np.array([np.sin(angle), np.cos(angle)])",
+             SECTION),
+    Mutation("surface inertia about y = 0, not its centre", "section.py",
+             "return float(m2 - m1**2 / m0)", "return float(m2)", SECTION),
+    Mutation("section FEM sloshing mass without kappa", "theory/section_fem.py",
+             "return self.kappa * self.lateral_moment**2", "return self.lateral_moment**2", SECTION_FEM),
+    Mutation("section FEM spring height plus g/omega^2", "theory/section_fem.py",
+             "return self.wall_moment / self.wall_force - 1 / self.kappa",
+             "return self.wall_moment / self.wall_force + 1 / self.kappa", SECTION_FEM),
+    Mutation("section FEM wall moment without the surface term", "theory/section_fem.py",
+             "wall_moment=asm(_angular, volume) @ xs + p[idx]", "wall_moment=asm(_angular, volume) @ xs",
+             SECTION_FEM),
+    Mutation("section FEM h0 divided by m, not m0", "theory/section_fem.py",
+             '"fixed_height": (area * z_m - m1 * arm) / (area - m1)', '"fixed_height": (area * z_m - m1 * arm) / area',
+             SECTION_FEM),
+    Mutation("section FEM metacentre without the free-surface inertia", "theory/section_fem.py",
+             "(c.area * c.centroid[1] + c.surface_inertia)", "(c.area * c.centroid[1])", SECTION_FEM),
+    Mutation("section FEM mirror chamber not counted", "theory/section_fem.py",
+             "solved[mirrors[i]][1] += 1", "solved[mirrors[i]][1] += 0", SECTION_FEM),
+    Mutation("section FEM Stokes damping halved energy", "theory/section_fem.py",
+             "first.wall_dissipation[0] / (2 * kappa)", "first.wall_dissipation[0] / kappa", SECTION_FEM),
+    Mutation("shape comparison: sloshing area, not fraction", "stages/shapes.py",
+             '"sloshing_mass_fraction": p["sloshing_area"] / p["liquid_area"],',
+             '"sloshing_mass_fraction": p["sloshing_area"],', SHAPES),
+    Mutation("shape comparison: area ratio not square-rooted", "section.py",
+             'k = float(np.sqrt(area / from_config(block, key="shapes.sections").area))',
+             'k = float(area / from_config(block, key="shapes.sections").area)', SHAPES),
+    Mutation("findings shapes: most sloshing mass named", "stages/findings.py",
+             "int(np.argmin(q.sloshing_mass_fraction.sel(fill=f).values))",
+             "int(np.argmax(q.sloshing_mass_fraction.sel(fill=f).values))",
+             ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)),
 )
 
 
