@@ -114,3 +114,17 @@ def test_defaults_of_the_vehicle_are_the_table7_values(capsys):
 def test_defaults_of_an_unknown_block_fail_with_the_known_keys(capsys):
     assert cli.main(["defaults", "halfcar.vehicel"]) == 2
     assert "no config block 'vehicel' in halfcar; known: sources" in capsys.readouterr().err
+
+
+def test_inspect_section_checks_and_describes_a_polygon(tmp_path, capsys):
+    good = tmp_path / "sump.csv"
+    good.write_text("# y z\n-0.4 0.1\n-0.1 0.1\n-0.05 0\n0.05 0\n0.1 0.1\n0.4 0.1\n0.4 0.6\n-0.4 0.6\n")
+    assert cli.main(["inspect", "--section", str(good), "--name", "sump"]) == 0
+    out = capsys.readouterr().out
+    assert "width 0.8 m" in out and "height 0.6 m" in out and "area 0.415 m^2" in out
+    assert "shape: polygon" in out and "    sump:" in out
+    bad = tmp_path / "bad.csv"
+    bad.write_text("0 0\n1 1\n1 0\n0 1\n")
+    assert cli.main(["inspect", "--section", str(bad)]) == 1
+    out = capsys.readouterr().out
+    assert "intersects itself" in out and "(lines 1 and 3)" in out

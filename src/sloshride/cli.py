@@ -2,7 +2,10 @@
 
 ``inspect``: for each file (or OpenFOAM ``postProcessing/<name>`` directory), the detected format, the
 columns, the time range and step statistics, the restarts, runs and joins found, the centre of moments
-(CofR) the header names, and a ``datasets:`` snippet for config.yaml.
+(CofR) the header names, and a ``datasets:`` snippet for config.yaml. ``inspect --section FILE``: a tank
+cross-section of your own, a CSV/whitespace table of ``y z`` vertices (m, tank frame, lowest at z = 0),
+checked (a self-intersecting outline is an error naming the line) and described, with the
+``shapes.sections`` snippet that compares it (docs/running.md, "Your own tank section").
 
 ``defaults``: the defaults of one config block (dotted, e.g. ``halfcar.vehicle``; none: the whole config),
 as YAML with each key's description, read from the schema (:data:`sloshride.config.SCHEMA_PATH`), the one
@@ -20,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import config, io
+from . import config, io, section
 
 EXCITATION_WORDS = ("step", "harmonic", "free_decay")
 
@@ -120,6 +123,37 @@ def inspect_one(path: Path, *, name: str, series: str | None = None, run: str | 
     return "\n".join(out)
 
 
+def section_report(path: Path, *, name: str) -> str:
+    """Geometry of a polygon section read from `path` (rows ``y z``, m) and its config snippet."""
+    rows = []
+    for i, line in enumerate(path.read_text().splitlines(), start=1):
+        text = line.split("#")[0].replace(",", " ").split()
+        if not text:
+            continue
+        try:
+            y, z = (float(v) for v in text)
+        except ValueError:
+            raise io.InputError(path, f"expected two numbers 'y z' (m), got {line.strip()!r}", line=i) from None
+        rows.append((i, [y, z]))
+    try:
+        sec = section.polygon([v for _, v in rows])
+    except ValueError as err:
+        hit = re.search(r"edges (\d+) and (\d+)", str(err))
+        where = f" (lines {rows[int(hit.group(1))][0]} and {rows[int(hit.group(2))][0]})" if hit else ""
+        raise io.InputError(path, f"{err}{where}") from None
+    lo, hi = sec.extent(0)
+    out = [f"== {path}", f"polygon section: {len(rows)} vertices, width {hi - lo:.6g} m (y from {lo:.6g} to "
+           f"{hi:.6g}), height {sec.height:.6g} m, area {sec.area:.6g} m^2",
+           "liquid area at 25 / 50 / 75 % fill: "
+           + ", ".join(f"{float(sec.liquid_area(f)):.6g}" for f in (0.25, 0.5, 0.75)) + " m^2", "",
+           "shapes:      # paste under config.yaml; compared with the other sections at the tank's capacity",
+           "  sections:", f"    {name}:", "      shape: polygon",
+           "      vertices: [" + ", ".join(f"[{y:.6g}, {z:.6g}]" for _, (y, z) in rows) + "]",
+           "      equal_area: true   # false: keep these dimensions (m)",
+           "# CFD files of this section follow the datasets: layout (inspect them with sloshride inspect FILE)"]
+    return "\n".join(out)
+
+
 def defaults_yaml(block: str = "") -> str:
     """The defaults of the config block `block` as YAML to paste under it, each key with its description."""
     lines = [f"# defaults of {block or 'the whole config'}, from {config.SCHEMA_PATH}",
@@ -146,6 +180,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     ins = sub.add_parser("inspect", help="describe moment files and print the datasets: entry to paste")
     ins.add_argument("files", nargs="+", type=Path, metavar="FILE")
+    ins.add_argument("--section", action="store_true",
+                     help="FILE holds the vertices 'y z' (m) of your own tank cross-section (a polygon)")
     ins.add_argument("--name", default="mydata", help="dataset name in the snippet (default mydata)")
     ins.add_argument("--series", help="series of a Fluent XY file with several")
     ins.add_argument("--run", help="run to keep where runs are appended: last, first or a 0-based index")
@@ -163,7 +199,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     status = 0
     for path in args.files:
         try:
-            print(inspect_one(path, name=args.name, series=args.series, run=run))
+            print(section_report(path, name=args.name) if args.section else
+                  inspect_one(path, name=args.name, series=args.series, run=run))
         except io.InputError as err:
             print(f"== {path}\ncannot read: {err}")
             status = 1
