@@ -28,9 +28,10 @@ def test_circle_against_the_conformal_fem(fill):
     reference = modes.sloshing_modes(fill, 1.0, n_modes=1)
     assert count == 1
     assert chamber.kappa[0] == pytest.approx(reference.frequency_parameter[0], rel=1e-5)
-    assert chamber.sloshing_mass[0] / chamber.area == pytest.approx(reference.sloshing_mass_ratio[0], rel=2e-4)
+    # measured at most 5.6e-6 (fill 0.95) and 3.3e-8: asserted times 10
+    assert chamber.sloshing_mass[0] / chamber.area == pytest.approx(reference.sloshing_mass_ratio[0], rel=6e-5)
     # the wall pressure passes through the centre: arm = R, so h1 = R - g / omega^2
-    assert chamber.wall_moment[0] / chamber.wall_force[0] == pytest.approx(1.0, rel=1e-5)
+    assert chamber.wall_moment[0] / chamber.wall_force[0] == pytest.approx(1.0, rel=4e-7)
 
 
 def test_circle_half_fill_lambda():
@@ -42,10 +43,11 @@ def test_circle_half_fill_lambda():
 def test_circle_heights_and_damping(fill):
     p = section_fem.first_mode(section.circular(0.3), fill, gravity=G, viscosity=1e-6)
     reference = modes.sloshing_modes(fill, 0.3, n_modes=1)
-    assert p["fixed_height"] == pytest.approx(0.3, rel=1e-6)
+    # measured at most 3.0e-8, 6.9e-8 and 2.5e-6 (h0, h1, damping at 0.25-0.75): asserted times 10
+    assert p["fixed_height"] == pytest.approx(0.3, rel=3e-7)
     assert p["metacentre_height"] == pytest.approx(0.3, rel=1e-13)
-    assert p["sloshing_height"] == pytest.approx(0.3 - G / p["natural_frequency"] ** 2, rel=1e-5)
-    assert p["damping_ratio"] == pytest.approx(modes.stokes_damping_ratio(reference)[0], rel=3e-3)
+    assert p["sloshing_height"] == pytest.approx(0.3 - G / p["natural_frequency"] ** 2, rel=7e-7)
+    assert p["damping_ratio"] == pytest.approx(modes.stokes_damping_ratio(reference)[0], rel=3e-5)
 
 
 @pytest.mark.parametrize("depth", [0.1, 0.3, 0.6])
