@@ -430,12 +430,13 @@ properties:
         description: fills compared (liquid depth / section height)
       resolution:
         type: integer
-        minimum: 24
+        minimum: 32
         maximum: 96
         default: 48
         description: >-
           finite elements per section height of the liquid mesh before the refinement toward the contact
-          points (docs/model/sections.md, convergence table)
+          points (docs/model/sections.md, accuracy table); below 32 the mesh of a thin sliver of liquid can
+          degenerate
       sections:
         type: object
         description: >-

@@ -237,7 +237,11 @@ def chamber_modes(sec: sections.Section, pieces: list, fill: float, *, n_modes: 
     ``F_n = int_D d_y phi dA``, ``M_n = int_D (z d_y phi - y d_z phi) dA + P_n``.
     """
     mesh, surface, wall = liquid_mesh(sec, pieces, fill, resolution)
-    volume = Basis(mesh, ElementTriP2(), intorder=4)
+    try:
+        volume = Basis(mesh, ElementTriP2(), intorder=4)
+    except Exception as err:  # scikit-fem raises a bare Exception on a degenerate curved element
+        raise RuntimeError(f"{sec.shape} section at fill {fill}: the liquid mesh has a degenerate element "
+                           f"({err}); raise the resolution (now {resolution})") from None
     k = asm(_stiffness, volume)
     m, first, _ = _facet_matrices(volume, surface)
     _, _, tangential = _facet_matrices(volume, wall)
