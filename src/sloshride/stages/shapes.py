@@ -72,13 +72,15 @@ def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[floa
                            {"units": "m", "long_name": "section width"})
     ds["section_area"] = ("shape", [t.section.area for t in tanks.values()],
                           {"units": "m^2", "long_name": "cross-section area"})
-    ds.attrs = {"title": "sloshride shape comparison: tank cross-sections at equal capacity and length",
-                "data_provenance": "theory",
-                "method": section_fem.provenance(section.circular(1.0), resolution=resolution)["method"],
-                "sections": results.json_attr({k: section.comparison_block(v, float(ds.section_area[0]))
-                                               for k, v in sections.items()}),
-                "length_m": tank.length, "density_kg_m3": tank.density, "gravity_m_s2": float(gravity),
-                "kinematic_viscosity_m2_s": float(viscosity), "resolution": int(resolution)}
+    method = section_fem.provenance(section.circular(1.0), resolution=resolution)["method"]
+    ds.attrs = results.provenance(
+        dataset="theory", stage="shapes", dataset_config={"provenance": "theory", "description": method},
+        settings={"resolution": int(resolution), "viscosity": float(viscosity), "fills": [float(f) for f in fills]})
+    ds.attrs.update({
+        "title": "sloshride shape comparison: tank cross-sections at equal capacity and length", "method": method,
+        "sections": results.json_attr({k: section.comparison_block(v, float(ds.section_area[0]))
+                                       for k, v in sections.items()}),
+        "length_m": tank.length, "density_kg_m3": tank.density, "gravity_m_s2": float(gravity)})
     return ds
 
 
