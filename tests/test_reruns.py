@@ -53,7 +53,7 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
         # the number of theory modes: the mode table and its figure, not the first-mode parameter source
         ("theory.n_modes", 3, {"theory_modes", "plot_theory"}),
         # the shape comparison's mesh: the comparison and the findings that quote it, nothing of the circular tank
-        ("shapes.resolution", 24, {"shapes_comparison", "findings"}),
+        ("shapes.resolution", 32, {"shapes_comparison", "findings"}),
     ],
 )
 def test_one_key_reruns_only_its_readers(workdir, tmp_path, key, value, expected):

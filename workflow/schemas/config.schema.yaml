@@ -15,17 +15,26 @@ $defs:
     description: >-
       tank cross-section (docs/model/sections.md): circular (radius), elliptical (width, height: the axes,
       semi-axes width/2 and height/2), rounded_rectangle (width, height, corner_radius) or polygon (vertices)
-  section_width: {$ref: "#/$defs/positive", description: "section width (lateral), m; elliptical and rounded_rectangle"}
-  section_height: {$ref: "#/$defs/positive", description: "section height, m; elliptical and rounded_rectangle"}
-  section_corner_radius: {type: number, minimum: 0,
-                          description: "corner radius of a rounded_rectangle, m, at most min(width, height)/2"}
+  section_width:
+    anyOf: [{$ref: "#/$defs/positive"}, {type: "null"}]
+    default: null
+    description: "section width (lateral), m; elliptical and rounded_rectangle (null: not used by the shape)"
+  section_height:
+    anyOf: [{$ref: "#/$defs/positive"}, {type: "null"}]
+    default: null
+    description: "section height, m; elliptical and rounded_rectangle (null: not used by the shape)"
+  section_corner_radius:
+    anyOf: [{type: number, minimum: 0}, {type: "null"}]
+    default: null
+    description: "corner radius of a rounded_rectangle, m, at most min(width, height)/2 (null: not used)"
   section_vertices:
-    type: array
-    minItems: 3
-    items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+    anyOf:
+      - {type: array, minItems: 3, items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}}
+      - {type: "null"}
+    default: null
     description: >-
       polygon section: vertices [y, z] in m in the tank frame (y lateral from the vertical through the bottom
-      centre O, z up; the lowest vertex at z = 0), either orientation, not self-intersecting
+      centre O, z up; the lowest vertex at z = 0), either orientation, not self-intersecting (null: not used)
   section_compartments:
     type: array
     items: {type: number}
