@@ -17,6 +17,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/findings.smk"
 include: "workflow/rules/rollover.smk"
+include: "workflow/rules/shapes.smk"
 
 
 # The coupled CFD-vehicle reference exists only with a `coupled:` block; its CFD target also needs `cfd:`.
@@ -42,4 +43,5 @@ rule all:
         + get_validation_outputs()
         + ["results/summary/findings.md"]
         + get_rollover_outputs()
+        + ["results/shapes/comparison.nc", "results/shapes/comparison.png"]
         + (coupled_outputs() if "coupled" in config else []),

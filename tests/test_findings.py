@@ -11,7 +11,8 @@ from sloshride.stages import findings
 QUOTED_BLOCKS = {
     "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
                   "rollover-static", "rollover-dynamic", "rollover-equivalent", "random-road", "random-road-lift-off",
-                  "random-road-conclusion"},
+                  "random-road-conclusion",
+                  "shapes"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "random-road", "random-road-lift-off", "random-road-conclusion",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
@@ -258,3 +259,14 @@ def test_rollover_tables_read_the_thresholds_they_name():
     assert "tolerance 0.001 g" in dynamic
     equivalent = findings.rollover_equivalent({"src": ds}, tolerance=0.028)
     assert "| src | 0.3-0.5 | +3.0 % at 0.5 | 0.5 | 0.0e+00 |" in equivalent
+
+
+def test_shapes_block_names_the_least_sloshing_section():
+    ds = xr.Dataset(
+        {"natural_frequency": (("shape", "fill"), [[6.0, 7.0], [5.0, 8.0]]),
+         "sloshing_mass_fraction": (("shape", "fill"), [[0.5, 0.2], [0.6, 0.1]]),
+         "section_width": ("shape", [0.6, 0.7]), "section_height": ("shape", [0.6, 0.5])},
+        coords={"shape": ["a", "b"], "fill": [0.25, 0.5]})
+    text = findings.shapes_table(ds)
+    assert "Least sloshing mass: a at 25 %, b at 50 %; lowest first frequency: b at 25 %, a at 50 %." in text
+    assert "| a | 0.600 x 0.600 | 6.000 | 7.000 | 0.500 | 0.200 |" in text

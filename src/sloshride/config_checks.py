@@ -18,6 +18,7 @@ from collections.abc import Mapping
 
 import jsonschema
 
+from . import section
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
 from .stages import sweep
 from .stages.coupled_study import case_key, check_cases
@@ -141,6 +142,7 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
     problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
         config, source)
+    problems += section.config_checks(config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

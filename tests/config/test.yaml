@@ -62,3 +62,6 @@ manoeuvres:
   steady_ramp: {type: steady_ramp, duration: 10.0}
   path_change: {type: path_change}
   headland_turn: {type: headland_turn}
+
+# the shape comparison at two fills only (the default compares eleven)
+shapes: {fills: [0.25, 0.5]}

@@ -19,6 +19,7 @@ rule findings:
         coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),
         resolution=coupled_resolution_file(),
         rollover=expand("results/rollover/{source}.nc", source=config["halfcar"]["sources"]),
+        shapes="results/shapes/comparison.nc",
     output:
         report(
             "results/summary/findings.md",

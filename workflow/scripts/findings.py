@@ -29,7 +29,8 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         resolution=json.loads(Path(inputs.resolution[0]).read_text()) if inputs.resolution else None,
         rollover={s: xr.open_dataset(p) for s, p in zip(sources, inputs.rollover, strict=True)},
         rollover_fills=rollover_fills, equivalent_tolerance=equivalent_tolerance,
-        expected=_optional(inputs.expected), ensemble=_optional(inputs.ensemble))
+        expected=_optional(inputs.expected), ensemble=_optional(inputs.ensemble),
+        shapes=xr.open_dataset(inputs.shapes))
     Path(output).write_text(text)
 
 
