@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from sloshride import config, section, tank
+from sloshride import config, config_checks, section, tank
 
 R = 0.3
 FILLS = (0.05, 0.1, 0.25, 0.5, 0.75, 0.9, 0.97)
@@ -186,11 +186,11 @@ def test_config_refuses_a_non_circular_tank_and_bad_comparison_entries():
     schema = config.load_schema()
     bad = {**base, "tank": {**base["tank"], "shape": "elliptical", "width": 0.8, "height": 0.5}}
     with pytest.raises(config.ConfigError, match="tank.shape"):
-        config.validate(bad, schema)
+        config_checks.validate(bad, schema)
     bad = {**base, "shapes": {"sections": {"mine": {"shape": "polygon", "vertices": [[0, 0], [1, 1], [1, 0],
                                                                                       [0, 1]]}}}}
     with pytest.raises(config.ConfigError, match="shapes.sections.mine.vertices"):
-        config.validate(bad, schema)
+        config_checks.validate(bad, schema)
 
 
 def test_surface_inertia_of_an_off_centre_chamber():

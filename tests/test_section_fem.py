@@ -10,7 +10,7 @@ asserted with a factor of about 10; other quantities of the circle likewise (mea
 import numpy as np
 import pytest
 
-from sloshride import section
+from sloshride import config, section
 from sloshride.tank import Tank
 from sloshride.theory import modes, section_fem
 
@@ -127,7 +127,8 @@ def test_constrained_identification_uses_the_section_heights():
                                         hold="zoh")
     guess = {"natural_frequency": 1.1 * p["natural_frequency"], "damping_ratio": 0.05}
     kwargs = {"spec": spec, "liquid_mass": mass, "centroid_height": float(tank.centroid_height(fill)),
-              "radius": 0.3, "guess": guess, "g": G}
+              "radius": 0.3, "guess": guess, "g": G, "min_r2": config.defaults("fit")["min_r2"],
+              "max_dt": config.defaults("equivalent")["max_dt"], "heights": "circular"}
     fit, _, _, r2 = equivalent.constrained_method(time, moment, wall=(p["wall_arm"], p["metacentre_height"]),
                                                   **kwargs)
     assert fit["sloshing_mass"] == pytest.approx(m1, rel=1e-6)

@@ -494,7 +494,7 @@ def config_problems(block: Mapping, *, key: str = "tank") -> list[str]:
 
 
 def config_checks(config: Mapping, source: str) -> list[str]:
-    """Cross-key checks of ``tank`` and ``shapes.sections.*`` for :func:`sloshride.config.validate`.
+    """Cross-key checks of ``tank`` and ``shapes.sections.*`` for :func:`sloshride.config_checks.validate`.
 
     A non-circular ``tank.shape`` (or compartments) is refused: in this version the dataset, half-car,
     drain and sweep stages still assume the circular section; other sections run in the shape comparison
