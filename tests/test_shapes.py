@@ -3,13 +3,27 @@
 import numpy as np
 import pytest
 
-from sloshride import config
-from sloshride.stages import shapes
+from sloshride import GRAVITY, config
+from sloshride.slosh import equivalent
+from sloshride.stages import expected, extraction, ride, rollover, shapes
 from sloshride.tank import Tank
 from sloshride.theory import modes
+from sloshride.vehicle import halfcar
+from sloshride.vehicle import rollover as statics
 
 SECTIONS = config.defaults("shapes")["sections"]
 TANK = Tank(**config.defaults("tank"))
+ROAD = {"type": "iso8608", "class": "E", "seed": 8608, "coherence": "isotropic"}  # config.yaml's iso_E
+CAR = shapes.HalfCar(halfcar.VehicleParameters.from_config(), "iso_E", ROAD, gravity_roll_stiffness=True,
+                     fixed_liquid_inertia="point_mass")
+FILLS = [0.25, 0.5, 0.75]
+
+
+@pytest.fixture(scope="module")
+def circle():
+    """The comparison of the circle alone at the block's fills."""
+    return shapes.comparison({"circular": SECTIONS["circular"]}, TANK, FILLS, resolution=48, gravity=modes.GRAVITY,
+                             viscosity=1e-6, car=CAR)
 
 
 def test_entries_are_scaled_to_the_tank_area():
@@ -25,7 +39,7 @@ def test_entries_are_scaled_to_the_tank_area():
 
 def test_comparison_dataset():
     ds = shapes.comparison({k: SECTIONS[k] for k in ("circular", "circular_compartments")}, TANK, [0.5],
-                           resolution=48, gravity=modes.GRAVITY, viscosity=1e-6)
+                           resolution=48, gravity=modes.GRAVITY, viscosity=1e-6, car=CAR)
     assert ds.natural_frequency.dims == ("shape", "fill")
     for name, var in ds.data_vars.items():
         assert var.attrs["units"] and var.attrs["long_name"], name
@@ -40,3 +54,75 @@ def test_comparison_dataset():
     assert split.natural_frequency > whole.natural_frequency
     assert split.sloshing_mass_fraction < whole.sloshing_mass_fraction
     assert float(split.liquid_mass) == pytest.approx(float(whole.liquid_mass), rel=1e-14)
+    # the central wall halves each chamber's surface: a lower liquid shift, so a higher threshold
+    assert split.static_rollover_threshold > whole.static_rollover_threshold
+    assert "class E, isotropic tracks) at 1.4 m/s" in ds.roll_angle_rms_slosh_change.attrs["long_name"]
+
+
+def test_circular_threshold_is_the_rollover_stages_exact_model(circle):
+    """The same function, vehicle and tank (the equal-area circle is the tank's circle, radius 0.3 exactly)."""
+    stage = rollover.static_thresholds(TANK, CAR.vehicle, FILLS, {}, [])
+    np.testing.assert_array_equal(circle.static_rollover_threshold.sel(shape="circular"),
+                                  stage.static_rollover_threshold.sel(liquid_model="exact"))
+
+
+def test_rectangle_threshold_with_the_trapezoid_centroid():
+    """A W x H rectangle at depth h: the section's exact shift through the whole threshold against the closed-form
+    trapezoid centroid y = tan(a) W^2 / (12 h), z = h/2 + tan(a)^2 W^2 / (24 h) (free surface on the side walls)."""
+    width, height = 0.6, 0.6
+    rect = Tank(0.3, 1.0, 1000.0, shape="polygon", vertices=[[-0.3, 0.0], [0.3, 0.0], [0.3, 0.6], [-0.3, 0.6]])
+    for fill in (0.4, 0.5, 0.6):
+        h = fill * height
+        m = float(rect.liquid_mass(fill))
+        assert m == pytest.approx(1000.0 * width * h, rel=1e-14)
+
+        def trapezoid(gy, gz, h=h, m=m):
+            t = gy / gz
+            return ((m, t * width**2 / (12 * h), h / 2 + t**2 * width**2 / (24 * h)),)
+        closed = statics.Liquid("exact", m, trapezoid)
+        srt = shapes.static_threshold(rect, fill, CAR)
+        tilt = statics.equilibrium(CAR.vehicle, closed, lateral=srt * GRAVITY).liquid_tilt
+        assert abs(np.tan(tilt)) * width / 2 < min(h, height - h)  # the surface stays on the side walls
+        # both thresholds are roots to ROOT_XTOL (g) of loads that agree to rounding (centroid levels by Brent's
+        # method to rounding): they differ by at most a few ROOT_XTOL
+        assert srt == pytest.approx(statics.static_rollover_threshold(CAR.vehicle, closed), rel=0,
+                                    abs=4 * statics.ROOT_XTOL)
+        # and the rectangle's liquid shift costs threshold against the frozen liquid
+        assert srt < statics.static_rollover_threshold(CAR.vehicle, statics.liquid_model("rigid", rect, fill))
+
+
+def theory_source(fills):
+    """The `theory` parameter source as the pipeline makes it (workflow/scripts/theory_parameters.py with the
+    schema's theory settings) and selects it for the half-car (ride.select_parameters)."""
+    s = config.defaults("theory")
+    p = modes.first_mode_parameters(fills, TANK, resolution=s["resolution"], viscosity=s["viscosity"])
+    rows = []
+    for fill in p.fill.values:
+        values = {k: float(p[k].sel(fill=fill)) for k in equivalent.PARAMETERS}
+        rows.append((values, {}, equivalent.physical_flags(values, float(TANK.liquid_mass(fill)), 2 * TANK.radius)))
+    table = extraction.assemble_parameters({"theory": rows}, p.fill.values, tank=TANK, attrs={})
+    return ride.select_parameters(table, method="theory", fills=fills, tank=TANK, allow_flagged=False,
+                                  source="theory")
+
+
+def test_circular_roll_change_is_the_expected_stages_theory_value(circle):
+    """Same road (class E, isotropic, 1.4 m/s), vehicle and settings as config.yaml's expected stage."""
+    p = theory_source(FILLS)
+    stage = expected.expected_dataset(p, tank=TANK, vehicle=CAR.vehicle, roads={"iso_E": ROAD}, duration=300.0,
+                                      gravity_roll_stiffness=True, fixed_liquid_inertia="point_mass", attrs={})
+    for fill in FILLS:
+        # the same functions on the same parameters: the same number
+        assert shapes.roll_slosh_change(p, fill, TANK, CAR) == float(
+            stage.roll_angle_rms_slosh_change.sel(road="iso_E", fill=fill))
+    # the comparison's circle: the section FEM's parameters (not the conformal FEM's): they agree to <= 2.5e-6
+    # (docs/model/sections.md, accuracy table: omega1, m1, h1, zeta); the r.m.s. ratio on/off moves by at most
+    # its O(1) sensitivity times each: 4 x 2.5e-6 = 1e-5 (the quadrature's 1e-6 is common to both, same poles)
+    np.testing.assert_allclose(circle.roll_angle_rms_slosh_change.sel(shape="circular"),
+                               stage.roll_angle_rms_slosh_change.sel(road="iso_E"), rtol=0, atol=1e-5)
+
+
+def test_road_must_be_an_iso_road():
+    cfg = {"shapes": {"road": "bump"}, "roads": {"bump": {"type": "bump"}, "iso_E": ROAD}}
+    (problem,) = shapes.config_problems(cfg, "config.yaml")
+    assert "shapes.road = 'bump'" in problem and "allowed: iso_E" in problem
+    assert shapes.config_problems({"shapes": {"road": "iso_E"}, "roads": cfg["roads"]}, "c") == []

@@ -20,7 +20,7 @@ import jsonschema
 
 from . import section
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
-from .stages import sweep
+from .stages import shapes, sweep
 from .stages.coupled_study import case_key, check_cases
 
 
@@ -143,6 +143,7 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
         config, source)
     problems += section.config_checks(config, source)
+    problems += shapes.config_problems(config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

@@ -1,4 +1,4 @@
-# Shape comparison: tank cross-sections at the capacity and length of `tank`, from linear theory.
+# Shape comparison: tank cross-sections at the capacity and length of `tank`, from linear theory, on the half-car.
 
 
 rule shapes_comparison:
@@ -18,5 +18,10 @@ rule shapes_comparison:
         fills=config["shapes"]["fills"],
         resolution=config["shapes"]["resolution"],
         viscosity=config["theory"]["viscosity"],
+        vehicle=config["halfcar"]["vehicle"],
+        road=config["shapes"]["road"],
+        road_spec=config["roads"][config["shapes"]["road"]],
+        gravity_roll_stiffness=config["halfcar"]["gravity_roll_stiffness"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
     script:
         "../scripts/shapes_comparison.py"

@@ -485,6 +485,12 @@ properties:
         uniqueItems: true
         default: [0.1, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.9]
         description: fills compared (liquid depth / section height)
+      road:
+        type: string
+        default: iso_E
+        description: >-
+          a key of `roads` of type iso8608: the road of the comparison's expected slosh change of the r.m.s. roll
+          angle (its class and coherence, at halfcar.vehicle.speed; random-vibration theory as the expected stage)
       resolution:
         type: integer
         minimum: 32

@@ -5,12 +5,17 @@ from sloshride.plotting import shapes as plots
 from sloshride.stages import shapes
 from sloshride.tank import Tank
 from sloshride.theory import modes
+from sloshride.vehicle import halfcar
 
 
 def main(output: str, figure: str, *, sections: dict, tank: dict, fills: list[float], resolution: int,
-         viscosity: float) -> None:
+         viscosity: float, vehicle: dict, road: str, road_spec: dict, gravity_roll_stiffness: bool,
+         fixed_liquid_inertia: str) -> None:
     tank_ = Tank(**tank)
-    ds = shapes.comparison(sections, tank_, fills, resolution=resolution, gravity=modes.GRAVITY, viscosity=viscosity)
+    car = shapes.HalfCar(halfcar.VehicleParameters.from_config(vehicle), road, road_spec,
+                         gravity_roll_stiffness=gravity_roll_stiffness, fixed_liquid_inertia=fixed_liquid_inertia)
+    ds = shapes.comparison(sections, tank_, fills, resolution=resolution, gravity=modes.GRAVITY, viscosity=viscosity,
+                           car=car)
     results.write_netcdf(ds, output)
     fig = plots.comparison_figure(ds, shapes.outlines(shapes.section_tanks(sections, tank_)))
     fig.savefig(figure, dpi=150)

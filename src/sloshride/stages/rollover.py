@@ -49,7 +49,7 @@ def equivalent_liquids(params: xr.Dataset, *, method: str, fills: Sequence[float
     return out
 
 
-def _or_nan(compute) -> float:
+def or_nan(compute) -> float:
     """`compute()`, or NaN where the model has no answer (unstable body, no pendulum): a ValueError."""
     try:
         return float(compute())
@@ -90,16 +90,16 @@ def static_thresholds(tank: Tank, vehicle: halfcar.VehicleParameters, fills: Seq
                 lq = rollover.liquid_model(model, tank, f, liquids.get(f))
             except ValueError:
                 continue
-            srt = _or_nan(lambda lq=lq: rollover.static_rollover_threshold(vehicle, lq))
+            srt = or_nan(lambda lq=lq: rollover.static_rollover_threshold(vehicle, lq))
             out["srt"][i, j] = srt
             if np.isfinite(srt):
                 eq = rollover.equilibrium(vehicle, lq, lateral=srt * GRAVITY)
                 out["roll"][i, j], out["liquid_tilt"][i, j] = np.degrees(eq.roll_angle), np.degrees(eq.liquid_tilt)
-            out["tilt"][i, j] = _or_nan(lambda lq=lq: rollover.tilt_table_angle(vehicle, lq))
-            out["srt_large"][i, j] = _or_nan(lambda lq=lq: rollover.static_rollover_threshold(
+            out["tilt"][i, j] = or_nan(lambda lq=lq: rollover.tilt_table_angle(vehicle, lq))
+            out["srt_large"][i, j] = or_nan(lambda lq=lq: rollover.static_rollover_threshold(
                 vehicle, lq, kinematics="large_angle"))
             for k, beta in enumerate(slopes):
-                slope[k, i, j] = _or_nan(lambda lq=lq, beta=beta: rollover.slope_limit(vehicle, lq, beta))
+                slope[k, i, j] = or_nan(lambda lq=lq, beta=beta: rollover.slope_limit(vehicle, lq, beta))
     dims = ("fill", "liquid_model")
     ds = xr.Dataset(coords={"fill": fill_coord(fills), "liquid_model": ("liquid_model", list(models), LIQUID_ATTRS),
                             "slope": ("slope", np.asarray(slopes, dtype=float),

@@ -2,21 +2,29 @@
 
 For every `shapes.sections` entry (scaled to the tank's cross-section area when ``equal_area``) and fill:
 the first-mode linear theory of :func:`sloshride.theory.section_fem.first_mode` (natural frequency, sloshing
-mass fraction, heights, laminar damping estimate) and the exact level geometry of :mod:`sloshride.section`.
-Columns still to come from the parallel stages (expected r.m.s. roll change on ISO 8608 class E, quasi-static
-rollover threshold with the exact liquid shift) are not written here: see docs/model/sections.md.
+mass fraction, heights, laminar damping estimate) and the exact level geometry of :mod:`sloshride.section`;
+on the half-car (``halfcar.vehicle``) the quasi-static rollover threshold with the exact liquid shift
+(:func:`sloshride.vehicle.rollover.static_rollover_threshold`, the rollover stage's ``exact`` model) and the
+expected slosh change of the r.m.s. roll angle on the ISO 8608 road ``shapes.road`` (random-vibration theory,
+:mod:`sloshride.vehicle.spectral`, as the expected stage) with each section's first-mode equivalent model.
+Derivation and checks: docs/model/sections.md.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
 
 from sloshride import results, section
+from sloshride.slosh.equivalent import PARAMETERS
+from sloshride.stages import expected
+from sloshride.stages.rollover import or_nan
 from sloshride.tank import Tank
-from sloshride.theory import section_fem
+from sloshride.theory import modes, section_fem
+from sloshride.vehicle import halfcar, rollover, spectral
 
 #: Variables over (shape, fill): name -> (units, long_name).
 VARIABLES = {
@@ -28,7 +36,72 @@ VARIABLES = {
     "liquid_mass": ("kg", "liquid mass"),
     "centroid_height": ("m", "liquid centroid height above O"),
     "free_surface_width": ("m", "free-surface width, all chambers"),
+    "static_rollover_threshold": ("g", "quasi-static rollover threshold, exact liquid shift (steady lateral "
+                                       "acceleration at which the inner wheel unloads, halfcar.vehicle)"),
+    "roll_angle_rms_slosh_change": ("1", "relative change of the expected r.m.s. roll angle with slosh on "
+                                         "(on / off - 1), first-mode equivalent model of this section's theory"),
 }
+
+
+@dataclasses.dataclass(frozen=True)
+class HalfCar:
+    """The half-car and road of the comparison's vehicle columns: ``halfcar.vehicle``, its two settings and the
+    ISO 8608 road ``shapes.road`` (`road`: its name, `road_spec`: its ``roads`` entry), driven at
+    ``vehicle.speed``."""
+
+    vehicle: halfcar.VehicleParameters
+    road: str
+    road_spec: Mapping
+    gravity_roll_stiffness: bool
+    fixed_liquid_inertia: str
+
+    @property
+    def tracks(self) -> spectral.TwoTrackRoad:
+        """The two-track road as the expected stage builds it (:func:`sloshride.stages.expected.expected_dataset`)."""
+        return spectral.TwoTrackRoad(self.road_spec["class"], self.vehicle.speed,
+                                     coherence=self.road_spec["coherence"], track_width=self.vehicle.track_width)
+
+    def describe(self) -> str:
+        spec = self.road_spec
+        return (f"road {self.road} (ISO 8608 class {spec['class']}, {spec['coherence']} tracks) at "
+                f"{self.vehicle.speed:g} m/s")
+
+
+def config_problems(config: Mapping, source: str) -> list[str]:
+    """``shapes.road`` must name an ISO 8608 entry of ``roads`` (for :func:`sloshride.config_checks.validate`)."""
+    name, roads = config["shapes"]["road"], config["roads"]
+    iso = [k for k, v in roads.items() if v.get("type") == "iso8608"]
+    if name in iso:
+        return []
+    return [f"{source}: shapes.road = {name!r} is not an ISO 8608 entry (type: iso8608) of roads; allowed: "
+            f"{', '.join(iso) or '(none: add one to roads)'}"]
+
+
+def static_threshold(tank: Tank, fill: float, car: HalfCar) -> float:
+    """The rollover stage's quasi-static threshold (g) with the ``exact`` liquid of `tank` at `fill`
+    (:func:`sloshride.vehicle.rollover.static_rollover_threshold`); NaN where the body has no answer."""
+    liquid = rollover.liquid_model("exact", tank, fill)
+    return or_nan(lambda: rollover.static_rollover_threshold(car.vehicle, liquid))
+
+
+def equivalent_parameters(tank: Tank, fill: float, first: Mapping[str, float]) -> xr.Dataset:
+    """The first-mode equivalent model of `tank` at `fill` from its section theory `first`
+    (:func:`sloshride.theory.modes.section_parameters`), as a parameter Dataset over (fill,)."""
+    return xr.Dataset({k: ("fill", [v], {"units": PARAMETERS[k][0]})
+                       for k, v in modes.section_parameters(tank, first).items()}, coords={"fill": [float(fill)]})
+
+
+def roll_slosh_change(params: xr.Dataset, fill: float, tank: Tank, car: HalfCar) -> float:
+    """Expected r.m.s. roll angle with the slosh on over off, minus 1, at `fill` of `params`.
+
+    The expected stage's functions: the half-car systems of :func:`sloshride.stages.expected.systems_at` and
+    ``sigma^2 = int G_roll df`` of :func:`sloshride.vehicle.spectral.output_psd` (its ``roll_angle_rms``).
+    """
+    systems = expected.systems_at(params, fill, tank=tank, vehicle=car.vehicle,
+                                  gravity_roll_stiffness=car.gravity_roll_stiffness,
+                                  fixed_liquid_inertia=car.fixed_liquid_inertia)
+    off, on = (np.sqrt(spectral.output_psd(s, car.tracks).variance("roll_angle")) for s in systems)
+    return float(on / off - 1)
 
 
 def section_tanks(sections: Mapping[str, Mapping], tank: Tank) -> dict[str, Tank]:
@@ -43,8 +116,9 @@ def section_tanks(sections: Mapping[str, Mapping], tank: Tank) -> dict[str, Tank
 
 
 def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[float], *, resolution: int,
-               gravity: float, viscosity: float) -> xr.Dataset:
-    """results/shapes/comparison.nc: the variables of :data:`VARIABLES` over (shape, fill)."""
+               gravity: float, viscosity: float, car: HalfCar) -> xr.Dataset:
+    """results/shapes/comparison.nc: the variables of :data:`VARIABLES` over (shape, fill) (vehicle columns on
+    the half-car `car`)."""
     tanks = section_tanks(sections, tank)
     fills = np.asarray(sorted(fills), dtype=float)
     values = {name: np.zeros((len(tanks), fills.size)) for name in VARIABLES}
@@ -57,7 +131,9 @@ def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[floa
                    "sloshing_height": p["sloshing_height"], "fixed_height": p["fixed_height"],
                    "damping_ratio_estimate": p["damping_ratio"], "liquid_mass": mass,
                    "centroid_height": float(t.centroid_height(fill)),
-                   "free_surface_width": float(t.free_surface_width(fill))}
+                   "free_surface_width": float(t.free_surface_width(fill)),
+                   "static_rollover_threshold": static_threshold(t, fill, car),
+                   "roll_angle_rms_slosh_change": roll_slosh_change(equivalent_parameters(t, fill, p), fill, t, car)}
             for name in VARIABLES:
                 values[name][i, j] = row[name]
     names = list(tanks)
@@ -80,7 +156,12 @@ def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[floa
         "title": "sloshride shape comparison: tank cross-sections at equal capacity and length", "method": method,
         "sections": results.json_attr({k: section.comparison_block(v, float(ds.section_area[0]))
                                        for k, v in sections.items()}),
-        "length_m": tank.length, "density_kg_m3": tank.density, "gravity_m_s2": float(gravity)})
+        "length_m": tank.length, "density_kg_m3": tank.density, "gravity_m_s2": float(gravity),
+        "vehicle": results.json_attr(dataclasses.asdict(car.vehicle)),
+        "road": results.json_attr({"name": car.road, **car.road_spec, "speed_m_s": car.vehicle.speed}),
+        "halfcar_settings": results.json_attr({"gravity_roll_stiffness": car.gravity_roll_stiffness,
+                                               "fixed_liquid_inertia": car.fixed_liquid_inertia})})
+    ds["roll_angle_rms_slosh_change"].attrs["long_name"] += f", {car.describe()} (random-vibration theory)"
     return ds
 
 

@@ -328,10 +328,19 @@ def first_mode_parameters(fills: Sequence[float] | ArrayLike, tank: Tank, *, gra
 def _section_row(tank: Tank, fill: float, *, gravity: float, viscosity: float, resolution: int) -> tuple:
     """One row of :func:`first_mode_parameters` from the section finite elements (per unit length -> kg)."""
     p = section_fem.first_mode(tank.section, fill, gravity=gravity, viscosity=viscosity, resolution=resolution)
-    omega, zeta = p["natural_frequency"], p["damping_ratio"]
-    m1 = tank.density * tank.length * p["sloshing_area"]
-    return (omega, zeta, m1, p["sloshing_height"], m1 * omega**2, 2 * zeta * m1 * omega,
-            tank.density * tank.length * p["liquid_area"] - m1, p["fixed_height"])
+    return tuple(section_parameters(tank, p).values())
+
+
+def section_parameters(tank: Tank, first: dict[str, float]) -> dict[str, float]:
+    """The equivalent model (:data:`PARAMETERS` names, in their order, SI units) of `tank` from a
+    :func:`sloshride.theory.section_fem.first_mode` result `first` (per unit length and density):
+    ``m1 = rho L A_1``, ``k1 = m1 omega1^2``, ``c1 = 2 zeta m1 omega1``, ``m0 = rho L A - m1``, h1 and h0 as given.
+    """
+    omega, zeta = first["natural_frequency"], first["damping_ratio"]
+    m1 = tank.density * tank.length * first["sloshing_area"]
+    return {"natural_frequency": omega, "damping_ratio": zeta, "sloshing_mass": m1,
+            "sloshing_height": first["sloshing_height"], "stiffness": m1 * omega**2, "damping": 2 * zeta * m1 * omega,
+            "fixed_mass": tank.density * tank.length * first["liquid_area"] - m1, "fixed_height": first["fixed_height"]}
 
 
 def _normalised_shapes(modes: SloshModes, y: np.ndarray) -> np.ndarray:
