@@ -49,6 +49,7 @@ FINDINGS_RANDOM = ("tests/test_findings_random_road.py",)
 SECTION = ("tests/test_section.py",)
 SECTION_FEM = ("tests/test_section_fem.py",)
 SHAPES = ("tests/test_shapes.py",)
+FINDINGS_SHAPES = ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)
 MUTATIONS = (
     # --- the eight of issue 12
     Mutation("worse side taken with min", "stages/ride.py",
@@ -367,9 +368,22 @@ MUTATIONS = (
              'k = float(np.sqrt(area / from_config(block, key="shapes.sections").area))',
              'k = float(area / from_config(block, key="shapes.sections").area)', SHAPES),
     Mutation("findings shapes: most sloshing mass named", "stages/findings.py",
-             "int(np.argmin(q.sloshing_mass_fraction.sel(fill=f).values))",
-             "int(np.argmax(q.sloshing_mass_fraction.sel(fill=f).values))",
-             ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)),
+             "{best('sloshing_mass_fraction', np.argmin)}", "{best('sloshing_mass_fraction', np.argmax)}",
+             FINDINGS_SHAPES),
+    Mutation("shape comparison: threshold with the rigid liquid", "stages/shapes.py",
+             'liquid = rollover.liquid_model("exact", tank, fill)', 'liquid = rollover.liquid_model("rigid", tank, fill)',
+             SHAPES),
+    Mutation("shape comparison: roll change off over on", "stages/shapes.py",
+             "return float(on / off - 1)", "return float(off / on - 1)", SHAPES),
+    Mutation("shape comparison: equivalent damping c1 = zeta m1 omega1", "theory/modes.py",
+             '"damping": 2 * zeta * m1 * omega,', '"damping": zeta * m1 * omega,', SHAPES),
+    Mutation("shape comparison: fixed mass at the sloshing height", "theory/modes.py",
+             '"fixed_height": first["fixed_height"]}', '"fixed_height": first["sloshing_height"]}', SHAPES),
+    Mutation("findings shapes: lowest threshold named as rolling over last", "stages/findings.py",
+             "{best('static_rollover_threshold', np.nanargmax)}", "{best('static_rollover_threshold', np.nanargmin)}",
+             FINDINGS_SHAPES),
+    Mutation("findings shapes: signed, not absolute, least roll change", "stages/findings.py",
+             "lambda v: np.argmin(np.abs(v))", "lambda v: np.argmin(v)", FINDINGS_SHAPES),
 )
 
 

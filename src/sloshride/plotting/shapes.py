@@ -12,9 +12,11 @@ MARKERS = "osD^v<>p*hX"
 
 
 def comparison_figure(ds: xr.Dataset, outlines: Mapping[str, tuple[np.ndarray, tuple]]) -> Figure:
-    """Three panels: the sections to scale, first natural frequency and sloshing mass fraction against fill."""
-    fig = Figure(figsize=(12.0, 4.0), layout="constrained")
-    ax_shape, ax_freq, ax_mass = fig.subplots(1, 3)
+    """Five panels: the sections to scale; against fill the first natural frequency, the sloshing mass fraction,
+    the expected slosh change of the r.m.s. roll and the quasi-static rollover threshold (exact liquid)."""
+    fig = Figure(figsize=(12.0, 8.0), layout="constrained")
+    (ax_shape, ax_freq, ax_mass), (ax_roll, ax_srt, ax_none) = fig.subplots(2, 3)
+    ax_none.set_axis_off()
     for k, name in enumerate(ds.shape.values):
         pts, walls = outlines[str(name)]
         (line,) = ax_shape.plot(*np.concatenate([pts, pts[:, :1]], axis=1), label=str(name))
@@ -25,13 +27,21 @@ def comparison_figure(ds: xr.Dataset, outlines: Mapping[str, tuple[np.ndarray, t
         kw = {"marker": MARKERS[k % len(MARKERS)], "color": line.get_color(), "label": str(name)}
         ax_freq.plot(ds.fill, q.natural_frequency, **kw)
         ax_mass.plot(ds.fill, q.sloshing_mass_fraction, **kw)
+        ax_roll.plot(ds.fill, 100 * q.roll_angle_rms_slosh_change, **kw)
+        ax_srt.plot(ds.fill, q.static_rollover_threshold, **kw)
     ax_shape.set(aspect="equal", xlabel="lateral position y (m)", ylabel="height above the bottom z (m)",
                  title="sections (equal area)")
     ax_freq.set(xlabel="fill level (liquid depth / section height) (-)", ylabel="first natural frequency (rad/s)",
                 title="first sloshing mode")
     ax_mass.set(xlabel="fill level (liquid depth / section height) (-)",
                 ylabel="sloshing mass / liquid mass (-)", title="first-mode sloshing mass fraction")
-    for ax in (ax_shape, ax_freq, ax_mass):
+    road = ds.roll_angle_rms_slosh_change.attrs.get("conditions", "")
+    ax_roll.axhline(0.0, color="0.5", lw=0.8)
+    ax_roll.set(xlabel="fill level (liquid depth / section height) (-)",
+                ylabel="r.m.s. roll, slosh on vs off (%)", title=f"expected r.m.s. roll change\n{road}")
+    ax_srt.set(xlabel="fill level (liquid depth / section height) (-)",
+               ylabel="static rollover threshold (g)", title="quasi-static threshold, exact liquid shift")
+    for ax in (ax_shape, ax_freq, ax_mass, ax_roll, ax_srt):
         ax.grid(alpha=0.3)
-    ax_shape.legend(fontsize="small")
+    ax_none.legend(*ax_freq.get_legend_handles_labels(), loc="center", title="section")
     return fig

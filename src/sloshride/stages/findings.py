@@ -635,21 +635,29 @@ SHAPE_FILLS = (0.25, 0.5, 0.75)
 
 
 def shapes_table(ds: xr.Dataset) -> str:
-    """First natural frequency and sloshing mass fraction of each compared section, and the answer."""
+    """Per compared section and fill: first natural frequency, sloshing mass fraction, expected slosh change of
+    the r.m.s. roll and quasi-static rollover threshold (exact liquid); then the answer at each fill."""
     fills = [f for f in SHAPE_FILLS if np.any(np.isclose(ds.fill.values, f, rtol=0, atol=1e-9))]
     q = ds.sel(fill=fills, method="nearest")
     rows = [[str(name), f"{float(q.section_width.sel(shape=name)):.3f} x {float(q.section_height.sel(shape=name)):.3f}",
-             *[f"{float(q.natural_frequency.sel(shape=name, fill=f)):.3f}" for f in q.fill.values],
-             *[f"{float(q.sloshing_mass_fraction.sel(shape=name, fill=f)):.3f}" for f in q.fill.values]]
-            for name in q.shape.values]
-    pct = [f"{100 * f:g} %" for f in q.fill.values]
-    table = _table(["section", "width x height (m)", *[f"omega1 (rad/s) at {p}" for p in pct],
-                    *[f"m1/m at {p}" for p in pct]], rows)
-    least = [str(q.shape.values[int(np.argmin(q.sloshing_mass_fraction.sel(fill=f).values))]) for f in q.fill.values]
-    lowest = [str(q.shape.values[int(np.argmin(q.natural_frequency.sel(fill=f).values))]) for f in q.fill.values]
-    answer = ("Least sloshing mass: " + ", ".join(f"{n} at {p}" for n, p in zip(least, pct)) +
-              "; lowest first frequency: " + ", ".join(f"{n} at {p}" for n, p in zip(lowest, pct)) + ".")
-    return table + "\n\n" + answer
+             f"{100 * f:g} %", f"{float(p.natural_frequency):.3f}", f"{float(p.sloshing_mass_fraction):.3f}",
+             _pct(float(p.roll_angle_rms_slosh_change)), _g(float(p.static_rollover_threshold))]
+            for name in q.shape.values for f in q.fill.values for p in [q.sel(shape=name, fill=f)]]
+    table = _table(["section", "width x height (m)", "fill", "omega1 (rad/s)", "m1/m",
+                    "expected r.m.s. roll, slosh on vs off", "static rollover threshold, exact liquid (g)"], rows)
+
+    def best(name: str, pick) -> str:
+        return ", ".join(f"{q.shape.values[int(pick(q[name].sel(fill=f).values))]} at {100 * f:g} %"
+                         for f in q.fill.values)
+    answer = (f"Least sloshing mass: {best('sloshing_mass_fraction', np.argmin)}; lowest first frequency: "
+              f"{best('natural_frequency', np.argmin)}; least slosh change of the r.m.s. roll: "
+              f"{best('roll_angle_rms_slosh_change', lambda v: np.argmin(np.abs(v)))}; rolls over last (highest "
+              f"quasi-static threshold): {best('static_rollover_threshold', np.nanargmax)}.")
+    road = ds.roll_angle_rms_slosh_change.attrs.get("conditions")
+    where = (f"Roll: expected r.m.s. by random-vibration theory on {road}, each section's first-mode equivalent "
+             "model from its linear theory; threshold: the rollover stage's quasi-static model with the exact "
+             "liquid shift, the same half-car (halfcar.vehicle). " if road else "")
+    return f"{table}\n\n{where}{answer}"
 
 
 def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr.Dataset], params: xr.Dataset,

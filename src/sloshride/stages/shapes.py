@@ -161,7 +161,9 @@ def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[floa
         "road": results.json_attr({"name": car.road, **car.road_spec, "speed_m_s": car.vehicle.speed}),
         "halfcar_settings": results.json_attr({"gravity_roll_stiffness": car.gravity_roll_stiffness,
                                                "fixed_liquid_inertia": car.fixed_liquid_inertia})})
-    ds["roll_angle_rms_slosh_change"].attrs["long_name"] += f", {car.describe()} (random-vibration theory)"
+    ds["roll_angle_rms_slosh_change"].attrs.update(
+        long_name=ds.roll_angle_rms_slosh_change.attrs["long_name"] + f", {car.describe()} (random-vibration theory)",
+        conditions=car.describe())
     return ds
 
 
