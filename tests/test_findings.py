@@ -265,14 +265,14 @@ def test_shapes_block_names_the_least_sloshing_section():
     ds = xr.Dataset(
         {"natural_frequency": (("shape", "fill"), [[6.0, 7.0], [5.0, 8.0]]),
          "sloshing_mass_fraction": (("shape", "fill"), [[0.5, 0.2], [0.6, 0.1]]),
-         "roll_angle_rms_slosh_change": (("shape", "fill"), [[0.05, -0.02], [-0.04, 0.03]],
+         "roll_angle_rms_slosh_change": (("shape", "fill"), [[0.05, -0.04], [-0.04, 0.03]],
                                          {"conditions": "road r (ISO 8608 class E, isotropic tracks) at 1.4 m/s"}),
          "static_rollover_threshold": (("shape", "fill"), [[0.30, 0.35], [0.32, 0.31]]),
          "section_width": ("shape", [0.6, 0.7]), "section_height": ("shape", [0.6, 0.5])},
         coords={"shape": ["a", "b"], "fill": [0.25, 0.5]})
     text = findings.shapes_table(ds)
     assert ("Least sloshing mass: a at 25 %, b at 50 %; lowest first frequency: b at 25 %, a at 50 %; least slosh "
-            "change of the r.m.s. roll: b at 25 %, a at 50 %; rolls over last (highest quasi-static threshold): "
+            "change of the r.m.s. roll: b at 25 %, b at 50 %; rolls over last (highest quasi-static threshold): "
             "b at 25 %, a at 50 %.") in text  # the smallest |change|, either sign
     assert "| a | 0.600 x 0.600 | 25 % | 6.000 | 0.500 | +5.0 % | 0.300 |" in text
     assert "| b | 0.700 x 0.500 | 50 % | 8.000 | 0.100 | +3.0 % | 0.310 |" in text

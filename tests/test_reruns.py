@@ -47,15 +47,15 @@ def test_unchanged_config_schedules_nothing(workdir, tmp_path):
         ("halfcar.figure_fill", 0.1, {"plot_halfcar_road"}),
         # a validation threshold: the summary, and the findings, which quote the pass counts
         ("validation.equivalent.max_nrmse", 0.2, {"validation_summary", "findings"}),
-        # a vehicle parameter: every half-car and drain simulation and what reads them; no extraction, theory
-        # or validation job
+        # a vehicle parameter: every half-car and drain simulation and what reads them (the shape comparison's
+        # vehicle columns too); no extraction, theory or validation job
         ("halfcar.vehicle.suspension_stiffness", 17000.0,
          {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "rollover", "plot_rollover", "findings",
-          *RANDOM_ROAD_JOBS}),
+          "shapes_comparison", *RANDOM_ROAD_JOBS}),
         # the fixed liquid's roll inertia: every half-car and drain simulation (each builds a half-car) and readers
         ("halfcar.fixed_liquid_inertia", "proportional",
          {"simulate_halfcar", "plot_halfcar_road", "simulate_drain", "rollover", "plot_rollover", "findings",
-          *RANDOM_ROAD_JOBS}),
+          "shapes_comparison", *RANDOM_ROAD_JOBS}),
         # a rollover setting: the rollover jobs of every source, their figures and the findings, nothing else
         ("rollover.tolerance", 0.002, {"rollover", "plot_rollover", "findings"}),
         # the ensemble's size: its batches, their gathering and the findings that quote it; no expected value

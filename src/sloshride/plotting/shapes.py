@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping
 
 import numpy as np
@@ -38,9 +39,10 @@ def comparison_figure(ds: xr.Dataset, outlines: Mapping[str, tuple[np.ndarray, t
     road = ds.roll_angle_rms_slosh_change.attrs.get("conditions", "")
     ax_roll.axhline(0.0, color="0.5", lw=0.8)
     ax_roll.set(xlabel="fill level (liquid depth / section height) (-)",
-                ylabel="r.m.s. roll, slosh on vs off (%)", title=f"expected r.m.s. roll change\n{road}")
+                ylabel="r.m.s. roll, slosh on vs off (%)",
+                title="expected r.m.s. roll change\n" + textwrap.fill(road, 40))
     ax_srt.set(xlabel="fill level (liquid depth / section height) (-)",
-               ylabel="static rollover threshold (g)", title="quasi-static threshold, exact liquid shift")
+               ylabel="static rollover threshold (g)", title="quasi-static rollover threshold\nexact liquid shift")
     for ax in (ax_shape, ax_freq, ax_mass, ax_roll, ax_srt):
         ax.grid(alpha=0.3)
     ax_none.legend(*ax_freq.get_legend_handles_labels(), loc="center", title="section")
