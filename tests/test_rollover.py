@@ -325,7 +325,10 @@ def test_a_manoeuvre_road_must_be_a_configured_road(tmp_path):
     cfg["manoeuvres"] = {"turn": {"type": "headland_turn", "road": "iso_X"}}
     assert manoeuvres.config_problems(cfg, "config.yaml") == [
         "config.yaml: manoeuvres.turn.road = 'iso_X' is not a key of roads; allowed: bump, iso_E, iso_E_independent"]
-    # the workflow stops before any job (rule rollover's params)
+    # the whole-config check names it too (sloshride check and the workflow's start)
+    with pytest.raises(config.ConfigError, match=r"manoeuvres\.turn\.road = 'iso_X' is not a key of roads"):
+        config_checks.validate(cfg, config.load_schema())
+    # the workflow stops before any job
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     proc = run_snakemake(tmp_path, "-n", "--configfile", str(path))

@@ -22,6 +22,7 @@ from . import section
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
 from .stages import shapes, sweep
 from .stages.coupled_study import case_key, check_cases
+from .vehicle import manoeuvres
 
 
 def _key(path) -> str:
@@ -144,6 +145,7 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
         config, source)
     problems += section.config_checks(config, source)
     problems += shapes.config_problems(config, source)
+    problems += manoeuvres.config_problems(config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "

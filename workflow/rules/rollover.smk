@@ -1,14 +1,8 @@
 # Roll stability: parameter sources -> quasi-static thresholds (fill x liquid model) and dynamic thresholds
 # (manoeuvre x fill x slosh) -> figures. docs/model/rollover.md.
-from sloshride.vehicle import manoeuvres as sloshride_manoeuvres
-
-
 def manoeuvre_roads():
-    """The roads the manoeuvres drive (rule rollover's param); a `road` that is not a key of `roads` stops the
-    run before any job starts."""
-    problems = sloshride_manoeuvres.config_problems(config, "config.yaml")
-    if problems:
-        raise WorkflowError("invalid configuration:\n" + "\n".join(problems))
+    """The roads the manoeuvres drive (rule rollover's param); each `road` is a key of `roads`
+    (checked by sloshride.config_checks.validate before any job starts)."""
     return {m["road"]: config["roads"][m["road"]] for m in config["manoeuvres"].values() if "road" in m}
 
 
