@@ -39,6 +39,23 @@ datasets:
     resample_dt: 0.005      # s; adaptive solver steps interpolated onto a grid that holds the step's end (0.1 s)
     excitations: [step, harmonic]
 
+  openfoam_elliptical:
+    description: >-
+      OpenFOAM v1912 interFoam (VOF, laminar) 2D simulations of the elliptical section of shapes.sections
+      (width / height 1.6, the capacity and length of `tank`) made by `snakemake cfd` with cfd.section = elliptical:
+      the circle's O-grid mapped onto the ellipse (transformPoints), scale 20, 3456 cells, 5 s, step (Eq. 14) and
+      4 Hz harmonic (Eq. 15); see data/raw/openfoam_elliptical/PROVENANCE.md and docs/model/cfd.md.
+    provenance: cfd
+    section: elliptical
+    moments: data/raw/openfoam_elliptical/{excitation}/fill_{fill}.dat
+    surfaces: data/raw/openfoam_elliptical/{excitation}/surface_{fill}.csv
+    format: openfoam
+    time_column: time
+    moment_column: total_x
+    moment_sign: -1.0
+    resample_dt: 0.005
+    excitations: [step, harmonic]
+
 tank:
   radius: 0.3      # m, Table 1
   length: 1.0      # m, Table 1
@@ -175,6 +192,13 @@ drain:
       flow_rate: 250.0
       road: iso_E
       speed: 1.4
+
+# Shape comparison (results/shapes/comparison.nc; its sections, fills and road are the schema's defaults:
+# `sloshride defaults shapes`). `cfd`: the committed CFD dataset of a compared section, identified beside theory.
+shapes:
+  cfd:
+    circular: openfoam
+    elliptical: openfoam_elliptical
 
 # Linear potential-flow sloshing theory (independent reference and the `theory` parameter source).
 theory:

@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -23,6 +24,18 @@ def circular_wall_liquid(tank, fill: float, *, share: float, omega: float, xi: f
     return LiquidParameters.from_tank(tank, fill, sloshing_mass=m1, stiffness=m1 * omega**2,
                                       damping=2 * xi * omega * m1, fixed_height=tank.radius,
                                       sloshing_height=tank.radius - GRAVITY / omega**2)
+
+
+def largest_line_above(moment_file: Path, f_min: float = 2.0, duration: float = 5.0) -> float:
+    """Frequency (Hz) of the largest spectral line above `f_min` of a committed tipping-moment history
+    (resampled on 1 ms over `duration` s, mean removed; resolution 1 / duration)."""
+    from sloshride.cfd.post import read_forces_dat, tipping_moment
+    m = read_forces_dat(moment_file)
+    grid = np.linspace(0, duration, int(round(1000 * duration)), endpoint=False)
+    y = np.interp(grid, m["time"], tipping_moment(m))
+    spectrum = np.abs(np.fft.rfft(y - y.mean()))
+    freqs = np.fft.rfftfreq(grid.size, grid[1] - grid[0])
+    return float(freqs[np.argmax(np.where(freqs > f_min, spectrum, 0.0))])
 
 
 def config_with_sweep(extra: str = "slurm.yaml") -> str:

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import largest_line_above
 
 from sloshride import GRAVITY
 from sloshride.cfd.case import (
@@ -348,13 +349,8 @@ def test_committed_harmonic_response_at_forcing_frequency():
     # Hz); the 5 s record resolves 0.2 Hz, so the largest spectral line above 2 Hz must be at
     # 4.0 +- 0.2 Hz. A wrong table (e.g. Table 1's 2 Hz, or a period in model time) fails.
     for f in _committed("harmonic"):
-        m = read_forces_dat(RAW / "harmonic" / f"fill_{f:.3f}.dat")
-        grid = np.linspace(0, 5, 5000, endpoint=False)
-        y = np.interp(grid, m["time"], tipping_moment(m))
-        spectrum = np.abs(np.fft.rfft(y - y.mean()))
-        freqs = np.fft.rfftfreq(grid.size, grid[1] - grid[0])
-        peak = freqs[np.argmax(np.where(freqs > 2.0, spectrum, 0.0))]
-        assert peak == pytest.approx(HARMONIC["frequency"], abs=0.2), f
+        assert largest_line_above(RAW / "harmonic" / f"fill_{f:.3f}.dat") == pytest.approx(HARMONIC["frequency"],
+                                                                                         abs=0.2), f
 
 
 def test_committed_step_moment_at_onset_is_bounded_by_rigid_value():

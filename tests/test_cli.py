@@ -130,7 +130,8 @@ def test_check_passes_the_shipped_config_and_names_each_bad_key(tmp_path, capsys
     cfg["fills"][0] = 0.1  # schema clean: the checks across keys run
     bad.write_text(yaml.safe_dump(cfg))
     assert cli.main(["check", str(bad)]) == 1
-    assert capsys.readouterr().err == f"{bad}: dataset = 'nope' is not a key of datasets; allowed: openfoam, paper\n"
+    assert capsys.readouterr().err == (f"{bad}: dataset = 'nope' is not a key of datasets; allowed: openfoam, "
+                                       "openfoam_elliptical, paper\n")
     assert cli.main(["check", str(tmp_path / "missing.yaml")]) == 1
     assert "missing.yaml: cannot read:" in capsys.readouterr().err
 

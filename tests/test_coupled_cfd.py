@@ -27,8 +27,10 @@ from sloshride.cfd.case import (
     Similarity,
     cell_polygons,
     clip_below,
+    mesh_case,
     motion_rows,
     polygon_area,
+    polygon_centroid,
     settings_from_config,
     write_case,
     write_initial_alpha,
@@ -144,14 +146,6 @@ def test_lateral_table_writer_rejects_motion():
 
 
 # --------------------------------------------------------------------------- with blockMesh
-def _mesh(spec: CaseSpec, case: Path) -> Path:
-    import subprocess
-    write_case(spec, case)
-    env = "source /usr/share/openfoam/etc/bashrc >/dev/null 2>&1; "
-    subprocess.run(["bash", "-c", env + f"blockMesh -case {case}"], check=True, capture_output=True)
-    return case
-
-
 @needs_blockmesh
 def test_tilted_initial_state(tmp_path):
     """initial_roll: the same liquid area, its centroid on the tilted hydrostatic position about the centre."""
@@ -159,7 +153,7 @@ def test_tilted_initial_state(tmp_path):
     flat = _spec("motion", fill, {"table": _const_roll_table(theta, 1.0)}, end_time=1.0, monitoring_times=(0.5,))
     tilted = _spec("motion", fill, {"table": _const_roll_table(theta, 1.0), "initial_roll": theta}, end_time=1.0,
                    monitoring_times=(0.5,))
-    case = _mesh(flat, tmp_path / "case")
+    case = mesh_case(flat, tmp_path / "case", log=tmp_path / "mesh.log")
     a_flat = write_initial_alpha(flat, case)
     a_tilt = write_initial_alpha(tilted, case)
     assert a_tilt == pytest.approx(a_flat, rel=1e-3)  # the polygonal wall only
@@ -172,18 +166,11 @@ def test_tilted_initial_state(tmp_path):
     for p in cell_polygons(case):
         q = clip_below((p - [0, r_m]) @ rot.T + [0, r_m], level)
         if len(q) >= 3:
-            cq = _polygon_centroid(q)  # centroid of the clipped piece, mapped back to the tank frame
+            cq = polygon_centroid(q)  # centroid of the clipped piece, mapped back to the tank frame
             centroid += polygon_area(q) * ((cq - [0, r_m]) @ rot + [0, r_m])
     centroid /= a_tilt
     d = r_m - float(s.length(TANK.centroid_height(fill)))
     np.testing.assert_allclose(centroid, [-d * si, r_m - d * c], atol=0.01 * r_m)
-
-
-def _polygon_centroid(p: np.ndarray) -> np.ndarray:
-    y, z = p[:, 0], p[:, 1]
-    cross = y * np.roll(z, -1) - np.roll(y, -1) * z
-    area = cross.sum() / 2
-    return np.array([((y + np.roll(y, -1)) * cross).sum(), ((z + np.roll(z, -1)) * cross).sum()]) / (6 * area)
 
 
 # --------------------------------------------------------------------------- with OpenFOAM: exact checks

@@ -16,7 +16,7 @@ QUOTED_BLOCKS = {
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "random-road", "random-road-lift-off", "random-road-conclusion",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
-                        "coupled-verdict"},
+                        "coupled-verdict", "shapes-cfd"},
     "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way", "coupled-resolution"},
 }
 SYNC = ("python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md "
@@ -277,3 +277,21 @@ def test_shapes_block_names_the_least_sloshing_section():
     assert "| a | 0.600 x 0.600 | 25 % | 6.000 | 0.500 | +5.0 % | 0.300 |" in text
     assert "| b | 0.700 x 0.500 | 50 % | 8.000 | 0.100 | +3.0 % | 0.310 |" in text
     assert "on road r (ISO 8608 class E, isotropic tracks) at 1.4 m/s" in text
+
+
+def test_shapes_cfd_block_sets_cfd_against_theory():
+    nan = np.nan
+    ds = xr.Dataset(
+        {"natural_frequency": (("shape", "fill"), [[6.0, 7.0], [5.0, 8.0]]),
+         "sloshing_mass_fraction": (("shape", "fill"), [[0.5, 0.2], [0.6, 0.1]]),
+         "cfd_natural_frequency": (("shape", "fill"), [[6.3, 6.93], [nan, nan]]),
+         "cfd_sloshing_mass_fraction": (("shape", "fill"), [[0.45, 0.22], [nan, nan]])},
+        coords={"shape": ["a", "b"], "fill": [0.25, 0.5]},
+        attrs={"cfd_datasets": '{"a": {"dataset": "cfd_a", "provenance": "cfd", "method": "constrained"}}'})
+    text = findings.shapes_cfd_table(ds)
+    # CFD over theory - 1, per row; a section without CFD has no row
+    assert "| a | 25 % | 6.000 | 6.300 | +5.0 % | 0.500 | 0.450 | -10.0 % |" in text
+    assert "| a | 50 % | 7.000 | 6.930 | -1.0 % | 0.200 | 0.220 | +10.0 % |" in text
+    assert "| b |" not in text
+    assert "a: `cfd_a` (cfd)" in text and "a -1.0 % to +5.0 % (2 fills)" in text
+    assert findings.shapes_cfd_table(ds.drop_sel(shape="a")).startswith("No compared section has a CFD dataset")

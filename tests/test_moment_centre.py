@@ -71,7 +71,7 @@ def test_collect_moments_moves_esi_moments_about_the_axis(tmp_path):
     m = _write(tmp_path / "fill_0.500" / "moment.dat", "Moment", [(a, (b, 0, 0)) for a, b in zip(t, mx)])
     _write(tmp_path / "fill_0.500" / "force.dat", "Force", [(a, (0, b, c)) for a, b, c in zip(t, fy, fz)])
     ds = extraction.collect_moments([str(m)], [0.5], fmt="auto", time_column=None, moment_column="total_x",
-                                    moment_sign=-1.0, attrs={}, resample_dt=0.01, moment_about="axis", radius=R)
+                                    moment_sign=-1.0, attrs={}, resample_dt=0.01, moment_about="axis", axis_height=R)
     expected = -(mx - R * fy)  # M_x,O = M_x,C + 0 F_z - R F_y, then the sign
     np.testing.assert_allclose(ds.moment.sel(fill=0.5).values, np.interp(ds.time.values, t, expected), rtol=1e-12)
     record = json.loads(ds.attrs["read_decisions"])[0]
@@ -86,13 +86,13 @@ def test_transfer_without_forces_is_an_error(tmp_path):
     with pytest.raises(io.InputError, match=r"moment.dat, line 4: moment_about = 'axis': the moment cannot be moved.*"
                                             r"force.dat \(not found\).*`forces`"):
         extraction.collect_moments([str(m)], [0.5], fmt="auto", time_column=None, moment_column="total_x",
-                                   moment_sign=1.0, attrs={}, moment_about="axis", radius=R)
+                                   moment_sign=1.0, attrs={}, moment_about="axis", axis_height=R)
     fluent = tmp_path / "m.out"
     fluent.write_text('"m"\n("Time Step" "moment-1" "flow-time")\n' + "".join(f"{k} 1 {a}\n" for k, a in enumerate(t)))
     with pytest.raises(io.InputError,
                        match=r"m.out, line 2: moment_about = \[0.1, 0.2\]: .*`force_columns: \[F_y, F_z\]`"):
         extraction.collect_moments([str(fluent)], [0.5], fmt="auto", time_column=None, moment_column=None,
-                                   moment_sign=1.0, attrs={}, moment_about=[0.1, 0.2], radius=R)
+                                   moment_sign=1.0, attrs={}, moment_about=[0.1, 0.2], axis_height=R)
 
 
 @pytest.mark.parametrize("key, value, match", [

@@ -50,6 +50,56 @@ def test_circle_heights_and_damping(fill):
     assert p["damping_ratio"] == pytest.approx(modes.stokes_damping_ratio(reference)[0], rel=3e-5)
 
 
+def _ellipse_kappa_ritz(a: float, b: float, fill: float, degree: int, points: int = 80) -> float:
+    """kappa_1 = omega_1^2 / g of the ellipse (semi-axes a lateral, b vertical) filled to ``fill <= 1/2`` by an
+    independent method: Rayleigh-Ritz over the harmonic polynomials Re s^n (n odd) and Im s^n (n even),
+    s = (y + i z) / L with the origin at the free surface's centre - the ones odd in y (antisymmetric modes).
+    kappa_1 is the least value of int |grad phi|^2 over the liquid / int phi^2 over the free surface (the wall
+    condition natural), an upper bound that decreases with the degree (the segment is convex, the harmonic
+    polynomials complete). Quadrature: unit-circle coordinates y = a u, z = b (v - v0) with u = w sin(theta)
+    (w the surface half-width) and v Gauss-Legendre from the wall to the level v0 = 2 fill - 1.
+    """
+    v0 = 2 * fill - 1
+    w = np.sqrt(1 - v0**2)
+    x, wx = np.polynomial.legendre.leggauss(points)
+    u, du = w * np.sin(0.5 * np.pi * x), w * np.cos(0.5 * np.pi * x) * 0.5 * np.pi * wx
+    bottom = -np.sqrt(1 - u**2)[:, None]
+    v = bottom + (v0 - bottom) * 0.5 * (x[None, :] + 1)
+    weight = du[:, None] * (v0 - bottom) * 0.5 * wx[None, :] * a * b
+    scale = max(a * w, b)
+    s = (a * u[:, None] + 1j * b * (v - v0)) / scale
+    y, wy = a * w * x, a * w * wx  # the free surface |y| < a w
+    gradients, traces = [], []
+    for n in range(1, degree + 1):
+        ds = n * s ** (n - 1) / scale  # d/dy of s^n (analytic: d/dz = i d/dy)
+        if n % 2:  # Re s^n: grad = (Re, -Im) of the derivative
+            gradients.append((ds.real, -ds.imag))
+            traces.append((y / scale) ** n)
+        else:  # Im s^n: grad = (Im, Re); it vanishes on the free surface
+            gradients.append((ds.imag, ds.real))
+            traces.append(np.zeros_like(y))
+    k = np.array([[np.sum(weight * (gi[0] * gj[0] + gi[1] * gj[1])) for gj in gradients] for gi in gradients])
+    m = np.array([[np.sum(wy * ti * tj) for tj in traces] for ti in traces])
+    c = np.linalg.cholesky(k)
+    return float(1 / np.linalg.eigvalsh(np.linalg.solve(c, np.linalg.solve(c, m).T)).max())
+
+
+@pytest.mark.parametrize("fill", [0.1, 0.3, 0.5])
+def test_ellipse_against_harmonic_polynomial_ritz(fill):
+    a, b = 0.8, 0.5  # width / height 1.6, as the shape comparison's ellipse
+    ritz = [_ellipse_kappa_ritz(a, b, fill, degree) for degree in (12, 16, 20)]
+    # an upper bound that does not increase with the degree, to round-off (where the sequence has converged,
+    # fill 0.1, consecutive degrees differ by 5e-15 relative); its last step bounds its own error (measured at
+    # most 2e-7 relative, at half fill)
+    assert ritz[0] * (1 + 1e-12) >= ritz[1] and ritz[1] * (1 + 1e-12) >= ritz[2]
+    step = abs(ritz[1] - ritz[2]) / ritz[2]
+    assert step < 1e-6
+    (chamber, count), = section_fem.section_modes(section.elliptical(2 * a, 2 * b), fill, n_modes=1)
+    assert count == 1
+    # FEM at resolution 48 against Ritz (measured at most 6e-8): 10 x the Ritz step, at least 1e-7
+    assert chamber.kappa[0] == pytest.approx(ritz[2], rel=max(10 * step, 1e-7))
+
+
 @pytest.mark.parametrize("depth", [0.1, 0.3, 0.6])
 def test_rectangle_closed_forms(depth):
     width, height = 1.0, 0.8

@@ -1,9 +1,13 @@
 """The shape comparison stage (sloshride.stages.shapes)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+import xarray as xr
+import yaml
 
-from sloshride import GRAVITY, config
+from sloshride import GRAVITY, config, config_checks
 from sloshride.slosh import equivalent
 from sloshride.stages import expected, extraction, ride, rollover, shapes
 from sloshride.tank import Tank
@@ -126,3 +130,51 @@ def test_road_must_be_an_iso_road():
     (problem,) = shapes.config_problems(cfg, "config.yaml")
     assert "shapes.road = 'bump'" in problem and "allowed: iso_E" in problem
     assert shapes.config_problems({"shapes": {"road": "iso_E"}, "roads": cfg["roads"]}, "c") == []
+
+
+def _parameters(fills, omega, m1, usable, dataset="cfd_x") -> xr.Dataset:
+    """A results/parameters/<dataset>.nc-like Dataset (two methods) with known constrained values."""
+    n = len(fills)
+    liquid = np.array([float(TANK.liquid_mass(f)) for f in fills])
+    return xr.Dataset(
+        {"natural_frequency": (("identification", "fill"), [np.full(n, 99.0), omega]),
+         "sloshing_mass": (("identification", "fill"), [np.full(n, 99.0), m1]),
+         "usable": (("identification", "fill"), np.array([np.ones(n), usable], dtype=np.int8)),
+         "liquid_mass": ("fill", liquid)},
+        coords={"identification": ["paper", "constrained"], "fill": list(fills)},
+        attrs={"dataset": dataset, "data_provenance": "cfd"})
+
+
+def test_cfd_columns_sit_at_their_shape_and_fill(circle):
+    # the dataset has 0.5 and 0.75 of the comparison's fills (0.75 flagged) and a fill the comparison lacks
+    params = _parameters([0.3, 0.5, 0.75], omega=[1.0, 2.0, 3.0], m1=[10.0, 20.0, 30.0], usable=[1, 1, 0])
+    ds = shapes.with_cfd(circle, {"circular": params})
+    w, frac = ds.cfd_natural_frequency.sel(shape="circular"), ds.cfd_sloshing_mass_fraction.sel(shape="circular")
+    np.testing.assert_array_equal(np.isnan(w.values), [True, False, True])  # 0.25: none; 0.75: not usable
+    assert float(w.sel(fill=0.5)) == 2.0  # the constrained method's value, not the paper method's
+    assert float(frac.sel(fill=0.5)) == pytest.approx(20.0 / float(TANK.liquid_mass(0.5)), rel=1e-15)
+    assert ds.cfd_natural_frequency.attrs["units"] == "rad/s"
+    assert '"dataset": "cfd_x"' in ds.attrs["cfd_datasets"] and '"method": "constrained"' in ds.attrs["cfd_datasets"]
+    # without CFD the columns are all NaN
+    assert np.isnan(shapes.with_cfd(circle, {}).cfd_natural_frequency).all()
+
+
+def test_cfd_dataset_must_have_the_compared_section():
+    cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+    cfg["shapes"]["cfd"] = {"elliptical": "openfoam"}
+    with pytest.raises(config.ConfigError, match=r"shapes\.cfd\.elliptical = 'openfoam': the dataset's tank section "
+                                                 r"\(datasets\.openfoam\.section = None\) is not the compared "
+                                                 r"section 'elliptical'"):
+        config_checks.validate(cfg, config.load_schema())
+    cfg["shapes"]["cfd"] = {"oval": "openfoam"}
+    with pytest.raises(config.ConfigError, match=r"shapes\.cfd\.oval: 'oval' is not a key of shapes\.sections"):
+        config_checks.validate(cfg, config.load_schema())
+    cfg["shapes"]["cfd"] = {}
+    cfg["dataset"] = "openfoam_elliptical"
+    with pytest.raises(config.ConfigError, match=r"datasets\.openfoam_elliptical has its own section \('elliptical'\)"
+                                                 r".*allowed as dataset or halfcar\.sources: paper, openfoam"):
+        config_checks.validate(cfg, config.load_schema())
+    # the circle of shapes.sections is the tank's own section (equal area): the openfoam dataset is its CFD
+    tank = Tank(**cfg["tank"])
+    assert shapes.same_section(tank.with_section(SECTIONS["circular"]), tank)
+    assert not shapes.same_section(tank.with_section(SECTIONS["elliptical"]), tank)

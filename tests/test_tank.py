@@ -66,3 +66,25 @@ def test_fill_from_area_inverts_segment_area():
     assert t.fill_from_mass(t.liquid_mass(0.37)) == pytest.approx(0.37, abs=1e-12)
     with pytest.raises(ValueError, match="area must lie in"):
         tank.fill_from_area(1.0, R)
+
+
+def test_axis_height_and_with_section():
+    t = tank.Tank(radius=0.3, length=2.0, density=800.0)
+    assert t.axis_height == 0.3
+    e = t.with_section({"shape": "elliptical", "width": 1.6, "height": 1.0, "equal_area": True})
+    # the ellipse of the same area: a b = R^2 with a / b = 1.6, its axis at b; length and density kept
+    assert (e.length, e.density, e.shape) == (2.0, 800.0, "elliptical")
+    assert e.width / 2 * e.height / 2 == pytest.approx(0.09, rel=1e-14)
+    assert e.axis_height == pytest.approx(0.3 / np.sqrt(1.6), rel=1e-14)
+    as_given = t.with_section({"shape": "elliptical", "width": 1.6, "height": 1.0, "equal_area": False})
+    assert (as_given.width, as_given.height, as_given.axis_height) == (1.6, 1.0, 0.5)
+
+
+def test_tank_with_section_names_the_key():
+    cfg = {"tank": {"radius": 0.3, "length": 1.0, "density": 1000.0},
+           "shapes": {"sections": {"elliptical": {"shape": "elliptical", "width": 1.6, "height": 1.0}}}}
+    assert tank.tank_with_section(cfg, None, key="k") == tank.Tank(0.3, 1.0, 1000.0)
+    assert tank.tank_with_section(cfg, "elliptical", key="k").shape == "elliptical"
+    with pytest.raises(ValueError, match=r"datasets\.x\.section = 'oval' is not a key of shapes\.sections; "
+                                         r"allowed: elliptical"):
+        tank.tank_with_section(cfg, "oval", key="datasets.x.section")

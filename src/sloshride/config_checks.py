@@ -19,6 +19,7 @@ from collections.abc import Mapping
 import jsonschema
 
 from . import section
+from .cfd import case as cfd_case
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
 from .stages import shapes, sweep
 from .stages.coupled_study import case_key, check_cases
@@ -146,10 +147,22 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     problems += section.config_checks(config, source)
     problems += shapes.config_problems(config, source)
     problems += manoeuvres.config_problems(config, source)
+    problems += cfd_case.config_problems(config, source)
     datasets, excitations = config["datasets"], config["excitations"]
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "
                         f"allowed: {', '.join(datasets)}")
+    own_section = [n for n, ds in datasets.items() if ds.get("section") is not None]
+    for name in own_section:
+        sections = config["shapes"]["sections"]
+        if datasets[name]["section"] not in sections:
+            problems.append(f"{source}: datasets.{name}.section = {datasets[name]['section']!r} is not a key of "
+                            f"shapes.sections; allowed: {', '.join(sections)}")
+        if name == config["dataset"] or name in config.get("halfcar", {}).get("sources", {}):
+            problems.append(f"{source}: datasets.{name} has its own section ({datasets[name]['section']!r}): in "
+                            "this version it runs through extraction and the shape comparison (shapes.cfd) only; "
+                            "the half-car, drain and validation stages use the section of `tank`; allowed as "
+                            f"dataset or halfcar.sources: {', '.join(n for n in datasets if n not in own_section)}")
     for name, ds in datasets.items():
         if name in RESERVED_SOURCES:
             problems.append(f"{source}: datasets.{name}: the name is reserved for a built-in parameter source; "

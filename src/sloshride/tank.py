@@ -12,6 +12,7 @@ angle ``theta = 2 acos((R - H) / R)`` for depth ``H``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -157,6 +158,20 @@ class Tank:
         keys = {k: getattr(self, k) for k in sections.SECTION_KEYS}
         return sections.from_config({**keys, "shape": self.shape or "circular"})
 
+    @property
+    def axis_height(self) -> float:
+        """Height of the section's centre above the bottom, m: the axis of a circular (R) or elliptical tank,
+        the mid-height of any other section."""
+        return float(self.radius) if self.circular else 0.5 * self.section.height
+
+    def with_section(self, entry: Mapping) -> Tank:
+        """This tank's length and density with the section of a ``shapes.sections`` entry, scaled to this
+        tank's cross-section area when the entry is ``equal_area`` (:func:`sloshride.section.comparison_block`)."""
+        area = self.section.area if not self.circular else float(np.pi * self.radius**2)
+        block = sections.comparison_block(entry, area)
+        return Tank(block.get("radius", self.radius), self.length, self.density,
+                    **{k: block.get(k) for k in sections.SECTION_KEYS if k != "radius"})
+
     def depth(self, fill: ArrayLike) -> np.ndarray:
         """Liquid depth in m."""
         if not self.circular:
@@ -213,3 +228,15 @@ class Tank:
         d = self.radius - self.centroid_height(fill)
         a = np.asarray(angle, dtype=float)
         return d * np.sin(a), self.radius - d * np.cos(a)
+
+
+def tank_with_section(config: Mapping, section: str | None, *, key: str) -> Tank:
+    """`tank` of a config, or `tank` with the section of its ``shapes.sections`` entry `section`
+    (:meth:`Tank.with_section`); a name that is not a key raises ``ValueError`` naming `key` and the allowed."""
+    tank = Tank(**config["tank"])
+    if section is None:
+        return tank
+    sections = config.get("shapes", {}).get("sections", {})
+    if section not in sections:
+        raise ValueError(f"{key} = {section!r} is not a key of shapes.sections; allowed: {', '.join(sections)}")
+    return tank.with_section(sections[section])

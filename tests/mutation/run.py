@@ -49,6 +49,7 @@ FINDINGS_RANDOM = ("tests/test_findings_random_road.py",)
 SECTION = ("tests/test_section.py",)
 SECTION_FEM = ("tests/test_section_fem.py",)
 SHAPES = ("tests/test_shapes.py",)
+CFD_SECTIONS = ("tests/test_cfd_sections.py",)
 FINDINGS_SHAPES = ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)
 MUTATIONS = (
     # --- the eight of issue 12
@@ -384,6 +385,29 @@ MUTATIONS = (
              FINDINGS_SHAPES),
     Mutation("findings shapes: signed, not absolute, least roll change", "stages/findings.py",
              "lambda v: np.argmin(np.abs(v))", "lambda v: np.argmin(v)", FINDINGS_SHAPES),
+    # --- issue 24 item 4: the OpenFOAM case of an elliptical section, CFD beside theory
+    Mutation("cfd ellipse: stretch axes swapped", "cfd/case.py",
+             'return {"radius": r, "stretch": (a / r, b / r)}', 'return {"radius": r, "stretch": (b / r, a / r)}',
+             CFD_SECTIONS),
+    Mutation("cfd ellipse: sampling lines on the reference circle", "cfd/case.py",
+             "sz * math.sqrt(r_m**2 - (y / sy) ** 2)", "sz * math.sqrt(r_m**2 - y ** 2)", CFD_SECTIONS),
+    Mutation("cfd ellipse: tilted level not re-solved at constant area", "cfd/case.py",
+             "target = None if spec.circular else wet_areas(polys, level).sum()", "target = None", CFD_SECTIONS),
+    Mutation("cfd ellipse: level at the reference circle's height", "cfd/case.py",
+             "level = float(spec.similarity.length(2 * spec.half_height * spec.fill))",
+             "level = float(spec.similarity.length(2 * spec.radius * spec.fill))", CFD_SECTIONS),
+    Mutation("cfd: liquid centroid of the cells, not of the liquid", "cfd/post.py",
+             "weight = alpha * area", "weight = area", CFD_SECTIONS),
+    Mutation("tank: axis at the top of the section", "tank.py",
+             "return float(self.radius) if self.circular else 0.5 * self.section.height",
+             "return float(self.radius) if self.circular else self.section.height", ("tests/test_tank.py",)),
+    Mutation("shape comparison: CFD columns from the paper method", "stages/shapes.py",
+             "p = params.sel(identification=CFD_METHOD)", 'p = params.sel(identification="paper")', SHAPES),
+    Mutation("findings shapes-cfd: theory over CFD", "stages/findings.py",
+             '_pct(w_cfd / w - 1),', '_pct(w / w_cfd - 1),',
+             ("tests/test_findings.py::test_shapes_cfd_block_sets_cfd_against_theory",)),
+    Mutation("shape comparison: flagged CFD fits shown", "stages/shapes.py",
+             "if near.any() and int(p.usable.values[near][0]):", "if near.any():", SHAPES),
 )
 
 

@@ -1,5 +1,5 @@
 # OpenFOAM interFoam stage (docs/model/cfd.md): writes a fresh copy of the openfoam dataset to
-# config `cfd.output_dir` (default results/cfd/openfoam). Only the `cfd` target needs OpenFOAM. No rule writes
+# config `cfd.output_dir` (default results/cfd/openfoam), for the section `cfd.section` (default: the tank). Only the `cfd` target needs OpenFOAM. No rule writes
 # data/raw/openfoam: the committed dataset is a copy of this output, so the default run never re-runs CFD.
 
 
@@ -10,14 +10,14 @@ rule cfd:
     input:
         expand(
             f"{CFD_OUT}/{{excitation}}/{{kind}}_{{fill}}.{{ext}}",
-            excitation=list(config["excitations"]),
+            excitation=cfd_excitations(),
             kind=["fill", "force"],
             fill=[f"{f:.3f}" for f in config["fills"]],
             ext="dat",
         ),
         expand(
             f"{CFD_OUT}/{{excitation}}/surface_{{fill}}.csv",
-            excitation=list(config["excitations"]),
+            excitation=cfd_excitations(),
             fill=[f"{f:.3f}" for f in config["fills"]],
         ),
         f"{CFD_OUT}/PROVENANCE.md",
@@ -43,6 +43,7 @@ rule cfd_run:
         mem_mb=config["cfd"]["mem_mb"],
     params:
         tank=config["tank"],
+        geometry=cfd_geometry(),
         excitation_params=lambda w: config["excitations"][w.excitation],
         settings=config["cfd"]["settings"],
         case_dir=lambda w: f"{config['cfd']['work_dir']}/{w.excitation}/fill_{w.fill}",
@@ -57,7 +58,7 @@ rule cfd_provenance:
     input:
         checks=expand(
             "results/cfd_run/{excitation}/checks_{fill}.json",
-            excitation=list(config["excitations"]),
+            excitation=cfd_excitations(),
             fill=[f"{f:.3f}" for f in config["fills"]],
         ),
     output:
@@ -65,8 +66,9 @@ rule cfd_provenance:
     log:
         "logs/cfd_provenance/cfd_provenance.log",
     params:
-        tank=config["tank"],
-        excitations=config["excitations"],
+        section=cfd_tank(),
+        stretch=cfd_geometry()["stretch"],
+        excitations={name: config["excitations"][name] for name in cfd_excitations()},
         settings=config["cfd"]["settings"],
     script:
         "../scripts/cfd_provenance.py"

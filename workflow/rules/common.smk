@@ -1,5 +1,6 @@
 # Shared helpers and input functions. Config validation runs first, so a bad config.yaml stops the
 # run before any job starts, with a message naming the key and the allowed values.
+import dataclasses
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -7,6 +8,7 @@ from snakemake.exceptions import WorkflowError
 from sloshride import config as sloshride_config
 from sloshride import config_checks as sloshride_config_checks
 from sloshride import io as sloshride_io
+from sloshride import tank as sloshride_tank
 
 _SCHEMA = sloshride_config.load_schema()  # workflow/schemas/config.schema.yaml, as the library reads its defaults
 try:
@@ -51,6 +53,19 @@ def dataset_fills(name):
         except ValueError as err:
             raise WorkflowError(f"config.yaml: datasets.{name}.fills = 'auto': {err}") from None
     return fills
+
+
+def dataset_tank(name):
+    """The tank keys of a dataset: `tank`, or `tank` with the section of its `section` key (checked by
+    sloshride.config_checks.validate)."""
+    return dataclasses.asdict(
+        sloshride_tank.tank_with_section(config, dataset_config(name).get("section"), key=f"datasets.{name}.section")
+    )
+
+
+def dataset_axis_height(name):
+    """Height of the dataset tank's axis above the bottom, m (a `moment_about: axis` file's centre)."""
+    return sloshride_tank.Tank(**dataset_tank(name)).axis_height
 
 
 def dataset_fill_labels(name):
@@ -362,3 +377,22 @@ def coupled_resolution_file():
 def coupled_outputs():
     """Outputs of the default-run coupled stage (it reads the committed CFD histories, never OpenFOAM)."""
     return ["results/coupled/ride.nc", "results/coupled/ride_metrics.nc"]
+
+
+# --- OpenFOAM stage (workflow/rules/cfd.smk) ---
+from sloshride.cfd import case as sloshride_cfd_case
+
+
+def cfd_excitations():
+    """The excitations the cfd target runs: `cfd.excitations`, else every key of `excitations`."""
+    return config["cfd"]["excitations"] or list(config["excitations"])
+
+
+def cfd_tank():
+    """The tank keys of the cfd target (`cfd.section`, checked by sloshride.config_checks.validate)."""
+    return dataclasses.asdict(sloshride_cfd_case.tank_from_config(config))
+
+
+def cfd_geometry():
+    """CaseSpec radius and stretch of the cfd target's section."""
+    return sloshride_cfd_case.geometry_from_tank(sloshride_cfd_case.tank_from_config(config))

@@ -34,7 +34,7 @@ rule collect_moments:
         fills=lambda w: dataset_fills(w.dataset),
         dataset=lambda w: dataset_config(w.dataset),
         excitation=lambda w: dataset_excitation(w.dataset),
-        radius=config["tank"]["radius"],
+        axis_height=lambda w: dataset_axis_height(w.dataset),
     script:
         "../scripts/collect_moments.py"
 
@@ -55,7 +55,7 @@ rule collect_excitation_moments:
         fills=lambda w: dataset_fills(w.dataset),
         dataset=lambda w: dataset_config(w.dataset),
         excitation=lambda w: w.excitation,
-        radius=config["tank"]["radius"],
+        axis_height=lambda w: dataset_axis_height(w.dataset),
     script:
         "../scripts/collect_moments.py"
 
@@ -118,7 +118,7 @@ rule extract_parameters:
         runtime=10,
         mem_mb=1000,
     params:
-        tank=config["tank"],
+        tank=lambda w: dataset_tank(w.dataset),
         spec=config["excitations"][config["fit"]["excitation"]],
         methods=config["equivalent"]["methods"],
         loss=config["equivalent"]["loss"],

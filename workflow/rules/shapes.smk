@@ -1,7 +1,10 @@
-# Shape comparison: tank cross-sections at the capacity and length of `tank`, from linear theory, on the half-car.
+# Shape comparison: tank cross-sections at the capacity and length of `tank`, from linear theory, on the half-car;
+# beside theory, the parameters identified from the CFD dataset of a section (`shapes.cfd`).
 
 
 rule shapes_comparison:
+    input:
+        cfd=[f"results/parameters/{name}.nc" for name in config["shapes"]["cfd"].values()],
     output:
         data="results/shapes/comparison.nc",
         figure=report("results/shapes/comparison.png", caption="../report/shapes_comparison.rst", category="Shapes"),
@@ -13,6 +16,7 @@ rule shapes_comparison:
         runtime=20,
         mem_mb=1500,
     params:
+        cfd_shapes=list(config["shapes"]["cfd"]),
         sections=config["shapes"]["sections"],
         tank=config["tank"],
         fills=config["shapes"]["fills"],

@@ -109,6 +109,12 @@ properties:
           description: >-
             which run to keep where a file holds several runs appended (time jumps back to the first step):
             last, first or a 0-based index; null makes such a file an error
+        section:
+          type: string
+          description: >-
+            a key of `shapes.sections`: the dataset's tank has that cross-section at the capacity, length and
+            density of `tank` (sloshride.tank.Tank.with_section), for its extraction and validation; default the
+            section of `tank`
         moment_about:
           type: [string, array]
           pattern: "^(bottom_centre|axis)$"
@@ -529,6 +535,16 @@ properties:
               description: >-
                 scale the section (its lengths and wall positions, about O) to the cross-section area of `tank`:
                 the dimensions then give only the proportions
+      cfd:
+        type: object
+        default: {}
+        description: >-
+          CFD beside theory: a `sections` key -> a key of `datasets` whose tank has that section (its own
+          `section` key, or none for the section of `tank`); the comparison adds the first natural frequency
+          and sloshing mass fraction identified from the dataset's moments (results/parameters/<dataset>.nc,
+          constrained method)
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        additionalProperties: {type: string}
   theory:
     type: object
     additionalProperties: false
@@ -765,6 +781,22 @@ properties:
       output_dir: {type: string, pattern: "^(?!data/raw)", default: results/cfd/openfoam,
                    description: "where the cfd target writes the dataset files; not under data/raw"}
       work_dir: {type: string, default: results/cfd_cases, description: "scratch case directories"}
+      excitations:
+        type: [array, "null"]
+        items: {type: string, enum: [step, harmonic]}
+        minItems: 1
+        uniqueItems: true
+        default: null
+        description: >-
+          the excitations (keys of `excitations`) the cfd target runs; null: every key of `excitations`
+      section:
+        type: [string, "null"]
+        default: null
+        description: >-
+          the cross-section of the cfd target: null for `tank` (circular), or a key of `shapes.sections` whose
+          section (at the capacity of `tank` when equal_area) is circular or elliptical without compartments
+          (sloshride.cfd.case.geometry_from_config); give it a matching output_dir, e.g.
+          results/cfd/openfoam_elliptical
       foam_bashrc: {type: string, default: /usr/share/openfoam/etc/bashrc, description: "OpenFOAM environment script"}
       niceness: {type: integer, minimum: 0, maximum: 19, default: 10, description: "nice level of the solver"}
       n_procs: {type: integer, minimum: 1, default: 1,

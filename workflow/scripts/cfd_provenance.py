@@ -1,7 +1,7 @@
 """Write data/raw/openfoam/PROVENANCE.md from the per-case checks JSON files.
 
 Input ``snakemake.input.checks`` (from rule cfd_run), output the Markdown
-file; tank, excitation and solver settings arrive through ``params``.
+file; section, excitation and solver settings arrive through ``params``.
 """
 
 
@@ -15,12 +15,13 @@ from sloshride.cfd.post import write_provenance
 logger = logging.getLogger(__name__)
 
 
-def main(*, checks: list[str], output: str, tank: dict, excitations: dict, settings: dict) -> None:
+def main(*, checks: list[str], output: str, section: dict, stretch: list, excitations: dict,
+         settings: dict) -> None:
     """Collect the case summaries and write the provenance file."""
     cases = [json.loads(Path(p).read_text()) for p in checks]
     date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    write_provenance(output, cases, settings=dict(settings), tank=dict(tank),
-                     excitations={k: dict(v) for k, v in excitations.items()}, date=date)
+    write_provenance(output, cases, settings=dict(settings), tank=dict(section),
+                     excitations={k: dict(v) for k, v in excitations.items()}, date=date, stretch=tuple(stretch))
     logger.info("wrote %s for %d cases", output, len(cases))
 
 
@@ -30,8 +31,8 @@ if __name__ == "__main__":
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     try:
         main(checks=list(snakemake.input.checks), output=snakemake.output[0],
-             tank=snakemake.params.tank, excitations=snakemake.params.excitations,
-             settings=snakemake.params.settings)
+             section=snakemake.params.section, stretch=snakemake.params.stretch,
+             excitations=snakemake.params.excitations, settings=snakemake.params.settings)
     except Exception:
         logger.exception("cfd_provenance failed")
         raise

@@ -3,7 +3,8 @@
 Outputs (``snakemake.output``): ``moment`` (fill_<F>.dat), ``force``
 (force_<F>.dat), ``surface`` (surface_<F>.csv) in physical units, and
 ``checks`` (JSON: run statistics and exact-check numbers for PROVENANCE.md).
-Settings arrive through ``snakemake.params`` (``n_procs``: MPI ranks of
+Settings arrive through ``snakemake.params`` (``geometry``: radius and
+stretch of the section, `sloshride.cfd.case.geometry_from_section`; ``n_procs``: MPI ranks of
 interFoam, 1 = serial); the solver output (with ``decomposePar`` and
 ``reconstructPar`` when parallel) goes to ``log.solver``, this script's
 messages to ``log.run``.
@@ -20,13 +21,13 @@ from sloshride.cfd.post import run_summary, write_raw_dataset
 logger = logging.getLogger(__name__)
 
 
-def main(*, tank: dict, fill: float, excitation: str, excitation_params: dict, settings: dict,
+def main(*, tank: dict, geometry: dict, fill: float, excitation: str, excitation_params: dict, settings: dict,
          case_dir: str, out_dir: str, checks: str, solver_log: str, foam_bashrc: str,
          niceness: int, n_procs: int) -> dict:
     """Build, run and post-process the case; write ``checks``; return its content."""
-    spec = CaseSpec(radius=tank["radius"], length=tank["length"], density=tank["density"],
-                    fill=fill, excitation=excitation, excitation_params=dict(excitation_params),
-                    settings=settings_from_config(dict(settings)))
+    spec = CaseSpec(radius=geometry["radius"], stretch=tuple(geometry["stretch"]), length=tank["length"],
+                    density=tank["density"], fill=fill, excitation=excitation,
+                    excitation_params=dict(excitation_params), settings=settings_from_config(dict(settings)))
     logger.info("running %s fill %.3f in %s on %d MPI rank(s)", excitation, fill, case_dir, n_procs)
     wall = run_case(spec, case_dir, log=solver_log, foam_bashrc=foam_bashrc, niceness=niceness,
                     n_procs=n_procs)
@@ -44,7 +45,7 @@ if __name__ == "__main__":
     logging.basicConfig(filename=snakemake.log.run, level=logging.INFO,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     try:
-        main(tank=snakemake.params.tank, fill=float(snakemake.wildcards.fill),
+        main(tank=snakemake.params.tank, geometry=snakemake.params.geometry, fill=float(snakemake.wildcards.fill),
              excitation=snakemake.wildcards.excitation,
              excitation_params=snakemake.params.excitation_params,
              settings=snakemake.params.settings, case_dir=snakemake.params.case_dir,

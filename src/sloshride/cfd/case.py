@@ -13,7 +13,10 @@ with it in docs/model/coupled.md).
 Geometry: OpenFOAM ``x`` is the slab (tank length) direction, ``y`` lateral,
 ``z`` up; the origin O is the bottom centre of the tank, so the circle's
 centre is at ``z = R``. The mesh is a blockMesh O-grid (a central square and
-four arc blocks).
+four arc blocks). An elliptical section (``CaseSpec.stretch``) is the exact
+affine image of that circle's mesh: ``transformPoints -scale (1 s_y s_z)``
+about O maps every wall point onto the ellipse of semi-axes ``(s_y R, s_z R)``
+(the same map as `sloshride.section.elliptical`, a scaled circle).
 
 Dynamic similarity (``Similarity``). interFoam at lab scale is unstable with
 this build on non-orthogonal meshes (see docs/model/cfd.md), so the case is
@@ -37,10 +40,11 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.optimize import brentq
 
 from sloshride import GRAVITY, config
 from sloshride.slosh.excitation import harmonic_acceleration, step_acceleration
-from sloshride.tank import check_fill
+from sloshride.tank import Tank, check_fill, tank_with_section
 
 #: Lateral-only excitations with a built-in table (``rest``: no acceleration, a check case).
 LATERAL_EXCITATIONS = ("step", "harmonic", "rest")
@@ -191,7 +195,9 @@ class CaseSettings:
     ``cell_size`` is the nominal cell edge in m at physical scale; the mesh
     has ``n = round(1.21 R / cell_size)`` cells along each side of the
     central square and each quarter arc and ``m = round(0.5 R / cell_size)``
-    radially, ``n^2 + 4 n m`` cells in all.
+    radially, ``n^2 + 4 n m`` cells in all. An elliptical section keeps the
+    divisions of its reference circle (`CaseSpec.stretch`): its cells are
+    the circle's, stretched by ``s_y`` laterally and ``s_z`` vertically.
     """
 
     scale: float
@@ -239,7 +245,13 @@ class CaseSettings:
 
 @dataclass(frozen=True)
 class CaseSpec:
-    """One case: tank, fill, excitation (physical units) and settings."""
+    """One case: tank, fill, excitation (physical units) and settings.
+
+    ``stretch = (s_y, s_z)``: the section is the circle of ``radius`` mapped by
+    ``(y, z) -> (s_y y, s_z z)`` about O, an ellipse of semi-axes ``(s_y R, s_z R)``
+    (``(1, 1)``: the circular tank; `geometry_from_section` builds it from a section
+    block). Fill is liquid depth over section height ``2 s_z R``.
+    """
 
     radius: float
     length: float
@@ -248,9 +260,12 @@ class CaseSpec:
     excitation: str
     excitation_params: dict = field(default_factory=dict)
     settings: CaseSettings = field(default_factory=lambda: settings_from_config({}))
+    stretch: tuple[float, float] = (1.0, 1.0)
 
     def __post_init__(self) -> None:
         check_fill(self.fill)
+        if len(self.stretch) != 2 or not all(np.isfinite(s) and s > 0 for s in self.stretch):
+            raise ValueError(f"stretch={self.stretch!r} must be two positive numbers (s_y, s_z)")
         if self.excitation not in EXCITATIONS:
             raise ValueError(f"excitation={self.excitation!r} is not one of {EXCITATIONS}")
         for name in ("radius", "length", "density"):
@@ -274,6 +289,21 @@ class CaseSpec:
     def similarity(self) -> Similarity:
         return Similarity(self.settings.scale)
 
+    @property
+    def circular(self) -> bool:
+        """True for the circular section (``stretch == (1, 1)``)."""
+        return tuple(self.stretch) == (1.0, 1.0)
+
+    @property
+    def half_width(self) -> float:
+        """Lateral semi-axis ``s_y R``, m (physical)."""
+        return self.stretch[0] * self.radius
+
+    @property
+    def half_height(self) -> float:
+        """Vertical semi-axis ``s_z R``, m (physical): the section's centre height above O."""
+        return self.stretch[1] * self.radius
+
     def table(self) -> tuple[np.ndarray, np.ndarray]:
         """Physical lateral-acceleration table ``(t, a_y)`` of this case (see `acceleration_table`).
 
@@ -290,6 +320,53 @@ class CaseSpec:
                                   frequency=p.get("frequency", 1.0),
                                   step_spacing=self.settings.step_spacing,
                                   points_per_period=self.settings.points_per_period)
+
+
+#: Sections the OpenFOAM case can mesh: the O-grid of a circle and its affine image.
+CFD_SHAPES = ("circular", "elliptical")
+
+
+def geometry_from_tank(tank: Tank, *, key: str = "cfd.section") -> dict:
+    """``{"radius": R, "stretch": (s_y, s_z)}`` of `CaseSpec` for a tank's section.
+
+    A circle of radius ``R``: ``(R, (1, 1))``. An ellipse of width ``2a`` and
+    height ``2b``: the circle of the same area, ``R = sqrt(a b)``, stretched by
+    ``(a / R, b / R)`` (so the mesh keeps that circle's divisions). Other shapes
+    and compartment walls raise ``ValueError`` naming ``key`` and the allowed shapes.
+    """
+    shape = tank.shape or "circular"
+    if shape not in CFD_SHAPES:
+        raise ValueError(f"{key}: shape {shape!r} has no OpenFOAM case in this version; allowed: "
+                         f"{', '.join(CFD_SHAPES)}")
+    if tank.compartments:
+        raise ValueError(f"{key}: compartments {list(tank.compartments)!r}: the OpenFOAM case has no internal "
+                         "walls in this version; allowed: none")
+    if shape == "circular":
+        return {"radius": float(tank.radius), "stretch": (1.0, 1.0)}
+    a, b = 0.5 * float(tank.width), 0.5 * float(tank.height)
+    r = math.sqrt(a * b)
+    return {"radius": r, "stretch": (a / r, b / r)}
+
+
+def tank_from_config(config: Mapping) -> Tank:
+    """The tank of the cfd target: `tank` when ``cfd.section`` is null, else `tank` with that
+    `shapes.sections` entry's section (`sloshride.tank.tank_with_section`)."""
+    return tank_with_section(config, config["cfd"].get("section"), key="cfd.section")
+
+
+def config_problems(config: Mapping, source: str) -> list[str]:
+    """``cfd.section`` and ``cfd.excitations`` problems for `sloshride.config_checks.validate` (each names the
+    file and the key); none without a ``cfd`` block."""
+    if "cfd" not in config:
+        return []
+    problems = [f"{source}: cfd.excitations[{i}] = {name!r} is not a key of excitations; allowed: "
+                f"{', '.join(config['excitations'])}" for i, name in enumerate(config["cfd"].get("excitations") or [])
+                if name not in config["excitations"]]
+    try:
+        geometry_from_tank(tank_from_config(config))
+    except ValueError as err:
+        problems.append(f"{source}: {err}")
+    return problems
 
 
 def check_motion_table(table, *, end_time: float) -> np.ndarray:
@@ -414,22 +491,34 @@ def _control_dict(spec: CaseSpec, functions: str) -> str:
 def surface_line_positions(spec: CaseSpec) -> np.ndarray:
     """Lateral positions (physical, m) of the vertical free-surface sampling lines.
 
-    ``surface_lines`` points evenly spread over ``(-R, R)``, at the centres of
-    equal intervals so that none touches the wall.
+    ``surface_lines`` points evenly spread over ``(-a, a)`` (``a`` the lateral
+    semi-axis), at the centres of equal intervals so that none touches the wall.
     """
     k = spec.settings.surface_lines
-    return spec.radius * (-1 + (2 * np.arange(k) + 1) / k)
+    return spec.stretch[0] * (spec.radius * (-1 + (2 * np.arange(k) + 1) / k))
+
+
+def surface_line_spans(spec: CaseSpec) -> list[tuple[float, float, float]]:
+    """``(y, z_centre, half)`` of each sampling line: it crosses the wall at ``z_centre -+ half``, model units.
+
+    On the reference circle of radius ``r`` (model) the line ``y_ref`` spans
+    ``r -+ sqrt(r^2 - y_ref^2)``; the stretch maps it to ``y = s_y y_ref`` and
+    the span to ``s_z`` times that (exactly the circle's numbers for ``(1, 1)``).
+    """
+    sim = spec.similarity
+    r_m = float(sim.length(spec.radius))
+    sy, sz = spec.stretch
+    return [(y, sz * r_m, sz * math.sqrt(r_m**2 - (y / sy) ** 2))
+            for y in sim.length(surface_line_positions(spec))]
 
 
 def _functions(spec: CaseSpec) -> str:
     sim = spec.similarity
-    r_m = float(sim.length(spec.radius))
     x_mid = 0.5 * float(sim.length(spec.length))
     sets = []
-    for j, y in enumerate(sim.length(surface_line_positions(spec))):
-        half = math.sqrt(r_m**2 - y**2)
+    for j, (y, centre, half) in enumerate(surface_line_spans(spec)):
         dz = 2 * half / spec.settings.surface_points
-        start, end = (x_mid, y, r_m - half + dz / 2), (x_mid, y, r_m + half - dz / 2)
+        start, end = (x_mid, y, centre - half + dz / 2), (x_mid, y, centre + half - dz / 2)
         sets.append(f"            line{j:03d}\n            {{\n                type uniform;\n"
                     f"                axis xyz;\n                start {_vec(start)};\n"
                     f"                end {_vec(end)};\n"
@@ -450,8 +539,8 @@ def _functions(spec: CaseSpec) -> str:
 
 def _fv_solution(spec: CaseSpec) -> str:
     st, sim = spec.settings, spec.similarity
-    r_m = float(sim.length(spec.radius))
-    ref = (0.5 * float(sim.length(spec.length)), 0.0, 1.9 * r_m)
+    b_m = float(sim.length(spec.half_height))
+    ref = (0.5 * float(sim.length(spec.length)), 0.0, 1.9 * b_m)
     return (_header("dictionary", "fvSolution", "system")
             + "solvers\n{\n    \"alpha.water.*\"\n    {\n        nAlphaCorr      2;\n"
             f"        nAlphaSubCycles {st.n_alpha_subcycles};\n        cAlpha          {st.c_alpha:g};\n"
@@ -618,6 +707,13 @@ def polygon_area(poly: np.ndarray) -> float:
     return 0.5 * abs(float(np.dot(y, np.roll(z, -1)) - np.dot(z, np.roll(y, -1))))
 
 
+def polygon_centroid(poly: np.ndarray) -> np.ndarray:
+    """Centroid ``(y, z)`` of a simple polygon given as ``(k, 2)`` vertices (shoelace moments)."""
+    y, z = poly[:, 0], poly[:, 1]
+    cross = y * np.roll(z, -1) - np.roll(y, -1) * z
+    return np.array([((y + np.roll(y, -1)) * cross).sum(), ((z + np.roll(z, -1)) * cross).sum()]) / (3 * cross.sum())
+
+
 def clip_below(poly: np.ndarray, level: float) -> np.ndarray:
     """Part of a convex or simple polygon with ``z <= level`` (Sutherland-Hodgman, one edge)."""
     out = []
@@ -632,27 +728,37 @@ def clip_below(poly: np.ndarray, level: float) -> np.ndarray:
 
 
 def write_initial_alpha(spec: CaseSpec, case_dir: str | Path) -> float:
-    """Write ``0/alpha.water`` with the exact area fraction of each cell below ``z = 2 R F s``.
+    """Write ``0/alpha.water`` with the exact area fraction of each cell below ``z = F H s``.
 
-    For a ``motion`` case with ``excitation_params['initial_roll'] = theta0``
-    (rad) the liquid starts in the tilted hydrostatic state of the tank
-    frame instead: the segment rotated by ``-theta0`` about the circle's
-    centre (its free surface normal to the tilted gravity, same area); the
-    cells are rotated by ``+theta0`` about the centre and clipped below the
-    level. Returns the liquid cross-section area of the mesh (model units,
-    m^2); it differs from `sloshride.tank.segment_area` by the polygonal
-    wall only.
+    ``H = 2 s_z R`` is the section height. For a ``motion`` case with
+    ``excitation_params['initial_roll'] = theta0`` (rad) the liquid starts in
+    the tilted hydrostatic state of the tank frame instead: the cells are
+    rotated by ``+theta0`` about the section's centre and clipped below a
+    level with the same liquid area, so the free surface is normal to the
+    tilted gravity. For the circle that level is ``F H s`` itself (the
+    rotation maps the circle onto itself); for an ellipse it is solved for
+    (Brent, to ``1e-12`` of the height). Returns the liquid cross-section area
+    of the mesh (model units, m^2); it differs from the section's exact area
+    (`sloshride.tank.segment_area` for the circle) by the polygonal wall only.
     """
-    level = float(spec.similarity.length(2 * spec.radius * spec.fill))
+    level = float(spec.similarity.length(2 * spec.half_height * spec.fill))
     polys = cell_polygons(case_dir)
     tilt = float(spec.excitation_params.get("initial_roll", 0.0)) if spec.excitation == "motion" else 0.0
+    areas = np.array([polygon_area(p) for p in polys])
+
+    def wet_areas(cells: list[np.ndarray], z: float) -> np.ndarray:
+        return np.array([polygon_area(clip_below(p, z)) if len(p) else 0.0 for p in cells])
+
     if tilt:
-        centre = np.array([0.0, float(spec.similarity.length(spec.radius))])
+        target = None if spec.circular else wet_areas(polys, level).sum()
+        centre = np.array([0.0, float(spec.similarity.length(spec.half_height))])
         c, s = math.cos(tilt), math.sin(tilt)
         rot = np.array([[c, -s], [s, c]])
         polys = [(p - centre) @ rot.T + centre if len(p) else p for p in polys]
-    areas = np.array([polygon_area(p) for p in polys])
-    wet = np.array([polygon_area(clip_below(p, level)) if len(p) else 0.0 for p in polys])
+        if target is not None:
+            lo, hi = min(p[:, 1].min() for p in polys if len(p)), max(p[:, 1].max() for p in polys if len(p))
+            level = brentq(lambda z: wet_areas(polys, z).sum() - target, lo, hi, xtol=1e-12 * centre[1])
+    wet = wet_areas(polys, level)
     alpha = np.clip(wet / areas, 0.0, 1.0)
     values = "".join(f"{a:.12g}\n" for a in alpha)
     text = _field("volScalarField", "alpha.water", "[0 0 0 0 0 0 0]",
@@ -677,6 +783,34 @@ def solver_command(n_procs: int, *, as_root: bool) -> str:
     return f"mpirun -np {n} {root}--oversubscribe interFoam -parallel"
 
 
+def run_tool(cmd: str, case: Path, *, log: str | Path, foam_bashrc: str = FOAM_BASHRC, niceness: int = 10) -> None:
+    """Run the OpenFOAM tool command `cmd` on `case` (``nice -n niceness``, environment from `foam_bashrc`),
+    appending its output to `log`; ``RuntimeError`` naming the log if it fails."""
+    env = f"source {foam_bashrc} >/dev/null 2>&1; "
+    with open(log, "a") as fh:
+        fh.write(f"\n### {cmd}\n")
+        fh.flush()
+        done = subprocess.run(["bash", "-c", env + f"nice -n {niceness} {cmd} -case {case}"],
+                              stdout=fh, stderr=subprocess.STDOUT)
+    if done.returncode:
+        raise RuntimeError(f"{cmd} failed with exit code {done.returncode}; see {log}")
+
+
+def mesh_case(spec: CaseSpec, case_dir: str | Path, *, log: str | Path, foam_bashrc: str = FOAM_BASHRC,
+              niceness: int = 10, n_procs: int = 1) -> Path:
+    """Write the case (`write_case`), mesh it (``blockMesh``; for an ellipse ``transformPoints -scale
+    (1 s_y s_z)`` about O) and write ``0/alpha.water`` (`write_initial_alpha`): everything before the solver.
+    Starts `log` afresh. Returns the case directory."""
+    case = write_case(spec, case_dir, n_procs=n_procs)
+    Path(log).write_text("")
+    run_tool("blockMesh", case, log=log, foam_bashrc=foam_bashrc, niceness=niceness)
+    if not spec.circular:
+        run_tool(f"transformPoints -scale '(1 {spec.stretch[0]:.15g} {spec.stretch[1]:.15g})'", case, log=log,
+                 foam_bashrc=foam_bashrc, niceness=niceness)
+    write_initial_alpha(spec, case)
+    return case
+
+
 def run_case(spec: CaseSpec, case_dir: str | Path, *, log: str | Path,
              foam_bashrc: str = FOAM_BASHRC, niceness: int = 10, n_procs: int = 1) -> float:
     """Write, mesh, initialise and run the case; return the interFoam wall time, s.
@@ -697,20 +831,11 @@ def run_case(spec: CaseSpec, case_dir: str | Path, *, log: str | Path,
                                       capture_output=True).returncode:
         raise RuntimeError(f"n_procs={n_procs} needs mpirun, which is not on PATH after sourcing "
                            f"{foam_bashrc}; install openmpi-bin (the MPI of Debian's openfoam)")
-    case = write_case(spec, case_dir, n_procs=n_procs)
+    case = mesh_case(spec, case_dir, log=log, foam_bashrc=foam_bashrc, niceness=niceness, n_procs=n_procs)
 
     def tool(cmd: str) -> None:
-        with open(log, "a") as fh:
-            fh.write(f"\n### {cmd}\n")
-            fh.flush()
-            done = subprocess.run(["bash", "-c", env + f"nice -n {niceness} {cmd} -case {case}"],
-                                  stdout=fh, stderr=subprocess.STDOUT)
-        if done.returncode:
-            raise RuntimeError(f"{cmd} failed with exit code {done.returncode}; see {log}")
+        run_tool(cmd, case, log=log, foam_bashrc=foam_bashrc, niceness=niceness)
 
-    Path(log).write_text("")
-    tool("blockMesh")
-    write_initial_alpha(spec, case)
     if n_procs > 1:
         tool("decomposePar")
     start = time.perf_counter()

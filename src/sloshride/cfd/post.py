@@ -28,10 +28,14 @@ from scipy.optimize import curve_fit
 
 from sloshride.cfd.case import (
     CaseSpec,
+    cell_polygons,
     harmonic_acceleration,
     openfoam_spline,
+    polygon_area,
+    polygon_centroid,
     step_acceleration,
     surface_line_positions,
+    surface_line_spans,
 )
 
 #: Column and sign of the tipping moment in ``fill_<F>.dat`` (sloshride M = sign x column).
@@ -101,8 +105,8 @@ def surface_elevation(case_dir: str | Path, spec: CaseSpec) -> pd.DataFrame:
 
     Along each vertical sampling line at lateral position ``y`` the solver
     samples ``alpha.water`` at ``N`` equally spaced points (the midpoints of
-    ``N`` equal intervals between the wall's bottom ``z_b(y) = R - sqrt(R^2 - y^2)``
-    and top); the equivalent level is ``z_b + sum(alpha) dz`` (midpoint
+    ``N`` equal intervals between the wall's bottom ``z_b(y)`` and top,
+    `sloshride.cfd.case.surface_line_spans`); the equivalent level is ``z_b + sum(alpha) dz`` (midpoint
     rule for ``z_b + integral alpha dz``). Points that fell outside the
     polygonal mesh near the wall take the value of their nearest sampled
     neighbour. Columns ``time, y, elevation``.
@@ -112,7 +116,6 @@ def surface_elevation(case_dir: str | Path, spec: CaseSpec) -> pd.DataFrame:
     written = {float(d.name): d for d in base.iterdir() if d.is_dir()}
     wanted = np.asarray(spec.settings.monitoring_times)
     rows = []
-    r_m = float(sim.length(spec.radius))
     n = spec.settings.surface_points
     for t_phys in wanted:
         t_model = float(sim.time(t_phys))
@@ -120,16 +123,44 @@ def surface_elevation(case_dir: str | Path, spec: CaseSpec) -> pd.DataFrame:
         if not match:
             raise ValueError(f"monitoring time {t_phys} s (model {t_model}) not among the written "
                              f"sample times {sorted(written)} in {base}")
-        for j, y in enumerate(surface_line_positions(spec)):
-            y_m = float(sim.length(y))
-            half = np.sqrt(r_m**2 - y_m**2)
+        for j, (y, (_, centre, half)) in enumerate(zip(surface_line_positions(spec), surface_line_spans(spec),
+                                                        strict=True)):
             dz = 2 * half / n
-            z_grid = r_m - half + dz * (np.arange(n) + 0.5)
+            z_grid = centre - half + dz * (np.arange(n) + 0.5)
             data = np.loadtxt(match[0] / f"line{j:03d}_alpha.water.xy", ndmin=2)
             alpha = np.interp(z_grid, data[:, 2], data[:, 3])
-            level = r_m - half + dz * float(np.clip(alpha, 0, 1).sum())
+            level = centre - half + dz * float(np.clip(alpha, 0, 1).sum())
             rows.append((t_phys, y, level / sim.scale))
     return pd.DataFrame(rows, columns=["time", "y", "elevation"])
+
+
+def read_alpha(case_dir: str | Path, time_dir: str) -> np.ndarray:
+    """The cell values of ``<case>/<time_dir>/alpha.water`` (ascii, a nonuniform or uniform internalField)."""
+    path = Path(case_dir) / time_dir / "alpha.water"
+    text = path.read_text()
+    uniform = re.search(r"internalField\s+uniform\s+(\S+);", text)
+    if uniform:
+        return np.array([float(uniform[1])])
+    body = re.search(r"internalField\s+nonuniform\s+List<scalar>\s+(\d+)\s*\((.*?)\)\s*;", text, re.S)
+    if body is None:
+        raise ValueError(f"{path}: no ascii internalField of alpha.water")
+    values = np.array(body[2].split(), dtype=float)
+    if values.size != int(body[1]):
+        raise ValueError(f"{path}: internalField lists {values.size} values, its header says {body[1]}")
+    return values
+
+
+def liquid_centroid(case_dir: str | Path, spec: CaseSpec, time_dir: str) -> tuple[float, float]:
+    """Centroid ``(y, z)`` (physical m, tank frame from O) of the liquid at a written time of a case:
+    ``sum(alpha A c) / sum(alpha A)`` over the cells (their in-plane polygons' areas A and centroids c)."""
+    polys = cell_polygons(case_dir)
+    alpha = read_alpha(case_dir, time_dir)
+    alpha = np.broadcast_to(alpha, (len(polys),)) if alpha.size == 1 else alpha
+    area = np.array([polygon_area(p) for p in polys])
+    centre = np.array([polygon_centroid(p) for p in polys])
+    weight = alpha * area
+    y, z = weight @ centre / weight.sum()
+    return float(y) / spec.similarity.scale, float(z) / spec.similarity.scale
 
 
 def liquid_volume(case_dir: str | Path, spec: CaseSpec) -> pd.DataFrame:
@@ -238,7 +269,8 @@ def write_raw_dataset(case_dir: str | Path, spec: CaseSpec, out_dir: str | Path,
     solver ``log`` from the intended one (``acceleration_error``, m/s^2), the
     relative liquid-volume drift, the largest ``|M_p - R F_p,y|`` over the
     peak ``|M|`` (pressure parts: the inviscid identity of the shared
-    conventions), the peak tipping moment (N m) and the number of rows.
+    conventions; None for a non-circular section, where it does not hold),
+    the peak tipping moment (N m) and the number of rows.
     """
     case = Path(case_dir)
     out = Path(out_dir)
@@ -258,12 +290,14 @@ def write_raw_dataset(case_dir: str | Path, spec: CaseSpec, out_dir: str | Path,
     vol = liquid_volume(case, spec)["volume"].to_numpy()
     m_tip = tipping_moment(moment)
     m_pressure = MOMENT_SIGN * moment["pressure_x"].to_numpy()
-    identity = np.max(np.abs(m_pressure - spec.radius * force["pressure_y"].to_numpy()))
+    # pressure normals pass through the centre of a circle only: no such identity for an ellipse
+    identity = (float(np.max(np.abs(m_pressure - spec.radius * force["pressure_y"].to_numpy()))
+                      / max(np.max(np.abs(m_tip)), 1e-300)) if spec.circular else None)
     acc = logged_acceleration(log, spec)
     return {"rows": int(len(moment)),
             "acceleration_error": float(np.max(np.abs(acc["acceleration"] - acc["expected"]))),
             "volume_drift": float(np.max(np.abs(vol - vol[0])) / vol[0]),
-            "moment_identity": float(identity / max(np.max(np.abs(m_tip)), 1e-300)),
+            "moment_identity": identity,
             "peak_moment": float(m_tip[np.argmax(np.abs(m_tip))])}
 
 
@@ -284,15 +318,19 @@ def run_summary(log: str | Path, spec: CaseSpec) -> dict:
 
 
 def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tank: dict,
-                     excitations: dict, date: str) -> None:
-    """Write ``PROVENANCE.md`` of the raw OpenFOAM dataset.
+                     excitations: dict, date: str, stretch: tuple[float, float] = (1.0, 1.0)) -> None:
+    """Write ``PROVENANCE.md`` of the raw OpenFOAM dataset (titled by its folder's name).
 
     ``cases`` holds one dict per case with keys ``excitation, fill, wall_time``
-    and those of `run_summary` and `write_raw_dataset`.
+    and those of `run_summary` and `write_raw_dataset`; ``tank`` is the section
+    block and ``stretch`` its `CaseSpec.stretch`.
     """
     first = cases[0]
+    mapped = ("" if tuple(stretch) == (1.0, 1.0) else
+              f", mapped onto the ellipse by `transformPoints -scale '(1 {stretch[0]:.12g} {stretch[1]:.12g})'`"
+              " about O (the exact affine image of the circle's mesh)")
     lines = [
-        "# Provenance of data/raw/openfoam",
+        f"# Provenance of data/raw/{Path(path).parent.name}",
         "",
         f"Generated {date} by `snakemake cfd` (workflow/rules/cfd.smk, sloshride.cfd.case, "
         "sloshride.cfd.post); method in docs/model/cfd.md.",
@@ -302,8 +340,8 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
         f"- Tank: {tank}. Excitations: {excitations} (tank-frame lateral acceleration, "
         "`tabulatedAccelerationSource`; harmonic a = -A (2 pi f)^2 sin(2 pi f t), the derivative "
         "of Eq. 15's velocity).",
-        "- Mesh: blockMesh O-grid of the cross-section, one cell thick (front/back empty), "
-        f"{first['cells']} cells; settings below.",
+        f"- Mesh: blockMesh O-grid of the circular cross-section{mapped}, one cell thick (front/back "
+        f"empty), {first['cells']} cells; settings below.",
         f"- Similarity: run at geometric scale s = {settings.get('scale')}: lengths x s, time x "
         "sqrt(s), kinematic viscosities x s^1.5; forces / s^3 and moments / s^4 map back to the "
         "physical tank of length L (slab thickness s L).",
@@ -322,8 +360,8 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
         "/tmp/conventions.md (positive when it tips the tank towards +y) is "
         f"**sloshride moment = {'-' if MOMENT_SIGN < 0 else '+'}{MOMENT_COLUMN}** "
         f"(dataset config: `moment_column: {MOMENT_COLUMN}`, `moment_sign: {MOMENT_SIGN:+.0f}`).",
-        "Check: a full tank under the step gives total_x = +m a R, i.e. tipping moment -m a R "
-        "(= -m0 h0 a with m0 = m, h0 = R).",
+        "Check: a full tank under the step gives total_x = +m a h_c, i.e. tipping moment -m a h_c "
+        "(= -m0 h0 a with m0 = m, h0 = h_c, the section centre's height: R for the circle).",
         "",
         "## Cases",
         "",
@@ -335,5 +373,6 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
         lines.append(f"| {c['excitation']} | {c['fill']:.3f} | {c['cells']} | {c['steps']} | "
                      f"{c['dt_median']:.2e} | {c['wall_time']:.0f} | {c['peak_moment']:.2f} | "
                      f"{c['acceleration_error']:.1e} | {c['volume_drift']:.1e} | "
-                     f"{c['moment_identity']:.1e} |")
+                     + ("n/a (not circular)" if c["moment_identity"] is None else f"{c['moment_identity']:.1e}")
+                     + " |")
     Path(path).write_text("\n".join(lines) + "\n")

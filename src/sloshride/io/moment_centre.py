@@ -19,13 +19,14 @@ import numpy as np
 NAMED_CENTRES = ("bottom_centre", "axis")
 
 
-def centre_in_tank_frame(moment_about: str | Sequence[float], radius: float) -> tuple[float, float]:
-    """(y, z) of the point the moments are taken about: `bottom_centre` (0, 0), `axis` (0, R) or a [y, z] point."""
+def centre_in_tank_frame(moment_about: str | Sequence[float], axis_height: float) -> tuple[float, float]:
+    """(y, z) of the point the moments are taken about: `bottom_centre` (0, 0), `axis` (0, axis_height) (R for
+    the circle, `sloshride.tank.Tank.axis_height`) or a [y, z] point."""
     if isinstance(moment_about, str):
         if moment_about not in NAMED_CENTRES:
             raise ValueError(f"moment_about = {moment_about!r} is not allowed; allowed: "
                              f"{', '.join(NAMED_CENTRES)} or a point [y, z] in m (tank frame)")
-        return (0.0, 0.0) if moment_about == "bottom_centre" else (0.0, float(radius))
+        return (0.0, 0.0) if moment_about == "bottom_centre" else (0.0, float(axis_height))
     y, z = (float(v) for v in moment_about)
     return y, z
 

@@ -13,8 +13,9 @@ MARKERS = "osD^v<>p*hX"
 
 
 def comparison_figure(ds: xr.Dataset, outlines: Mapping[str, tuple[np.ndarray, tuple]]) -> Figure:
-    """Five panels: the sections to scale; against fill the first natural frequency, the sloshing mass fraction,
-    the expected slosh change of the r.m.s. roll and the quasi-static rollover threshold (exact liquid)."""
+    """Five panels: the sections to scale; against fill the first natural frequency, the sloshing mass fraction
+    (theory lines; open markers: identified from a section's CFD dataset, where `ds` has them), the expected
+    slosh change of the r.m.s. roll and the quasi-static rollover threshold (exact liquid)."""
     fig = Figure(figsize=(12.0, 8.0), layout="constrained")
     (ax_shape, ax_freq, ax_mass), (ax_roll, ax_srt, ax_none) = fig.subplots(2, 3)
     ax_none.set_axis_off()
@@ -28,6 +29,11 @@ def comparison_figure(ds: xr.Dataset, outlines: Mapping[str, tuple[np.ndarray, t
         kw = {"marker": MARKERS[k % len(MARKERS)], "color": line.get_color(), "label": str(name)}
         ax_freq.plot(ds.fill, q.natural_frequency, **kw)
         ax_mass.plot(ds.fill, q.sloshing_mass_fraction, **kw)
+        if "cfd_natural_frequency" in q and np.isfinite(q.cfd_natural_frequency).any():
+            cfd = {"marker": kw["marker"], "color": kw["color"], "ls": "none", "mfc": "none", "ms": 10,
+                   "label": f"{name}: CFD"}
+            ax_freq.plot(ds.fill, q.cfd_natural_frequency, **cfd)
+            ax_mass.plot(ds.fill, q.cfd_sloshing_mass_fraction, **cfd)
         ax_roll.plot(ds.fill, 100 * q.roll_angle_rms_slosh_change, **kw)
         ax_srt.plot(ds.fill, q.static_rollover_threshold, **kw)
     ax_shape.set(aspect="equal", xlabel="lateral position y (m)", ylabel="height above the bottom z (m)",

@@ -28,7 +28,7 @@ from ..theory import section_fem
 log = logging.getLogger(__name__)
 
 
-def reading_options(dataset: Mapping, *, excitation: str, fills: Sequence[float], radius: float) -> dict:
+def reading_options(dataset: Mapping, *, excitation: str, fills: Sequence[float], axis_height: float) -> dict:
     """Keyword arguments of :func:`collect_moments` from a ``datasets.<name>`` entry (schema defaults filled in).
 
     The `forces` pattern, if given, is formatted like `moments` (excitation, fill with three decimals).
@@ -37,7 +37,7 @@ def reading_options(dataset: Mapping, *, excitation: str, fills: Sequence[float]
     return {"fmt": dataset["format"], "time_column": dataset["time_column"],
             "moment_column": dataset["moment_column"], "moment_sign": dataset["moment_sign"],
             "series": dataset.get("series"), "run": dataset.get("run"),
-            "moment_about": dataset.get("moment_about", "bottom_centre"), "radius": radius,
+            "moment_about": dataset.get("moment_about", "bottom_centre"), "axis_height": axis_height,
             "force_columns": dataset.get("force_columns"),
             "force_paths": [forces.format(excitation=excitation, fill=f"{float(f):.3f}") for f in fills]
             if forces else None}
@@ -46,7 +46,7 @@ def reading_options(dataset: Mapping, *, excitation: str, fills: Sequence[float]
 def collect_moments(paths: Sequence[str], fills: Sequence[float], *, fmt: str, time_column: str | None,
                     moment_column: str | None, moment_sign: float, attrs: Mapping,
                     resample_dt: float | None = None, series: str | None = None, run: str | int | None = None,
-                    moment_about: str | Sequence[float] = "bottom_centre", radius: float | None = None,
+                    moment_about: str | Sequence[float] = "bottom_centre", axis_height: float | None = None,
                     force_paths: Sequence[str] | None = None,
                     force_columns: Sequence[str] | None = None) -> xr.Dataset:
     """Read one moment file per fill onto a common uniform time grid, about the tank bottom centre.
@@ -60,9 +60,9 @@ def collect_moments(paths: Sequence[str], fills: Sequence[float], *, fmt: str, t
     (:mod:`sloshride.io.moment_centre`). What the readers decided (restarts,
     runs, joins, the transfer) is in the attribute ``read_decisions`` (JSON).
     """
-    centre = moment_centre.centre_in_tank_frame(moment_about, radius if radius is not None else np.nan)
+    centre = moment_centre.centre_in_tank_frame(moment_about, axis_height if axis_height is not None else np.nan)
     if not np.isfinite(centre).all():
-        raise ValueError(f"moment_about = {moment_about!r} needs the tank radius")
+        raise ValueError(f"moment_about = {moment_about!r} needs the tank's axis height")
     read = [read_moment(p, fmt=fmt, time_column=time_column, moment_column=moment_column, series=series,
                         run=run, centre=centre, moment_about=moment_about,
                         force_path=force_paths[i] if force_paths else None, force_columns=force_columns)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import json
 import re
 import sys
 from collections.abc import Mapping, Sequence
@@ -660,6 +661,36 @@ def shapes_table(ds: xr.Dataset) -> str:
     return f"{table}\n\n{where}{answer}"
 
 
+def shapes_cfd_table(ds: xr.Dataset) -> str:
+    """Per section with a CFD dataset (``shapes.cfd``) and each fill where its identification is usable: the first
+    natural frequency and sloshing mass fraction of linear theory and of the CFD (constrained method), and their
+    relative differences; then the range of the frequency difference per section."""
+    rows, ranges = [], []
+    for name in ds.shape.values:
+        q = ds.sel(shape=name)
+        fills = q.fill.values[np.isfinite(q.cfd_natural_frequency.values)]
+        if fills.size == 0:
+            continue
+        dw = []
+        for f in fills:
+            p = q.sel(fill=f)
+            w, w_cfd = float(p.natural_frequency), float(p.cfd_natural_frequency)
+            m, m_cfd = float(p.sloshing_mass_fraction), float(p.cfd_sloshing_mass_fraction)
+            dw.append(w_cfd / w - 1)
+            rows.append([str(name), f"{100 * f:g} %", f"{w:.3f}", f"{w_cfd:.3f}", _pct(w_cfd / w - 1),
+                         f"{m:.3f}", f"{m_cfd:.3f}", _pct(m_cfd / m - 1)])
+        ranges.append(f"{name} {_pct(min(dw))} to {_pct(max(dw))} ({fills.size} fills)")
+    if not rows:
+        return "No compared section has a CFD dataset (config shapes.cfd)."
+    datasets = json.loads(ds.attrs["cfd_datasets"])
+    sources = ", ".join(f"{k}: `{v['dataset']}` ({v['provenance']})" for k, v in datasets.items())
+    table = _table(["section", "fill", "omega1 theory (rad/s)", "omega1 CFD (rad/s)", "CFD vs theory",
+                    "m1/m theory", "m1/m CFD", "CFD vs theory"], rows)
+    return (f"{table}\n\nCFD: the constrained equivalent model identified from each dataset's step moments "
+            f"({sources}); fills where that fit is flagged are left out. First natural frequency, CFD against "
+            f"theory: {'; '.join(ranges)}.")
+
+
 def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr.Dataset], params: xr.Dataset,
                       theory: xr.Dataset, method: str, equivalent: xr.Dataset, bench: xr.Dataset | None,
                       settings: Mapping, drains: Mapping[str, xr.Dataset], moments: xr.Dataset,
@@ -733,6 +764,9 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
     if shapes is not None:
         parts += ["## Tank cross-sections at equal capacity (linear theory)", "", block("shapes", shapes_table(shapes)),
                   ""]
+        if "cfd_natural_frequency" in shapes:
+            parts += ["## Tank cross-sections: CFD beside linear theory", "",
+                      block("shapes-cfd", shapes_cfd_table(shapes)), ""]
     return "\n".join(parts)
 
 

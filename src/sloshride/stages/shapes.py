@@ -22,7 +22,7 @@ from sloshride import results, section
 from sloshride.slosh.equivalent import PARAMETERS
 from sloshride.stages import expected
 from sloshride.stages.rollover import or_nan
-from sloshride.tank import Tank
+from sloshride.tank import Tank, tank_with_section
 from sloshride.theory import modes, section_fem
 from sloshride.vehicle import halfcar, rollover, spectral
 
@@ -68,13 +68,49 @@ class HalfCar:
 
 
 def config_problems(config: Mapping, source: str) -> list[str]:
-    """``shapes.road`` must name an ISO 8608 entry of ``roads`` (for :func:`sloshride.config_checks.validate`)."""
+    """``shapes.road`` must name an ISO 8608 entry of ``roads``; each ``shapes.cfd`` entry a compared section and a
+    dataset of that section (for :func:`sloshride.config_checks.validate`)."""
     name, roads = config["shapes"]["road"], config["roads"]
     iso = [k for k, v in roads.items() if v.get("type") == "iso8608"]
-    if name in iso:
+    problems = [] if name in iso else [
+        f"{source}: shapes.road = {name!r} is not an ISO 8608 entry (type: iso8608) of roads; allowed: "
+        f"{', '.join(iso) or '(none: add one to roads)'}"]
+    return problems + [f"{source}: {p}" for p in _cfd_problems(config)]
+
+
+def _cfd_problems(config: Mapping) -> list[str]:
+    cfd = config["shapes"].get("cfd", {})
+    if not cfd:
         return []
-    return [f"{source}: shapes.road = {name!r} is not an ISO 8608 entry (type: iso8608) of roads; allowed: "
-            f"{', '.join(iso) or '(none: add one to roads)'}"]
+    sections, datasets = config["shapes"]["sections"], config["datasets"]
+    problems = []
+    for shape, name in cfd.items():
+        key = f"shapes.cfd.{shape}"
+        if shape not in sections:
+            problems.append(f"{key}: {shape!r} is not a key of shapes.sections; allowed: {', '.join(sections)}")
+        elif name not in datasets:
+            problems.append(f"{key} = {name!r} is not a key of datasets; allowed: {', '.join(datasets)}")
+        else:
+            try:
+                ours = tank_with_section(config, shape, key=key)
+                theirs = tank_with_section(config, datasets[name].get("section"), key=f"datasets.{name}.section")
+            except ValueError as err:
+                problems.append(str(err))
+                continue
+            if not same_section(ours, theirs):
+                problems.append(f"{key} = {name!r}: the dataset's tank section (datasets.{name}.section = "
+                                f"{datasets[name].get('section')!r}) is not the compared section {shape!r}")
+    return problems
+
+
+def same_section(a: Tank, b: Tank) -> bool:
+    """True when two tanks have the same cross-section (shape, outline and walls to 1e-9 of the height)."""
+    sa, sb = a.section, b.section
+    tol = 1e-9 * max(sa.height, sb.height)
+    oa, ob = sa.outline(), sb.outline()
+    return (sa.shape == sb.shape and oa.shape == ob.shape and np.allclose(oa, ob, rtol=0, atol=tol)
+            and len(sa.compartments) == len(sb.compartments)
+            and np.allclose(sa.compartments, sb.compartments, rtol=0, atol=tol))
 
 
 def static_threshold(tank: Tank, fill: float, car: HalfCar) -> float:
@@ -106,13 +142,7 @@ def roll_slosh_change(params: xr.Dataset, fill: float, tank: Tank, car: HalfCar)
 
 def section_tanks(sections: Mapping[str, Mapping], tank: Tank) -> dict[str, Tank]:
     """Each comparison entry as a Tank of the configured length and density (scaled to equal area)."""
-    area = tank.section.area if not tank.circular else float(np.pi * tank.radius**2)
-    out = {}
-    for name, entry in sections.items():
-        block = section.comparison_block(entry, area)
-        out[name] = Tank(block.get("radius", tank.radius), tank.length, tank.density, **{
-            k: block.get(k) for k in section.SECTION_KEYS if k != "radius"})
-    return out
+    return {name: tank.with_section(entry) for name, entry in sections.items()}
 
 
 def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[float], *, resolution: int,
@@ -165,6 +195,40 @@ def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[floa
         long_name=ds.roll_angle_rms_slosh_change.attrs["long_name"] + f", {car.describe()} (random-vibration theory)",
         conditions=car.describe())
     return ds
+
+
+#: CFD columns over (shape, fill): name -> (units, long_name, the parameter it is computed from).
+CFD_VARIABLES = {
+    "cfd_natural_frequency": ("rad/s", "first sloshing natural frequency identified from the CFD moments "
+                                       "(constrained method)"),
+    "cfd_sloshing_mass_fraction": ("1", "sloshing mass / liquid mass identified from the CFD moments "
+                                        "(constrained method)"),
+}
+#: The identification method whose parameters the CFD columns show.
+CFD_METHOD = "constrained"
+
+
+def with_cfd(ds: xr.Dataset, cfd: Mapping[str, xr.Dataset]) -> xr.Dataset:
+    """`ds` with the :data:`CFD_VARIABLES` of the parameter datasets `cfd` (shape name -> results/parameters/
+    <dataset>.nc): the :data:`CFD_METHOD` values at the comparison's fills the dataset has, where usable; NaN
+    elsewhere (no dataset, another fill, a flagged fit). The datasets and their provenance go in ``cfd_datasets``."""
+    out = ds.copy()
+    values = {name: np.full((ds.shape.size, ds.fill.size), np.nan) for name in CFD_VARIABLES}
+    for shape, params in cfd.items():
+        p = params.sel(identification=CFD_METHOD)
+        for j, fill in enumerate(ds.fill.values):
+            near = np.isclose(p.fill.values, fill, rtol=0, atol=1e-9)
+            if near.any() and int(p.usable.values[near][0]):
+                q = p.isel(fill=int(np.flatnonzero(near)[0]))
+                i = list(ds.shape.values).index(shape)
+                values["cfd_natural_frequency"][i, j] = float(q.natural_frequency)
+                values["cfd_sloshing_mass_fraction"][i, j] = float(q.sloshing_mass / q.liquid_mass)
+    for name, (units, long_name) in CFD_VARIABLES.items():
+        out[name] = (("shape", "fill"), values[name], {"units": units, "long_name": long_name})
+    out.attrs["cfd_datasets"] = results.json_attr({
+        shape: {"dataset": params.attrs.get("dataset"), "provenance": params.attrs.get("data_provenance"),
+                "method": CFD_METHOD} for shape, params in cfd.items()})
+    return out
 
 
 def outlines(tanks: Mapping[str, Tank], n: int = 96) -> dict[str, tuple[np.ndarray, tuple[float, ...]]]:

@@ -1,0 +1,348 @@
+"""The OpenFOAM case of a non-circular section (sloshride.cfd.case ``stretch``, config ``cfd.section``).
+
+Without OpenFOAM: the geometry of the elliptical case (the circle of the same area, stretched), its sampling
+lines on the ellipse, the config errors, and the committed elliptical dataset (data/raw/openfoam_elliptical)
+against the section's linear theory (sloshride.theory.section_fem). With OpenFOAM (skipped without
+``interFoam``; slow): the exact checks per shape - a full elliptical tank under the lateral step moves
+rigidly, and a tank at rest under a constant roll angle, started in the tilted hydrostatic state of the
+ellipse (sloshride.section), stays there.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from conftest import largest_line_above
+
+from sloshride import GRAVITY, config, config_checks
+from sloshride.cfd.case import (
+    CaseSpec,
+    geometry_from_tank,
+    settings_from_config,
+    surface_line_spans,
+    tank_from_config,
+)
+from sloshride.cfd.post import read_forces_dat, tipping_moment, zero_crossing_frequency
+from sloshride.tank import Tank
+from sloshride.theory import section_fem
+
+ROOT = Path(__file__).resolve().parents[1]
+RAW = ROOT / "data" / "raw" / "openfoam_elliptical"
+#: The linear checks: a 1 m/s^2 step (0.1 s) at SMALL_FILLS, on the default 10 mm and on 6.6 mm cells.
+SMALL = ROOT / "data" / "raw" / "openfoam_elliptical_small"
+SMALL_FINE = ROOT / "data" / "raw" / "openfoam_elliptical_small_6.6mm"
+SMALL_FILLS = [0.1, 0.3, 0.5, 0.7, 0.9]
+FILLS = [round(0.1 * k, 1) for k in range(1, 10)]
+RADIUS, LENGTH, DENSITY = 0.3, 1.0, 1000.0
+STEP = {"acceleration": 5.0, "duration": 0.1}
+HARMONIC = {"amplitude": 0.02, "frequency": 4.0}
+needs_blockmesh = pytest.mark.skipif(shutil.which("blockMesh") is None,
+                                     reason="blockMesh (OpenFOAM) is not on PATH")
+needs_interfoam = pytest.mark.skipif(shutil.which("interFoam") is None,
+                                     reason="interFoam (OpenFOAM) is not on PATH; the exact checks need it")
+
+
+def _config(**cfd) -> dict:
+    cfg = config.with_defaults(yaml.safe_load((ROOT / "config.yaml").read_text()), config.load_schema())
+    cfg["cfd"].update(cfd)
+    return cfg
+
+
+def _ellipse() -> Tank:
+    return tank_from_config(_config(section="elliptical"))
+
+
+def _spec(fill: float, excitation: str = "step", params: dict | None = None, **settings) -> CaseSpec:
+    g = geometry_from_tank(_ellipse())
+    return CaseSpec(radius=g["radius"], stretch=g["stretch"], length=LENGTH, density=DENSITY, fill=fill,
+                    excitation=excitation, excitation_params=STEP if params is None else params,
+                    settings=settings_from_config(**settings))
+
+
+# --------------------------------------------------------------------------- geometry and config
+def test_elliptical_case_is_the_equal_area_circle_stretched():
+    tank = _ellipse()
+    # shapes.sections.elliptical: width / height 1.6 at the capacity of the paper's tank
+    assert (tank.shape, tank.length, tank.density) == ("elliptical", LENGTH, DENSITY)
+    assert tank.width / tank.height == pytest.approx(1.6, rel=1e-14)
+    assert tank.section.area == pytest.approx(math.pi * RADIUS**2, rel=1e-13)
+    g = geometry_from_tank(tank)
+    sy, sz = g["stretch"]
+    assert g["radius"] == pytest.approx(RADIUS, rel=1e-14)  # the circle of the same area
+    assert sy * sz == pytest.approx(1.0, rel=1e-14) and sy / sz == pytest.approx(1.6, rel=1e-14)
+    spec = _spec(0.5)
+    assert (2 * spec.half_width, 2 * spec.half_height) == pytest.approx((tank.width, tank.height), rel=1e-14)
+    assert not spec.circular
+    assert geometry_from_tank(Tank(RADIUS, LENGTH, DENSITY)) == {"radius": RADIUS, "stretch": (1.0, 1.0)}
+
+
+def test_sampling_lines_end_on_the_ellipse():
+    spec = _spec(0.5)
+    s = spec.similarity.scale
+    a, b = s * spec.half_width, s * spec.half_height
+    spans = surface_line_spans(spec)
+    assert len(spans) == spec.settings.surface_lines
+    for y, centre, half in spans:
+        assert abs(y) < a and centre == pytest.approx(b, rel=1e-14)
+        assert (y / a) ** 2 + (half / b) ** 2 == pytest.approx(1.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(("cfd", "match"), [
+    ({"section": "rounded_rectangle"}, r"cfd\.section: shape 'rounded_rectangle' has no OpenFOAM case in this "
+                                       r"version; allowed: circular, elliptical"),
+    ({"section": "circular_compartments"}, r"cfd\.section: compartments \[0\.0\]: the OpenFOAM case has no "
+                                           r"internal walls"),
+    ({"section": "oval"}, r"cfd\.section = 'oval' is not a key of shapes\.sections; allowed: circular, "
+                          r"elliptical, rounded_rectangle, circular_compartments"),
+])
+def test_sections_without_an_openfoam_case_are_config_errors(cfd, match):
+    with pytest.raises(config.ConfigError, match=match):
+        config_checks.validate(_config(**cfd), config.load_schema())
+
+
+def test_bad_stretch_raises():
+    with pytest.raises(ValueError, match=r"stretch=\(1\.0, 0\.0\) must be two positive numbers"):
+        CaseSpec(radius=RADIUS, length=LENGTH, density=DENSITY, fill=0.5, excitation="step",
+                 excitation_params=STEP, stretch=(1.0, 0.0))
+
+
+# --------------------------------------------------------------------------- committed elliptical dataset
+def _committed(excitation: str) -> list[float]:
+    present = [f for f in FILLS if (RAW / excitation / f"fill_{f:.3f}.dat").exists()]
+    assert present == FILLS, f"{RAW}/{excitation}: missing fills {sorted(set(FILLS) - set(present))}"
+    return present
+
+
+def test_committed_elliptical_dataset_and_provenance():
+    for excitation in ("step", "harmonic"):
+        for f in _committed(excitation):
+            for name in (f"force_{f:.3f}.dat", f"surface_{f:.3f}.csv"):
+                assert (RAW / excitation / name).exists(), name
+    sy, sz = geometry_from_tank(_ellipse())["stretch"]
+    for folder, acceleration, cell in ((RAW, 5.0, 0.01), (SMALL, 1.0, 0.01), (SMALL_FINE, 1.0, 0.0066)):
+        text = (folder / "PROVENANCE.md").read_text()
+        assert f"# Provenance of data/raw/{folder.name}" in text
+        assert f"transformPoints -scale '(1 {sy:.12g} {sz:.12g})'" in text
+        assert "'shape': 'elliptical'" in text
+        assert f"'step': {{'type': 'step', 'acceleration': {acceleration}, 'duration': 0.1}}" in text
+        assert f"'cell_size': {cell}," in text
+    for f in SMALL_FILLS:
+        assert (SMALL / "step" / f"fill_{f:.3f}.dat").exists() and (SMALL_FINE / "step" / f"fill_{f:.3f}.dat").exists()
+
+
+@functools.cache
+def _theory_omega(fill: float) -> float:
+    """First natural frequency of the comparison's ellipse at `fill` from its linear theory, rad/s."""
+    return section_fem.first_mode(_ellipse().section, fill, gravity=GRAVITY, viscosity=1e-6)["natural_frequency"]
+
+
+def _frequency_errors(folder: Path, fills: list[float]) -> np.ndarray:
+    """CFD first-mode frequency (zero crossings of the step moment after 1 s, as for the circle) over the
+    ellipse's linear theory, minus 1, at `fills` of the committed step files in `folder`."""
+    out = []
+    for f in fills:
+        m = read_forces_dat(folder / "step" / f"fill_{f:.3f}.dat")
+        w_cfd = zero_crossing_frequency(m["time"].to_numpy(), tipping_moment(m), t_start=1.0)
+        out.append(w_cfd / _theory_omega(f) - 1)
+    return np.array(out)
+
+
+def test_committed_linear_check_first_mode_frequency_against_section_theory():
+    """Issue 24 item 4: in the linear regime (a 1 m/s^2 step) on the 6.6 mm mesh the CFD first-mode frequency
+    of the ellipse is within 2 % of the section's linear theory at every fill of the check."""
+    errors = _frequency_errors(SMALL_FINE, SMALL_FILLS)
+    assert np.all(np.abs(errors) < 0.02), dict(zip(SMALL_FILLS, np.round(errors, 4), strict=True))
+
+
+def test_committed_elliptical_frequency_error_falls_with_the_cell_size():
+    """At low fill the mapped mesh's error dominates (the amplitude adds nothing there: the 1 and 5 m/s^2 steps
+    agree to 0.1 point at fill 0.3): the 6.6 mm cells come closer to theory than the 10 mm cells."""
+    low = [0.1, 0.3]
+    coarse, fine = _frequency_errors(SMALL, low), _frequency_errors(SMALL_FINE, low)
+    assert np.all(np.abs(fine) < np.abs(coarse)), (coarse, fine)
+
+
+def test_committed_elliptical_step_hardens_at_half_fill():
+    """At half fill the ellipse (depth / width 0.31) hardens with amplitude: on the same 10 mm mesh the paper's
+    5 m/s^2 step gives a first-mode frequency more than 1 % (of theory) above the 1 m/s^2 step's; the circle at
+    half fill (depth / width 0.5) is below theory instead (tests/test_cfd.py)."""
+    (large,), (small,) = _frequency_errors(RAW, [0.5]), _frequency_errors(SMALL, [0.5])
+    assert large - small > 0.01, (large, small)
+
+
+def test_committed_elliptical_harmonic_response_at_forcing_frequency():
+    # as for the circle (tests/test_cfd.py): above 2 Hz only the 4 Hz forcing is sustained
+    for f in _committed("harmonic"):
+        assert largest_line_above(RAW / "harmonic" / f"fill_{f:.3f}.dat") == pytest.approx(4.0, abs=0.2), f
+
+
+def test_committed_elliptical_surface_conserves_liquid_area():
+    tank = _ellipse()
+    sec = tank.section
+    a, b = tank.width / 2, tank.height / 2
+    for f in _committed("step"):
+        s = pd.read_csv(RAW / "step" / f"surface_{f:.3f}.csv")
+        for t, g in s.groupby("time"):
+            y = g["y"].to_numpy()
+            bottom = b - b * np.sqrt(1 - (y / a) ** 2)
+            area = np.sum(g["elevation"].to_numpy() - bottom) * (2 * a / y.size)
+            # midpoint rule over 41 lines, as for the circle (tests/test_cfd.py): 1 %
+            assert area == pytest.approx(float(sec.liquid_area(f)), rel=0.01), (f, t)
+
+
+# --------------------------------------------------------------------------- with blockMesh: the initial state
+@needs_blockmesh
+@pytest.mark.parametrize("tilt", [0.0, 0.3])
+def test_elliptical_initial_liquid_is_the_exact_state(tmp_path, tilt):
+    """The O-grid mapped onto the ellipse holds the liquid of `sloshride.section`: the same area and the same
+    centroid - level at ``F H`` or, with ``initial_roll``, re-levelled at that area normal to the tilted gravity -
+    to the polygonal wall's deficit."""
+    from sloshride.cfd.case import mesh_case
+    from sloshride.cfd.post import liquid_centroid
+    from sloshride.coupling.motion import TankMotion, motion_table
+    fill = 0.4
+    t = np.linspace(0.0, 1.1, 12)
+    zero = np.zeros_like(t)
+    table = motion_table(TankMotion(t, np.full_like(t, tilt), zero, zero, zero), case="rest under roll")
+    spec = _spec(fill, "motion", {"table": table, "initial_roll": tilt}, end_time=1.0, monitoring_times=(0.5,))
+    case = mesh_case(spec, tmp_path / "case", log=tmp_path / "mesh.log")
+    tank = _ellipse()
+    got = np.array(liquid_centroid(case, spec, "0"))
+    exact = np.array([float(v) for v in tank.tilted_liquid_centroid(fill, -tilt)])
+    tol = 3 * _polygon_error(spec) * tank.section.height  # the wall's area deficit, in centroid terms
+    np.testing.assert_allclose(got, exact, rtol=0, atol=tol)
+    if tilt:  # the centroid moved along the ellipse's own curve, far more than the tolerance
+        assert np.linalg.norm(exact - [0.0, float(tank.centroid_height(fill))]) > 50 * tol
+
+
+# --------------------------------------------------------------------------- with OpenFOAM: exact checks
+def _run(spec: CaseSpec, case: Path):
+    from sloshride.cfd.case import run_case
+    from sloshride.cfd.post import to_physical_forces
+    run_case(spec, case, log=case.parent / f"{case.name}.log")
+    post = case / "postProcessing/forces/0"
+    return (to_physical_forces(read_forces_dat(post / "force.dat"), spec, kind="force"),
+            to_physical_forces(read_forces_dat(post / "moment.dat"), spec, kind="moment"))
+
+
+def _polygon_error(spec: CaseSpec) -> float:
+    """Relative area deficit of the O-grid's polygonal wall, 2 pi^2 / (3 N^2) for N = 4 n wall faces (the
+    circle's, kept by the affine map)."""
+    n, _ = spec.settings.mesh_divisions(spec.radius)
+    return 2 * math.pi**2 / (3 * (4 * n) ** 2)
+
+
+@pytest.mark.slow
+@needs_interfoam
+def test_full_elliptical_tank_under_step_is_rigid_openfoam(tmp_path):
+    """Full ellipse, lateral step a: F_y = -m a, F_z = -m g, tipping moment -m a b (centroid at the centre
+    height b) during the step, zero after; m from the exact area, within the polygonal wall's deficit."""
+    spec = _spec(1.0, cell_size=0.015, end_time=0.3, monitoring_times=(0.3,))
+    force, moment = _run(spec, tmp_path / "full")
+    m = DENSITY * LENGTH * math.pi * spec.half_width * spec.half_height
+    tol = 1.5 * _polygon_error(spec)
+    t = force["time"].to_numpy()
+    during, after = (t > 0.005) & (t < 0.095), t > 0.11
+    a = STEP["acceleration"]
+    np.testing.assert_allclose(force["total_y"].to_numpy()[during], -m * a, rtol=tol)
+    np.testing.assert_allclose(force["total_z"].to_numpy(), -m * GRAVITY, rtol=tol)
+    np.testing.assert_allclose(tipping_moment(moment)[during], -m * a * spec.half_height, rtol=tol)
+    assert np.max(np.abs(tipping_moment(moment)[after])) < 1e-6 * m * a * spec.half_height
+
+
+def _ramp_table(a_max: float, ramp: float, end: float) -> np.ndarray:
+    """Lateral acceleration rising to `a_max` by the quintic smoothstep over `ramp` s (continuous to the second
+    derivative, so the sloshing it leaves after ``omega ramp ~ 20`` is negligible), then held to `end`."""
+    from sloshride.coupling.motion import TankMotion, motion_table
+    t = np.linspace(0.0, end + 0.1, int(200 * (end + 0.1)) + 1)
+    s = np.clip(t / ramp, 0.0, 1.0)
+    zero = np.zeros_like(t)
+    motion = TankMotion(t, zero, zero, zero, zero, lateral_acceleration=a_max * s**3 * (10 - 15 * s + 6 * s**2))
+    return motion_table(motion, case="slow lateral ramp")
+
+
+@pytest.mark.slow
+@needs_interfoam
+@pytest.mark.parametrize(("shape", "fill"), [("circular", 0.3), ("circular", 0.5), ("circular", 0.7),
+                                             ("elliptical", 0.5)])
+def test_slow_lateral_ramp_gives_the_exact_liquid_shift_openfoam(tmp_path, shape, fill):
+    """Issue 23 item 4: a lateral acceleration ramped slowly to 0.35 g leaves the liquid in the exact tilted
+    state (free surface normal to the effective gravity at constant area): its centroid (from the alpha field)
+    is `Tank.tilted_liquid_centroid` at ``-atan(a / g)`` - a circle about the axis, the ellipse along its own
+    curve - within 1 % of the shift. The ramp leaves a small first-mode sloshing (about 1-1.6 % of the moment
+    peak to peak); the fields are written half a first-mode period apart (linear theory), so the mean of the
+    last two cancels it."""
+    from sloshride.cfd.post import liquid_centroid
+    tank = tank_from_config(_config(section=None if shape == "circular" else shape))
+    a_max, ramp = 0.35 * GRAVITY, 4.0
+    omega = section_fem.first_mode(tank.section, fill, gravity=GRAVITY, viscosity=1e-6)["natural_frequency"]
+    half_period = math.pi / omega
+    end = half_period * math.ceil((ramp + 1.5) / half_period)
+    g = geometry_from_tank(tank)
+    spec = CaseSpec(radius=g["radius"], stretch=g["stretch"], length=LENGTH, density=DENSITY, fill=fill,
+                    excitation="motion", excitation_params={"table": _ramp_table(a_max, ramp, end)},
+                    settings=settings_from_config(cell_size=0.015, end_time=end, write_interval=half_period,
+                                                  monitoring_times=(end,)))
+    case = tmp_path / "ramp"
+    _run(spec, case)
+    written = sorted((d for d in case.iterdir() if (d / "alpha.water").exists() and d.name != "0"),
+                     key=lambda d: float(d.name))
+    assert len(written) == 2  # purgeWrite 2: the last two writes, half a period apart
+    got = np.mean([liquid_centroid(case, spec, d.name) for d in written], axis=0)
+    exact = np.array([float(v) for v in tank.tilted_liquid_centroid(fill, -math.atan(a_max / GRAVITY))])
+    level = np.array([0.0, float(tank.centroid_height(fill))])
+    shift = np.linalg.norm(exact - level)
+    assert np.linalg.norm(got - exact) < 0.01 * shift, (got, exact, shift)
+
+
+@pytest.mark.slow
+@needs_interfoam
+def test_elliptical_rest_under_constant_roll_is_tilted_hydrostatic_openfoam(tmp_path):
+    """Started in the tilted hydrostatic state the liquid stays there: F = m g (-sin, -cos) and the moment
+    about O of that weight acting at the exact tilted centroid of the ellipse (sloshride.section)."""
+    from sloshride.coupling.motion import TankMotion, motion_table
+    theta, fill, end = math.radians(5.0), 0.5, 1.0
+    t = np.linspace(0.0, end + 0.1, 12)
+    zero = np.zeros_like(t)
+    table = motion_table(TankMotion(t, np.full_like(t, theta), zero, zero, zero), case="rest under roll")
+    spec = _spec(fill, "motion", {"table": table, "initial_roll": theta}, cell_size=0.015, end_time=end,
+                 monitoring_times=(0.5,))
+    force, moment = _run(spec, tmp_path / "tilted")
+    sec = _ellipse().section
+    m = DENSITY * LENGTH * float(sec.liquid_area(fill))
+    y_c, z_c = (float(v) for v in sec.tilted_liquid_centroid(fill, -theta))
+    f_y, f_z = -m * GRAVITY * math.sin(theta), -m * GRAVITY * math.cos(theta)
+    tol = 5e-3 * m * GRAVITY  # the polygonal wall and the air's weight (1.2 / 1000 of the water's), as for the circle
+    np.testing.assert_allclose(force["total_y"].to_numpy(), f_y, atol=tol)
+    np.testing.assert_allclose(force["total_z"].to_numpy(), f_z, atol=tol)
+    np.testing.assert_allclose(moment["total_x"].to_numpy(), y_c * f_z - z_c * f_y, rtol=0.01)
+
+
+def test_docs_frequency_table_is_the_committed_data():
+    """docs/model/cfd.md ("Any section") quotes the frequency errors of the three committed sets: each printed
+    value is the data's to its printed precision (0.01 point; theory to 1e-4 rad/s)."""
+    text = (ROOT / "docs" / "model" / "cfd.md").read_text()
+    section_text = text[text.index("## Any section"):]
+    sets = [(RAW, FILLS), (SMALL, SMALL_FILLS), (SMALL_FINE, SMALL_FILLS)]
+    errors = [dict(zip(fills, _frequency_errors(folder, fills), strict=True)) for folder, fills in sets]
+    rows = 0
+    for line in section_text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 5 or not cells[0].replace(".", "", 1).isdigit():
+            continue
+        fill = float(cells[0])
+        assert float(cells[1]) == pytest.approx(_theory_omega(fill), abs=5e-5)
+        for cell, err in zip(cells[2:], errors, strict=True):
+            if fill in err:
+                assert float(cell.rstrip(" %")) == pytest.approx(100 * err[fill], abs=0.005 + 1e-9), (fill, cell)
+            else:
+                assert cell == ""
+        rows += 1
+    assert rows == len(FILLS)
