@@ -146,6 +146,12 @@ def get_rollover_outputs():
     return out
 
 
+def manoeuvre_roads():
+    """The roads the manoeuvres drive (rule rollover's param); each `road` is a key of `roads`
+    (checked by sloshride.config_checks.validate before any job starts)."""
+    return {m["road"]: config["roads"][m["road"]] for m in config["manoeuvres"].values() if "road" in m}
+
+
 #: Wall time of an ensemble batch per scenario-second, s (two-level ensemble, 2 ms steps, lift-off at 10 % fill:
 #: 2.0e-3 s measured at load average 13 on the 2-core machine, docs/timings.md; asked for twice that), and the
 #: least runtime, min.

@@ -1,9 +1,5 @@
 # Roll stability: parameter sources -> quasi-static thresholds (fill x liquid model) and dynamic thresholds
 # (manoeuvre x fill x slosh) -> figures. docs/model/rollover.md.
-def manoeuvre_roads():
-    """The roads the manoeuvres drive (rule rollover's param); each `road` is a key of `roads`
-    (checked by sloshride.config_checks.validate before any job starts)."""
-    return {m["road"]: config["roads"][m["road"]] for m in config["manoeuvres"].values() if "road" in m}
 
 
 rule rollover:
