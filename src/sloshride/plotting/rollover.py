@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
@@ -62,21 +64,22 @@ def dynamic_against_fill(ds: xr.Dataset) -> Figure:
 
 
 def histories_at_threshold(h: xr.Dataset) -> Figure:
-    """LTR and roll angle of every manoeuvre at its threshold amplitude, at the fill nearest 0.5."""
+    """LTR (top row) and roll angle (bottom row) of every manoeuvre (one column each) at its threshold amplitude,
+    at the fill nearest 0.5; wide rather than tall, so that it fits a laptop window in the report."""
     fill = float(h.fill.sel(fill=0.5, method="nearest"))
     names = list(h.manoeuvre.values)
-    fig = Figure(figsize=(10, 2.2 * len(names) + 0.6), layout="constrained")
-    axes = np.atleast_2d(fig.subplots(len(names), 2, sharex=True))
-    for row, name in zip(axes, names):
+    fig = Figure(figsize=(max(3.4 * len(names), 8.0), 4.4), layout="constrained")
+    axes = fig.subplots(2, len(names), sharey="row", squeeze=False)
+    for j, name in enumerate(names):
         q = h.sel(manoeuvre=name, fill=fill)
         for s in (0, 1):
             label = f"slosh {'on' if s else 'off'}, A = {float(q.amplitude.sel(slosh=s)):.3f} g"
-            row[0].plot(q.time, q.load_transfer_ratio.sel(slosh=s), color=f"C{s}", lw=0.9, label=label)
-            row[1].plot(q.time, np.degrees(q.roll_angle.sel(slosh=s)), color=f"C{s}", lw=0.9)
-        row[0].set_ylabel(f"{name}\nLTR (-)")
-        row[1].set_ylabel("roll angle (deg)")
-        row[0].legend(fontsize=7)
-    for ax in axes[-1]:
-        ax.set_xlabel("time (s)")
+            axes[0, j].plot(q.time, q.load_transfer_ratio.sel(slosh=s), color=f"C{s}", lw=0.9, label=label)
+            axes[1, j].plot(q.time, np.degrees(q.roll_angle.sel(slosh=s)), color=f"C{s}", lw=0.9)
+        axes[0, j].set_title(textwrap.fill(str(name), 20), fontsize=9)
+        axes[0, j].legend(fontsize=6)
+        axes[1, j].set_xlabel("time (s)")
+    axes[0, 0].set_ylabel("LTR (-)")
+    axes[1, 0].set_ylabel("roll angle (deg)")
     fig.suptitle(f"At the dynamic threshold, fill {fill:.2f} - {_note(h)}", fontsize=10)
     return fig
