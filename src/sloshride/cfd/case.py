@@ -249,8 +249,8 @@ class CaseSpec:
 
     ``stretch = (s_y, s_z)``: the section is the circle of ``radius`` mapped by
     ``(y, z) -> (s_y y, s_z z)`` about O, an ellipse of semi-axes ``(s_y R, s_z R)``
-    (``(1, 1)``: the circular tank; `geometry_from_section` builds it from a section
-    block). Fill is liquid depth over section height ``2 s_z R``.
+    (``(1, 1)``: the circular tank; `geometry_from_tank` gives it for a tank's
+    section). Fill is liquid depth over section height ``2 s_z R``.
     """
 
     radius: float

@@ -8,6 +8,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from sloshride.plotting import report_figsize
+
 STYLES = {"rigid": ("k", "-"), "exact": ("C3", "-"), "equivalent": ("C0", "--"), "pendulum": ("C2", ":")}
 
 
@@ -68,7 +70,7 @@ def histories_at_threshold(h: xr.Dataset) -> Figure:
     at the fill nearest 0.5; wide rather than tall, so that it fits a laptop window in the report."""
     fill = float(h.fill.sel(fill=0.5, method="nearest"))
     names = list(h.manoeuvre.values)
-    fig = Figure(figsize=(max(3.4 * len(names), 8.0), 4.4), layout="constrained")
+    fig = Figure(figsize=report_figsize(max(3.4 * len(names), 8.0), 4.4), layout="constrained")
     axes = fig.subplots(2, len(names), sharey="row", squeeze=False)
     for j, name in enumerate(names):
         q = h.sel(manoeuvre=name, fill=fill)

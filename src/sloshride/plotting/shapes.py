@@ -9,6 +9,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from sloshride.plotting import report_figsize
+
 MARKERS = "osD^v<>p*hX"
 
 
@@ -16,7 +18,7 @@ def comparison_figure(ds: xr.Dataset, outlines: Mapping[str, tuple[np.ndarray, t
     """Five panels: the sections to scale; against fill the first natural frequency, the sloshing mass fraction
     (theory lines; open markers: identified from a section's CFD dataset, where `ds` has them), the expected
     slosh change of the r.m.s. roll and the quasi-static rollover threshold (exact liquid)."""
-    fig = Figure(figsize=(13.0, 7.0), layout="constrained")  # wide: it must fit a laptop window in the report
+    fig = Figure(figsize=report_figsize(13.0, 7.0), layout="constrained")
     (ax_shape, ax_freq, ax_mass), (ax_roll, ax_srt, ax_none) = fig.subplots(2, 3)
     ax_none.set_axis_off()
     for k, name in enumerate(ds.shape.values):

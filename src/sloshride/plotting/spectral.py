@@ -6,27 +6,22 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from sloshride.plotting import report_figsize
+
 #: Slosh changes drawn against fill: (variable, axis label).
 CURVES = (("roll_angle_rms_slosh_change", "slosh change of r.m.s. roll angle (%)"),
           ("roll_acceleration_we_rms_slosh_change", "slosh change of We r.m.s. roll acc. (%)"))
 
 
-#: Report figures must fit a laptop window when scaled to its width (tests/test_report.py): at least this wide
-#: (in), at most this height / width.
-MIN_WIDTH, MAX_ASPECT = 8.0, 0.55
-
-
-def _report_size(columns: int, height: float) -> tuple[float, float]:
-    """Figure size (in): 5.2 in per column, at least `MIN_WIDTH`, and `height` capped at `MAX_ASPECT` x width."""
-    width = max(5.2 * columns, MIN_WIDTH)
-    return width, min(height, MAX_ASPECT * width)
+#: Smallest figure width, in (one road column would otherwise make the figures tall and narrow).
+MIN_WIDTH = 8.0
 
 
 def slosh_change_curves(curves: xr.Dataset) -> Figure:
     """Expected slosh change (on / off - 1) of r.m.s. roll and We roll acceleration against fill, one line per speed,
     one column per ISO 8608 road."""
     roads = list(curves.road.values)
-    fig = Figure(figsize=_report_size(len(roads), 6.5), layout="constrained")
+    fig = Figure(figsize=report_figsize(max(5.2 * len(roads), MIN_WIDTH), 6.5), layout="constrained")
     axes = np.atleast_2d(fig.subplots(len(CURVES), len(roads), sharex=True, squeeze=False))
     for j, road in enumerate(roads):
         for i, (var, label) in enumerate(CURVES):
@@ -49,7 +44,7 @@ def roll_psd(expected: xr.Dataset) -> Figure:
     """One-sided roll-angle PSD with the slosh off and on, per fill (rows) and ISO 8608 road (columns); the first
     sloshing frequency of the equivalent model marked."""
     fills, roads = expected.fill.values, list(expected.road.values)
-    fig = Figure(figsize=_report_size(len(roads), 2.6 * fills.size), layout="constrained")
+    fig = Figure(figsize=report_figsize(max(5.2 * len(roads), MIN_WIDTH), 2.6 * fills.size), layout="constrained")
     axes = fig.subplots(fills.size, len(roads), sharex=True, squeeze=False)
     f = expected.frequency
     for i, fill in enumerate(fills):

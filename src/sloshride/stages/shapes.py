@@ -197,7 +197,7 @@ def comparison(sections: Mapping[str, Mapping], tank: Tank, fills: Sequence[floa
     return ds
 
 
-#: CFD columns over (shape, fill): name -> (units, long_name, the parameter it is computed from).
+#: CFD columns over (shape, fill): name -> (units, long_name).
 CFD_VARIABLES = {
     "cfd_natural_frequency": ("rad/s", "first sloshing natural frequency identified from the CFD moments "
                                        "(constrained method)"),
@@ -216,11 +216,11 @@ def with_cfd(ds: xr.Dataset, cfd: Mapping[str, xr.Dataset]) -> xr.Dataset:
     values = {name: np.full((ds.shape.size, ds.fill.size), np.nan) for name in CFD_VARIABLES}
     for shape, params in cfd.items():
         p = params.sel(identification=CFD_METHOD)
+        i = list(ds.shape.values).index(shape)
         for j, fill in enumerate(ds.fill.values):
             near = np.isclose(p.fill.values, fill, rtol=0, atol=1e-9)
             if near.any() and int(p.usable.values[near][0]):
                 q = p.isel(fill=int(np.flatnonzero(near)[0]))
-                i = list(ds.shape.values).index(shape)
                 values["cfd_natural_frequency"][i, j] = float(q.natural_frequency)
                 values["cfd_sloshing_mass_fraction"][i, j] = float(q.sloshing_mass / q.liquid_mass)
     for name, (units, long_name) in CFD_VARIABLES.items():
