@@ -275,6 +275,7 @@ coupled:
   case_overrides:            # F = 0.5: Aitken stalled at 3.7 % on the bump (docs/model/coupled.md, "Convergence at half fill")
     bump/fill_0.500: {scheme: iqn_ils, relaxation: 0.4}
     iso_E/fill_0.500: {scheme: constant, relaxation: 0.4}
+    path_change/fill_0.500: {scheme: iqn_ils, relaxation: 0.4}
   resolution:                # mesh/scale check of the reference: the one-way run of each case again, one setting changed
     cases: [bump/fill_0.100, bump/fill_0.900, iso_E/fill_0.100, iso_E/fill_0.900]
     variants:
@@ -286,5 +287,7 @@ coupled:
   work_dir: results/coupled_cases   # scratch OpenFOAM cases
   data_dir: data/raw/coupled        # committed copy read by the default run
   runtime_min: 30            # resources.runtime per case
+  rollover:                  # CFD check of the dynamic rollover threshold (`snakemake coupled_rollover`); the rest: schema defaults
+    two_way: [path_change/fill_0.300, path_change/fill_0.500, path_change/fill_0.700]
   agreement_roll_rms: 0.05   # findings: "good enough" = |r.m.s. roll error| against coupled_cfd <= 5 % ...
   agreement_peak_ltr: 0.10   # ... and |peak |LTR| error| <= 10 %

@@ -346,3 +346,25 @@ def test_docs_frequency_table_is_the_committed_data():
                 assert cell == ""
         rows += 1
     assert rows == len(FILLS)
+
+
+@pytest.mark.slow
+def test_elliptical_dataset_is_validated_against_the_ellipse_theory(default_workdir):
+    """The default run validates each shapes.cfd dataset; the ellipse's against the ellipse's own theory (the
+    comparison's scaled section: its frequencies are the shape comparison's), never the circle's or Table 4's,
+    and without the free-surface check (its reference is the circle's)."""
+    import xarray as xr
+
+    results = default_workdir / "results"
+    eq = xr.open_dataset(results / "validation/equivalent_openfoam_elliptical.nc")
+    sources = dict(zip(eq.identification.values, eq.method_source.values, strict=True))
+    assert sources["theory"] == "results/parameters/theory_elliptical.nc" and "paper_table4" not in sources
+    theory = xr.open_dataset(results / "parameters/theory_elliptical.nc").sel(identification="theory")
+    shapes = xr.open_dataset(results / "shapes/comparison.nc").sel(shape="elliptical")
+    for fill in shapes.fill.values:
+        assert float(theory.natural_frequency.sel(fill=fill)) == pytest.approx(
+            float(shapes.natural_frequency.sel(fill=fill)), rel=1e-12)
+    assert int(theory.usable.sum()) == theory.fill.size  # h0 above the section at low fill is no flag here
+    summary = (results / "validation/summary_openfoam_elliptical.md").read_text()
+    assert "is of the section `elliptical`" in summary and not (results / "validation/bench_openfoam_elliptical.nc"
+                                                                   ).exists()

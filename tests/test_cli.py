@@ -143,6 +143,14 @@ def test_inspect_section_checks_and_describes_a_polygon(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "width 0.8 m" in out and "height 0.6 m" in out and "area 0.415 m^2" in out
     assert "shape: polygon" in out and "    sump:" in out
+    # the snippet is a valid config: pasted into the shipped one (with a dataset folder) it passes the checks
+    snippet = yaml.safe_load(out[out.index("shapes:"):])
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["shapes"]["sections"] = {**config.defaults("shapes")["sections"], **snippet["shapes"]["sections"]}
+    cfg["shapes"]["cfd"].update(snippet["shapes"]["cfd"])
+    cfg["datasets"].update(snippet["datasets"])
+    assert cfg["datasets"]["sump_cfd"]["section"] == "sump" and cfg["shapes"]["cfd"]["sump"] == "sump_cfd"
+    config_checks.validate(config.with_defaults(cfg, config.load_schema()), config.load_schema())
     bad = tmp_path / "bad.csv"
     bad.write_text("0 0\n1 1\n1 0\n0 1\n")
     assert cli.main(["inspect", "--section", str(bad)]) == 1

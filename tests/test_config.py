@@ -169,6 +169,16 @@ def test_defaults_of_an_unknown_block_name_the_known_keys():
      "coupled.resolution.cases[0] = 'bump/fill_0.300'"),
     (lambda c: c["coupled"]["resolution"]["variants"].update(probe={"motion_scale": 1.01, "cases": ["iso_E/x"]}),
      "coupled.resolution.variants.probe.cases[0] = 'iso_E/x'"),
+    (lambda c: c["coupled"].setdefault("rollover", {}).update(manoeuvre="swerve"),
+     "coupled.rollover.manoeuvre = 'swerve' is not a key of manoeuvres"),
+    (lambda c: c["coupled"].setdefault("rollover", {}).update(manoeuvre="headland_turn_iso_E_slope"),
+     "the CFD check needs a manoeuvre on a flat, level road (manoeuvres.headland_turn_iso_E_slope has slope = 5.0"),
+    (lambda c: c["coupled"].setdefault("rollover", {}).update(fills=[0.4]),
+     "coupled.rollover.fills[0] = 0.4 is not in rollover.fills"),
+    (lambda c: c["coupled"].setdefault("rollover", {}).update(source="cfd"),
+     "coupled.rollover.source = 'cfd' is not a key of halfcar.sources"),
+    (lambda c: c["coupled"].setdefault("rollover", {}).update(two_way=["path_change/fill_0.900"]),
+     "coupled.rollover.two_way[0] = 'path_change/fill_0.900' is not a rollover CFD case"),
 ])
 def test_cross_checks_live_in_config_validate(edit, message):
     # every config check is in sloshride.config_checks.validate (common.smk only calls it)

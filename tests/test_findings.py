@@ -10,13 +10,14 @@ from sloshride.stages import findings
 #: Blocks each hand-written page quotes (a block dropped from a page or from the generator fails here).
 QUOTED_BLOCKS = {
     "README.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "coupled-verdict", "coupled-resolution",
-                  "rollover-static", "rollover-dynamic", "rollover-equivalent", "random-road", "random-road-lift-off",
+                  "rollover-static", "rollover-dynamic", "rollover-equivalent", "rollover-cfd", "random-road",
+                  "random-road-lift-off",
                   "random-road-conclusion",
                   "shapes"},
     "docs/results.md": {"roads", "halfcar-openfoam", "halfcar-agreement", "halfcar-paper_table4", "drain",
                         "random-road", "random-road-lift-off", "random-road-conclusion",
                         "identification", "paper-method", "validation", "frequencies", "paper-tables",
-                        "coupled-verdict", "shapes-cfd"},
+                        "coupled-verdict", "shapes-cfd", "validation-openfoam_elliptical"},
     "docs/model/coupled.md": {"coupled-agreement", "coupled-one-way", "coupled-resolution"},
 }
 SYNC = ("python -m sloshride.stages.findings --sync README.md docs/results.md docs/model/coupled.md "
@@ -295,3 +296,35 @@ def test_shapes_cfd_block_sets_cfd_against_theory():
     assert "| b |" not in text
     assert "a: `cfd_a` (cfd)" in text and "a -1.0 % to +5.0 % (2 fills)" in text
     assert findings.shapes_cfd_table(ds.drop_sel(shape="a")).startswith("No compared section has a CFD dataset")
+
+
+def _rollover_cfd_dataset() -> xr.Dataset:
+    """A hand-made cfd_check.nc: fill 0.3 converged two-way, fill 0.5 one-way only."""
+    models = ["frozen", "openfoam", "one_way_cfd", "coupled_cfd", "one_way_cfd_linear_reference"]
+    peak = np.array([[1.001, 1.000], [1.25, 1.30], [1.31, 1.60], [1.33, np.nan], [1.40, 1.90]])
+    amplitude = np.array([0.30, 0.26])
+    ds = xr.Dataset({"peak_ltr": (("model", "fill"), peak), "amplitude": ("fill", amplitude),
+                     "cfd_status": ("fill", ["converged", "one_way"])},
+                    coords={"model": models, "fill": [0.3, 0.5]},
+                    attrs={"parameter_source": "openfoam", "manoeuvre": "path_change"})
+    ds["implied_threshold"] = ds.amplitude / ds.peak_ltr
+    return ds
+
+
+def test_rollover_cfd_block_compares_the_equivalent_with_the_best_cfd_reference():
+    text = findings.rollover_cfd_table(_rollover_cfd_dataset(), tolerance=0.1)
+    # fill 0.3: against the coupled CFD (0.30 / 1.33 = 0.2256), the equivalent 0.30 / 1.25 = 0.240: +6.4 %
+    assert "| 0.3 | 0.300 | 1.250 | 1.310 | 1.330 | 1.400 | 0.240 | 0.226 | +6.4 % |" in text
+    # fill 0.5: one-way only (coupled printed as its status), 0.26 / 1.30 vs 0.26 / 1.60: +23.1 %
+    assert "| 0.5 | 0.260 | 1.300 | 1.600 | one-way | 1.900 | 0.200 | 0.163 | +23.1 % |" in text
+    assert "within 23.1 % of the CFD's (largest at fill 0.5, against one_way_cfd)" in text
+    assert "beyond 10 % (rollover.equivalent_tolerance): 0.5." in text and "at 2 of 2 fills" in text
+    ds = _rollover_cfd_dataset()
+    ds["peak_ltr"].loc[{"model": "one_way_cfd", "fill": 0.5}] = 1.2  # now the equivalent is the lower one there
+    ds["implied_threshold"] = ds.amplitude / ds.peak_ltr
+    text = findings.rollover_cfd_table(ds, tolerance=0.1)
+    assert "within 7.7 % of the CFD's (largest at fill 0.5" in text and "10 % (rollover.equivalent_tolerance): none" \
+        in text and "at 1 of 2 fills" in text
+    ds["peak_ltr"].loc[{"model": "one_way_cfd", "fill": 0.5}] = 1.0  # the equivalent 23 % below the CFD
+    ds["implied_threshold"] = ds.amplitude / ds.peak_ltr
+    assert "10 % (rollover.equivalent_tolerance): 0.5." in findings.rollover_cfd_table(ds, tolerance=0.1)

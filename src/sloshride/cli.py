@@ -157,7 +157,15 @@ def section_report(path: Path, *, name: str) -> str:
            "  sections:", f"    {name}:", "      shape: polygon",
            "      vertices: [" + ", ".join(f"[{y:.6g}, {z:.6g}]" for _, (y, z) in rows) + "]",
            "      equal_area: true   # false: keep these dimensions (m)",
-           "# CFD files of this section follow the datasets: layout (inspect them with sloshride inspect FILE)"]
+           "  cfd:        # optional: CFD moments of the section as compared (equal_area: true: scaled to the tank's "
+           "capacity; set false for CFD of these dimensions), identified beside its theory",
+           f"    {name}: {name}_cfd",
+           "datasets:    # one moment file per excitation and fill (sloshride inspect FILE checks each)",
+           f"  {name}_cfd:",
+           f"    description: your CFD of the {name} section (solver, mesh, what was run)",
+           "    provenance: cfd",
+           f"    section: {name}      # the shapes.sections entry the simulations are of",
+           f"    moments: data/raw/{name}_cfd/{{excitation}}/fill_{{fill}}.dat"]
     return "\n".join(out)
 
 

@@ -1,7 +1,8 @@
 """Whole-config validation: the schema, then the checks across keys, some of which know the stages.
 
 The top of the package's import graph, next to :mod:`sloshride.cli`: it imports the stages whose rules it
-checks (:mod:`sloshride.stages.sweep`, :mod:`sloshride.stages.coupled_study`) and nothing below imports it.
+checks (:mod:`sloshride.stages.sweep`, :mod:`sloshride.stages.coupled_study`,
+:mod:`sloshride.stages.rollover_cfd`) and nothing below imports it.
 The workflow (workflow/rules/common.smk) calls :func:`validate` before any job, ``sloshride check`` calls it
 on a file; the physics reads its settings from the low :mod:`sloshride.config` (schema and defaults) alone.
 
@@ -21,7 +22,7 @@ import jsonschema
 from . import section
 from .cfd import case as cfd_case
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
-from .stages import shapes, sweep
+from .stages import rollover_cfd, shapes, sweep
 from .stages.coupled_study import case_key, check_cases
 from .vehicle import manoeuvres
 
@@ -130,13 +131,41 @@ def _coupled_checks(config: Mapping, source: str) -> list[str]:
     names = [case_key(road, fill) for fill, road in cases]
     problems = [f"{source}: coupled.two_way[{i}] = {key!r} is not a coupled case; allowed: {', '.join(names)}"
                 for i, key in enumerate(c["two_way"]) if key not in names]
-    problems += [f"{source}: coupled.case_overrides.{key}: not a two-way case; allowed (coupled.two_way): "
-                 f"{', '.join(c['two_way'])}" for key in c["case_overrides"] if key not in c["two_way"]]
+    two_way = [*c["two_way"], *c["rollover"]["two_way"]]
+    problems += [f"{source}: coupled.case_overrides.{key}: not a two-way case; allowed (coupled.two_way, "
+                 f"coupled.rollover.two_way): {', '.join(two_way)}" for key in c["case_overrides"]
+                 if key not in two_way]
+    problems += _rollover_cfd_checks(config, source)
     problems += [f"{source}: coupled.resolution.cases[{i}] = {key!r} is not a coupled case; allowed: "
                  f"{', '.join(names)}" for i, key in enumerate(c["resolution"]["cases"]) if key not in names]
     problems += [f"{source}: coupled.resolution.variants.{v}.cases[{i}] = {key!r} is not a coupled case; "
                  f"allowed: {', '.join(names)}" for v, spec in c["resolution"]["variants"].items()
                  for i, key in enumerate(spec.get("cases", [])) if key not in names]
+    return problems
+
+
+def _rollover_cfd_checks(config: Mapping, source: str) -> list[str]:
+    """``coupled.rollover``: a flat-road manoeuvre, fills of ``rollover.fills``, a half-car source, its own cases."""
+    r = config["coupled"]["rollover"]
+    name, specs = r["manoeuvre"], config.get("manoeuvres", {})
+    if name not in specs:
+        return [f"{source}: coupled.rollover.manoeuvre = {name!r} is not a key of manoeuvres; allowed: "
+                f"{', '.join(specs)}"]
+    problems = []
+    try:
+        rollover_cfd.check_manoeuvre(name, specs[name])
+    except ValueError as err:
+        problems.append(f"{source}: {err}")
+    fills = config["rollover"]["fills"]
+    problems += [f"{source}: coupled.rollover.fills[{i}] = {f!r} is not in rollover.fills; allowed: "
+                 f"{', '.join(f'{x:g}' for x in fills)}" for i, f in enumerate(r["fills"]) if f not in fills]
+    sources = config["halfcar"]["sources"]
+    if r["source"] not in sources:
+        problems.append(f"{source}: coupled.rollover.source = {r['source']!r} is not a key of halfcar.sources; "
+                        f"allowed: {', '.join(sources)}")
+    names = [rollover_cfd.case_key(name, f) for f in r["fills"]]
+    problems += [f"{source}: coupled.rollover.two_way[{i}] = {key!r} is not a rollover CFD case; allowed: "
+                 f"{', '.join(names)}" for i, key in enumerate(r["two_way"]) if key not in names]
     return problems
 
 

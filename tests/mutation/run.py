@@ -51,6 +51,9 @@ SECTION_FEM = ("tests/test_section_fem.py",)
 SHAPES = ("tests/test_shapes.py",)
 CFD_SECTIONS = ("tests/test_cfd_sections.py",)
 FINDINGS_SHAPES = ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)
+ROLLOVER_CFD = ("tests/test_rollover_cfd.py",)
+FINDINGS_ROLLOVER_CFD = ("tests/test_findings.py::test_rollover_cfd_block_compares_the_equivalent_with_the_best_cfd"
+                         "_reference",)
 MUTATIONS = (
     # --- the eight of issue 12
     Mutation("worse side taken with min", "stages/ride.py",
@@ -408,6 +411,32 @@ MUTATIONS = (
              ("tests/test_findings.py::test_shapes_cfd_block_sets_cfd_against_theory",)),
     Mutation("shape comparison: flagged CFD fits shown", "stages/shapes.py",
              "if near.any() and int(p.usable.values[near][0]):", "if near.any():", SHAPES),
+    # --- the rollover CFD check (issue 23, item 4)
+    Mutation("rollover CFD: implied threshold amplitude x peak", "stages/rollover_cfd.py",
+             "(ds.amplitude / ds.peak_ltr)", "(ds.amplitude * ds.peak_ltr)", ROLLOVER_CFD),
+    Mutation("rollover CFD: peak LTR signed max, not |LTR|", "stages/rollover_cfd.py",
+             'ds["peak_ltr"] = abs(ds.load_transfer_ratio).max("time", skipna=True)',
+             'ds["peak_ltr"] = ds.load_transfer_ratio.max("time", skipna=True)', ROLLOVER_CFD),
+    Mutation("rollover CFD: case amplitude from the slosh-on threshold", "stages/rollover_cfd.py",
+             'dynamic_rollover_threshold.sel(manoeuvre=manoeuvre, slosh=0)',
+             'dynamic_rollover_threshold.sel(manoeuvre=manoeuvre, slosh=1)', ROLLOVER_CFD),
+    Mutation("rollover CFD: tank motion without the lateral acceleration", "coupling/halfcar.py",
+             "lateral_acceleration=road[2] if m == 3 else None", "lateral_acceleration=None", ROLLOVER_CFD),
+    Mutation("rollover CFD: the exact reference subtracts the linear frozen liquid", "coupling/loads.py",
+             'rigid = rigid_part(motion, liquid, linear=reference == "linear")',
+             "rigid = rigid_part(motion, liquid, linear=True)", ROLLOVER_CFD),
+    Mutation("rollover CFD: case motion from the slosh-off half-car", "stages/coupled_study.py",
+             "    motion_on, _ = halfcar_motion(system_on, road, dt)",
+             "    motion_on, _ = halfcar_motion(system_off, road, dt)", ROLLOVER_CFD),
+    Mutation("rollover CFD block: one-way CFD where the coupled one converged", "stages/findings.py",
+             'ref = "coupled_cfd" if status == "converged" else "one_way_cfd"', 'ref = "one_way_cfd"',
+             FINDINGS_ROLLOVER_CFD),
+    Mutation("rollover CFD block: the worst fill by signed gap", "stages/findings.py",
+             "worst = max(gaps, key=lambda x: abs(x[1]))", "worst = max(gaps, key=lambda x: x[1])",
+             FINDINGS_ROLLOVER_CFD),
+    Mutation("rollover CFD block: fills beyond the tolerance by signed gap", "stages/findings.py",
+             "if abs(gap) > tolerance]", "if gap > tolerance]", FINDINGS_ROLLOVER_CFD),
+
 )
 
 

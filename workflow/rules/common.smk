@@ -63,6 +63,11 @@ def dataset_tank(name):
     )
 
 
+def section_tank(section):
+    """The tank keys of `tank` with the section of the shapes.sections entry `section` (the shape comparison's)."""
+    return dataclasses.asdict(sloshride_tank.tank_with_section(config, section, key="section"))
+
+
 def dataset_axis_height(name):
     """Height of the dataset tank's axis above the bottom, m (a `moment_about: axis` file's centre)."""
     return sloshride_tank.Tank(**dataset_tank(name)).axis_height
@@ -202,6 +207,8 @@ from sloshride.vehicle.road import time_grid
 from sloshride.stages.coupled_resolution import resolution_cases as coupled_resolution_cases
 from sloshride.stages.coupled_study import case_coupling as coupled_case_coupling
 from sloshride.stages.coupled_study import case_key as coupled_case_key
+from sloshride.stages.rollover_cfd import case_key as rollover_cfd_case_key
+from sloshride.stages.rollover_cfd import FILES_NOTE as ROLLOVER_CFD_FILES
 
 #: Resource model of a sweep batch job, from the 1,000-scenario sweep of config.yaml on the 2-core development
 #: machine (20,001 samples each: 14-20 s of CPU, peak RSS 320 MB with about 190 MB of interpreter and
@@ -291,9 +298,27 @@ def validation_thresholds():
 
 
 def has_surface_check(name):
-    """True if the dataset has CFD free surfaces or bench traces (the free-surface check can run)."""
+    """True if the dataset has CFD free surfaces or bench traces (the free-surface check can run) and the
+    tank's circular section (its linear-theory surface reference is the circle's)."""
     ds = dataset_config(name)
-    return "surfaces" in ds or "bench" in ds
+    return ("surfaces" in ds or "bench" in ds) and ds.get("section") is None
+
+
+def validation_sources(name):
+    """Parameter sources the dataset's moments are compared with: validation.equivalent.sources, or for a
+    dataset of its own section (datasets.<name>.section) that section's linear theory, theory_<section>."""
+    section = dataset_config(name).get("section")
+    return [f"theory_{section}"] if section is not None else VALIDATION["equivalent"]["sources"]
+
+
+def section_cfd_datasets():
+    """The CFD datasets of the shape comparison (shapes.cfd) that have their own section (not the default's)."""
+    return [n for n in dict.fromkeys(config["shapes"]["cfd"].values()) if dataset_config(n).get("section") is not None]
+
+
+def dataset_sections():
+    """The shapes.sections keys that datasets name as their section (each gets results/parameters/theory_<key>.nc)."""
+    return sorted({d["section"] for d in config["datasets"].values() if d.get("section") is not None})
 
 
 def _existing(name, key, paths):
@@ -338,8 +363,15 @@ def equivalent_moments(wildcards):
 
 
 def get_validation_outputs():
-    """Validation results of the default dataset (config `dataset`), for `rule all`."""
-    name = config["dataset"]
+    """Validation results of the default dataset (config `dataset`) and of the CFD datasets of the shape
+    comparison (shapes.cfd), for `rule all`."""
+    out = []
+    for name in dict.fromkeys([config["dataset"], *config["shapes"]["cfd"].values()]):
+        out += _validation_outputs(name)
+    return out
+
+
+def _validation_outputs(name):
     out = [f"results/validation/equivalent_{name}.nc", f"results/validation/summary_{name}.md"]
     out += [f"results/validation/{name}/equivalent_{exc}.png" for exc in VALIDATION["equivalent"]["excitations"]]
     if has_surface_check(name):
@@ -368,6 +400,19 @@ def coupled_cases():
     return [coupled_case_key(r, f) for f in c["fills"] for r in c["roads"]]
 
 
+def rollover_cfd_cases(root=None):
+    """Files <root>/<manoeuvre>/fill_<F>.nc of config `coupled.rollover` (root: its data_dir)."""
+    r = config["coupled"]["rollover"]
+    root = r["data_dir"] if root is None else root
+    return [f"{root}/{rollover_cfd_case_key(r['manoeuvre'], f)}.nc" for f in r["fills"]]
+
+
+def rollover_cfd_sources():
+    """Sources compared in the rollover CFD check: `coupled.rollover.source`, then `coupled.sources`."""
+    c = config["coupled"]
+    return list(dict.fromkeys([c["rollover"]["source"], *c["sources"]]))
+
+
 def coupled_setting(key):
     """config `coupled.<key>` for the coupled blocks; None when the config has no coupled stage."""
     return config["coupled"][key] if "coupled" in config else None
@@ -382,7 +427,17 @@ def coupled_resolution_file():
 
 def coupled_outputs():
     """Outputs of the default-run coupled stage (it reads the committed CFD histories, never OpenFOAM)."""
-    return ["results/coupled/ride.nc", "results/coupled/ride_metrics.nc"]
+    return [
+        "results/coupled/ride.nc",
+        "results/coupled/ride_metrics.nc",
+        *rollover_cfd_outputs(),
+        "results/rollover/cfd_check.png",
+    ]
+
+
+def rollover_cfd_outputs():
+    """The rollover CFD check of the default run (rule rollover_cfd_check), when the config has a coupled block."""
+    return ["results/rollover/cfd_check.nc"] if "coupled" in config else []
 
 
 # --- OpenFOAM stage (workflow/rules/cfd.smk) ---

@@ -44,3 +44,35 @@ rule coupled_ride:
         g=9.81,
     script:
         "../scripts/coupled_ride.py"
+
+
+# CFD check of the dynamic threshold (sloshride.stages.rollover_cfd): reads the committed CFD cases of
+# `snakemake coupled_rollover` (config `coupled.rollover.data_dir`), never OpenFOAM.
+rule rollover_cfd_check:
+    input:
+        cases=rollover_cfd_cases(),
+        parameters=[f"results/parameters/{s}.nc" for s in rollover_cfd_sources()],
+    output:
+        check="results/rollover/cfd_check.nc",
+        figure=report(
+            "results/rollover/cfd_check.png",
+            caption="../report/rollover_cfd_check.rst",
+            category="Roll stability",
+        ),
+    log:
+        "logs/rollover/cfd_check.log",
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        tank=config["tank"],
+        sources=rollover_cfd_sources(),
+        source=config["coupled"]["rollover"]["source"],
+        halfcar_sources=config["halfcar"]["sources"],
+        vehicle=config["halfcar"]["vehicle"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        manoeuvre=config["coupled"]["rollover"]["manoeuvre"],
+        dt=config["rollover"]["dt"],
+        g=9.81,
+    script:
+        "../scripts/rollover_cfd_check.py"

@@ -59,6 +59,7 @@ rule coupled_provenance:
         work_dir=config["coupled"]["work_dir"],
         settings=config["cfd"]["settings"],
         coupled=config["coupled"],
+        header={},
     script:
         "../scripts/coupled_provenance.py"
 
@@ -92,6 +93,7 @@ rule coupled_cfd_case:
         "benchmarks/coupled/{road}/fill_{fill}.tsv"
     wildcard_constraints:
         fill=r"\d\.\d{3}",
+        road=r"[^/]+",
     resources:
         runtime=config["coupled"]["runtime_min"],
         mem_mb=1500,
@@ -116,3 +118,80 @@ rule coupled_cfd_case:
         niceness=config["cfd"]["niceness"],
     script:
         "../scripts/coupled_cfd_case.py"
+
+
+# CFD check of the dynamic rollover threshold (issue 23; sloshride.stages.rollover_cfd): `snakemake -j2
+# coupled_rollover` needs OpenFOAM and writes under `coupled.output_dir`/rollover; the committed copy in
+# `coupled.rollover.data_dir` is made by hand after its checks pass.
+ROLLOVER_CFD = config["coupled"]["rollover"]
+
+
+rule coupled_rollover:
+    input:
+        rollover_cfd_cases(f"{COUPLED_OUT}/rollover"),
+        f"{COUPLED_OUT}/rollover/PROVENANCE.md",
+
+
+rule coupled_rollover_provenance:
+    input:
+        cases=rollover_cfd_cases(f"{COUPLED_OUT}/rollover"),
+        checks=f"{config['coupled']['data_dir']}/exact_checks.json",
+    output:
+        f"{COUPLED_OUT}/rollover/PROVENANCE.md",
+    log:
+        "logs/coupled/rollover/provenance.log",
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        names=[rollover_cfd_case_key(ROLLOVER_CFD["manoeuvre"], f) for f in ROLLOVER_CFD["fills"]],
+        work_dir=f"{config['coupled']['work_dir']}/rollover",
+        settings=config["cfd"]["settings"],
+        coupled=config["coupled"],
+        header={
+            "data_dir": ROLLOVER_CFD["data_dir"],
+            "target": "coupled_rollover",
+            "files": ROLLOVER_CFD_FILES,
+            "method": 'docs/model/rollover.md, "CFD check of the dynamic threshold"',
+            "output_dir": f"{COUPLED_OUT}/rollover",
+        },
+    script:
+        "../scripts/coupled_provenance.py"
+
+
+rule coupled_rollover_case:
+    input:
+        parameters=f"results/parameters/{ROLLOVER_CFD['source']}.nc",
+        thresholds=f"results/rollover/{ROLLOVER_CFD['source']}.nc",
+    output:
+        f"{COUPLED_OUT}/rollover/{{manoeuvre}}/fill_{{fill}}.nc",
+    log:
+        "logs/coupled/rollover/{manoeuvre}/fill_{fill}.log",
+    benchmark:
+        "benchmarks/coupled/rollover/{manoeuvre}/fill_{fill}.tsv"
+    wildcard_constraints:
+        fill=r"\d\.\d{3}",
+        manoeuvre=r"[^/]+",
+    resources:
+        runtime=config["coupled"]["runtime_min"],
+        mem_mb=1500,
+    params:
+        tank=config["tank"],
+        source=config["halfcar"]["sources"][ROLLOVER_CFD["source"]],
+        source_name=ROLLOVER_CFD["source"],
+        manoeuvre=lambda w: w.manoeuvre,
+        manoeuvre_spec=lambda w: config["manoeuvres"][w.manoeuvre],
+        rollover=config["rollover"],
+        vehicle=config["halfcar"]["vehicle"],
+        fixed_liquid_inertia=config["halfcar"]["fixed_liquid_inertia"],
+        coupling=lambda w: coupled_case_coupling(
+            {**config["coupled"], "two_way": ROLLOVER_CFD["two_way"]}, f"{w.manoeuvre}/fill_{w.fill}"
+        ),
+        tolerance=config["coupled"]["tolerance"],
+        max_roll_angle=config["coupled"]["max_roll_angle"],
+        settings=config["cfd"]["settings"],
+        work_dir=f"{config['coupled']['work_dir']}/rollover",
+        foam_bashrc=config["cfd"]["foam_bashrc"],
+        niceness=config["cfd"]["niceness"],
+    script:
+        "../scripts/coupled_rollover_case.py"

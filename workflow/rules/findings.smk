@@ -20,6 +20,8 @@ rule findings:
         resolution=coupled_resolution_file(),
         rollover=expand("results/rollover/{source}.nc", source=config["halfcar"]["sources"]),
         shapes="results/shapes/comparison.nc",
+        rollover_cfd=rollover_cfd_outputs(),
+        section_validation=[f"results/validation/equivalent_{n}.nc" for n in section_cfd_datasets()],
     output:
         report(
             "results/summary/findings.md",
@@ -47,5 +49,6 @@ rule findings:
         coupled_tolerance=coupled_setting("tolerance"),
         rollover_fills=config["rollover"]["fills"],
         equivalent_tolerance=config["rollover"]["equivalent_tolerance"],
+        section_datasets=section_cfd_datasets(),
     script:
         "../scripts/findings.py"

@@ -38,6 +38,27 @@ rule theory_parameters:
         "../scripts/theory_parameters.py"
 
 
+# The linear theory of each section a dataset names (datasets.<name>.section), the reference its moments are
+# validated against (validation_sources): the section scaled as in the shape comparison.
+rule section_theory_parameters:
+    output:
+        "results/parameters/theory_{section}.nc",
+    log:
+        "logs/theory_parameters/theory_{section}.log",
+    wildcard_constraints:
+        section="|".join(dataset_sections()) or "no-section",
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        fills=theory_fills(),
+        resolution=config["theory"]["resolution"],
+        viscosity=config["theory"]["viscosity"],
+        tank=lambda w: section_tank(w.section),
+    script:
+        "../scripts/theory_parameters.py"
+
+
 rule plot_theory:
     input:
         modes=rules.theory_modes.output[0],

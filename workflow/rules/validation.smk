@@ -54,7 +54,7 @@ rule validation_bench:
 rule validation_equivalent:
     input:
         parameters="results/parameters/{dataset}.nc",
-        sources=[f"results/parameters/{s}.nc" for s in VALIDATION["equivalent"]["sources"]],
+        sources=lambda w: [f"results/parameters/{s}.nc" for s in validation_sources(w.dataset)],
         moments=lambda w: list(equivalent_moments(w).values()),
     output:
         "results/validation/equivalent_{dataset}.nc",
@@ -68,14 +68,14 @@ rule validation_equivalent:
         runtime=10,
         mem_mb=2000,
     params:
-        source_names=VALIDATION["equivalent"]["sources"],
+        source_names=lambda w: validation_sources(w.dataset),
         moment_files=equivalent_moments,
         dataset=lambda w: dataset_config(w.dataset),
         fills=lambda w: dataset_fills(w.dataset),
         specs={exc: config["excitations"][exc] for exc in VALIDATION["equivalent"]["excitations"]},
         dt=VALIDATION["equivalent"]["dt"],
         end_time=VALIDATION["equivalent"]["end_time"],
-        tank=config["tank"],
+        tank=lambda w: dataset_tank(w.dataset),
     script:
         "../scripts/validation_equivalent.py"
 

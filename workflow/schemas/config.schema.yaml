@@ -768,6 +768,26 @@ properties:
       work_dir: {type: string, default: results/coupled_cases, description: "scratch OpenFOAM cases"}
       data_dir: {type: string, default: data/raw/coupled, description: "committed CFD histories the default run reads"}
       runtime_min: {type: integer, minimum: 1, default: 30, description: "resources.runtime per case, min"}
+      rollover:
+        type: object
+        additionalProperties: false
+        description: >-
+          CFD check of the dynamic rollover threshold (`snakemake coupled_rollover` needs OpenFOAM; the default run
+          reads data_dir): the manoeuvre at the frozen liquid's dynamic threshold amplitude, CFD under the slosh-on
+          equivalent half-car's motion (one-way), two_way cases iterated to the coupled solution with the block's
+          coupling settings (sloshride.stages.rollover_cfd)
+        default: {}
+        properties:
+          manoeuvre: {type: string, default: path_change,
+                      description: "a manoeuvres key on a flat, level road (no slope, no road)"}
+          fills: {type: array, items: {$ref: "#/$defs/fill"}, minItems: 1, uniqueItems: true, default: [0.3, 0.5, 0.7],
+                  description: "fills of the cases (each in rollover.fills)"}
+          source: {type: string, default: openfoam,
+                   description: "halfcar.sources key: its rollover results give the amplitude, its half-car the one-way motion"}
+          two_way: {type: array, items: {type: string, pattern: "^[A-Za-z0-9_-]+/fill_0\\.\\d{3}$"}, default: [],
+                    description: "cases <manoeuvre>/fill_<F> iterated to the coupled solution; others one-way only"}
+          data_dir: {type: string, default: data/raw/coupled_rollover,
+                     description: "committed CFD histories the default run reads"}
       agreement_roll_rms: {type: number, exclusiveMinimum: 0, default: 0.05,
                            description: "findings: an equivalent model is good enough where |r.m.s. roll error| against coupled_cfd is at most this (fraction)"}
       agreement_peak_ltr: {type: number, exclusiveMinimum: 0, default: 0.10,

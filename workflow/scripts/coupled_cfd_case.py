@@ -7,13 +7,11 @@ Needs OpenFOAM; the default run never runs this.
 
 import json
 import logging
-import time
 
 import xarray as xr
 
 from sloshride import runlog
 from sloshride.cfd.case import settings_from_config
-from sloshride.coupling.fluids import OpenFOAMFluid
 from sloshride.results import write_netcdf
 from sloshride.stages import coupled_study as cs
 from sloshride.tank import Tank
@@ -34,27 +32,20 @@ def main(parameters: str, output: str, *, road: str, fill: float, p: dict) -> No
     lift = cs.lift_off_time(on, u, p["dt"])
     key = cs.case_key(road, fill)
     settings = settings_from_config(dict(p["settings"]))
-    fluid = OpenFOAMFluid(tank_radius=tank.radius, tank_length=tank.length, density=tank.density, fill=fill,
-                          settings=settings, work_dir=f"{p['work_dir']}/{key}", case=key,
-                          max_roll_angle=p["max_roll_angle"],
-                          run_options={"foam_bashrc": p["foam_bashrc"], "niceness": p["niceness"]})
+    fluid = cs.case_fluid(tank, fill, settings=settings, work_dir=p["work_dir"], case=key,
+                          max_roll_angle=p["max_roll_angle"], foam_bashrc=p["foam_bashrc"], niceness=p["niceness"])
     coupling = p["coupling"]
     iterations = coupling["max_iterations"]
     log.info("%s: window start %.3f s, lift-off of the unilateral half-car %.3f s, %d iteration(s) at most",
              key, t0, lift, iterations)
-    start = time.perf_counter()
     attrs = {"title": f"sloshride coupled CFD case {key}",
              "data_provenance": cs.CFD_NOTE.format(scale=settings.scale, cell_mm=1000 * settings.cell_size),
              "fill": fill, "road": road, "window_start": t0, "motion_source": p["motion_source"],
              "lift_off_time_unilateral": lift,
              "settings": json.dumps({k: v for k, v in p.items() if k != "road_spec"} | {"road_spec": p["road_spec"]},
                                     sort_keys=True, default=str)}
-    ds = cs.run_cfd_case(fluid, on, u, p["dt"], case=key, max_iterations=iterations, tolerance=p["tolerance"],
-                         relaxation=coupling["relaxation"], scheme=coupling["scheme"], attrs=attrs,
-                         checkpoint=f"{p['work_dir']}/{key}/partial.nc")
-    ds.attrs["total_wall_time"] = time.perf_counter() - start
-    log.info("%s: %s after %d iteration(s); residuals %s; wall %.0f s", key, ds.attrs["status"],
-             ds.sizes["iteration"], [round(float(v), 4) for v in ds.roll_residual.values], ds.attrs["total_wall_time"])
+    ds = cs.run_timed_case(fluid, on, u, p["dt"], coupling=coupling, tolerance=p["tolerance"],
+                           attrs=attrs)
     write_netcdf(ds, output)
 
 

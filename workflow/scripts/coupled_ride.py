@@ -17,9 +17,7 @@ def main(inp, out, *, p: dict) -> None:
         ds = xr.load_dataset(path)
         cases[(float(ds.attrs["fill"]), str(ds.attrs["road"]))] = ds
     params = {src: xr.open_dataset(path) for src, path in zip(p["sources"], inp.parameters)}
-    liquids = {fill: {src: cs.case_liquid(params[src], tank=tank, fill=fill, method=p["halfcar_sources"][src]["method"],
-                                          allow_flagged=p["halfcar_sources"][src]["allow_flagged"], source=src)
-                      for src in p["sources"]} for fill in sorted({f for f, _ in cases})}
+    liquids = cs.case_liquids(params, p["halfcar_sources"], tank=tank, fills=sorted({f for f, _ in cases}))
     ride, metrics = cs.coupled_stage(cases, VehicleParameters.from_config(p["vehicle"]), liquids, dt=p["dt"], g=p["g"],
                                      settings=p, fixed_liquid_inertia=p["fixed_liquid_inertia"])
     write_netcdf(ride, out.ride)

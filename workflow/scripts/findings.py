@@ -12,7 +12,8 @@ from sloshride.stages import extraction, findings
 def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[str], scenarios: list[str],
          method: str, thresholds: dict, road_source: str, roads: dict, track_width: float,
          coupled_sources: list[str] | None, agreement_roll_rms: float | None, agreement_peak_ltr: float | None,
-         coupled_tolerance: float | None, rollover_fills: list[float], equivalent_tolerance: float) -> None:
+         coupled_tolerance: float | None, rollover_fills: list[float], equivalent_tolerance: float,
+         section_datasets: list[str]) -> None:
     text = findings.findings_markdown(
         dataset=dataset, provenance=provenance,
         halfcar={s: xr.open_dataset(p) for s, p in zip(sources, inputs.halfcar, strict=True)},
@@ -30,7 +31,9 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         rollover={s: xr.open_dataset(p) for s, p in zip(sources, inputs.rollover, strict=True)},
         rollover_fills=rollover_fills, equivalent_tolerance=equivalent_tolerance,
         expected=_optional(inputs.expected), ensemble=_optional(inputs.ensemble),
-        shapes=xr.open_dataset(inputs.shapes))
+        shapes=xr.open_dataset(inputs.shapes), rollover_cfd=_optional(inputs.rollover_cfd),
+        section_validation={n: xr.open_dataset(p)
+                            for n, p in zip(section_datasets, inputs.section_validation, strict=True)})
     Path(output).write_text(text)
 
 

@@ -1,4 +1,5 @@
-"""Equivalent model (every method) vs the dataset's moments: results/validation/equivalent_<dataset>.nc."""
+"""Equivalent model (every method) vs the dataset's moments: results/validation/equivalent_<dataset>.nc (the tank
+with the dataset's own section, if it names one)."""
 
 import xarray as xr
 

@@ -50,33 +50,44 @@ class HalfCarSolution:
 
 
 def simulate_with_loads(system: HalfCarSystem, road: np.ndarray, dt: float, external: np.ndarray) -> HalfCarSolution:
-    """Half-car `system` on `road` (2, N) with generalised forces `external` (N, 2) = ``(Q_Z, Q_theta)``.
+    """Half-car `system` on `road` with generalised forces `external` (N, 2) = ``(Q_Z, Q_theta)``.
 
-    Exact for first-order holds of road and loads (:func:`sloshride.lti.discretise`);
-    starts in the static equilibrium under the initial road and loads
-    (``K q = E u(0) + E_ext Q(0)`` on the active degrees of freedom), as
-    :func:`sloshride.vehicle.simulate.simulate` does for the road alone.
+    `road` holds the system's inputs: (2, N) road tracks, or (3, N) road tracks and the lateral
+    acceleration ``a_y`` of a lateral half-car (``build_system(..., lateral=True)``), which then is the
+    tank motion's lateral acceleration (O is on the roll axis). Exact for first-order holds of inputs
+    and loads (:func:`sloshride.lti.discretise`); starts in the static equilibrium under the initial
+    inputs and loads (``K q = E u(0) + E_ext Q(0)`` on the active degrees of freedom), as
+    :func:`sloshride.vehicle.simulate.simulate` does for the inputs alone.
     """
     b_ext = external_input_matrix(system)
     b_all = np.hstack([system.b, b_ext])
-    u = np.hstack([np.asarray(road, dtype=float).T, np.asarray(external, dtype=float)])
+    m = system.b.shape[1]
+    road = np.asarray(road, dtype=float)
+    if road.ndim != 2 or road.shape[0] != m:
+        raise ValueError(f"half-car inputs have shape {road.shape}; this system takes ({m}, N): "
+                         + ("left and right road, a_y" if m == 3 else "left and right road"))
+    u = np.hstack([road.T, np.asarray(external, dtype=float)])
     ad, b0, b1 = lti.discretise(system.a, b_all, dt, hold="foh")
-    x0 = simulate.equilibrium_state([system], u[None, 0, :2])[0]
+    x0 = simulate.equilibrium_state([system], u[None, 0, :m])[0]
     n = system.mass.shape[0]
     idx = np.flatnonzero(system.active)
     load0 = np.zeros(n)
-    load0[[0, 1]] = u[0, 2:]
+    load0[[0, 1]] = u[0, m:]
     x0[idx] += np.linalg.solve(system.stiffness[np.ix_(idx, idx)], load0[idx])
     x = lti.simulate(ad, b0, b1, u, x0)
     rate = x @ system.a.T + u @ b_all.T
     time = np.arange(x.shape[0]) * dt
     motion = TankMotion(time=time, roll_angle=x[:, 1], roll_rate=x[:, n + 1], roll_acceleration=rate[:, n + 1],
-                        heave_acceleration=rate[:, n], g=system.g)
+                        heave_acceleration=rate[:, n], lateral_acceleration=road[2] if m == 3 else None,
+                        g=system.g)
     return HalfCarSolution(state=x, rate=rate, motion=motion)
 
 
 def linear_tyre_ltr(system: HalfCarSystem, state: np.ndarray, road: np.ndarray) -> np.ndarray:
-    """Load transfer ratio (F_zR - F_zL) / (F_zR + F_zL) of the linear tyre from the states (n, 10) on `road`."""
+    """Load transfer ratio (F_zR - F_zL) / (F_zR + F_zL) of the linear tyre from the states (n, 10) on `road`.
+
+    `road`: the inputs of :func:`simulate_with_loads`; its first two rows are the road tracks.
+    """
     kt = system.vehicle.tyre_stiffness
     static = np.asarray(system.static_tyre_load, dtype=float).reshape(-1)
     left = static[0] + kt * (road[0] - state[:, 2])

@@ -63,9 +63,25 @@ def rigid_part(motion: TankMotion, liquid: LiquidParameters, *, linear: bool) ->
     return LiquidLoads(motion.time, m * (gy + dw * hc), m * (gz + w**2 * hc), -m * hc * gy - j * dw)
 
 
-def sloshing_part(total: LiquidLoads, motion: TankMotion, liquid: LiquidParameters) -> LiquidLoads:
-    """Total liquid loads minus the linear rigid part (C3) the slosh-off half-car already carries."""
-    rigid = rigid_part(motion, liquid, linear=True)
+#: Frozen liquid subtracted from a fluid's total loads (:func:`sloshing_part`): ``linear`` (C3), ``exact`` (C2).
+SLOSHING_REFERENCES = ("linear", "exact")
+
+
+def sloshing_part(total: LiquidLoads, motion: TankMotion, liquid: LiquidParameters, *,
+                  reference: str = "linear") -> LiquidLoads:
+    """Total liquid loads minus the frozen liquid's loads under the same motion.
+
+    ``reference="linear"``: minus (C3), the rigid part the slosh-off half-car carries, so that the half-car
+    (C3 + this part) feels the fluid's total loads. ``"exact"``: minus (C2), the frozen liquid with exact
+    kinematics, so that the part is the liquid's own motion relative to the tank and the half-car (C3 + it)
+    keeps its linear kinematics, as every linear liquid model does. The two differ at second order in the
+    roll angle: for a tank that rolls by tens of degrees (a manoeuvre near rollover) the tank-frame vertical
+    force of (C2) is ``-m g cos(theta) + m a_y sin(theta)``, which (C3) takes as ``-m g``
+    (docs/model/coupled.md, "Frozen-liquid reference").
+    """
+    if reference not in SLOSHING_REFERENCES:
+        raise ValueError(f"sloshing reference {reference!r} is not known; allowed: {', '.join(SLOSHING_REFERENCES)}")
+    rigid = rigid_part(motion, liquid, linear=reference == "linear")
     return LiquidLoads(motion.time, *(total.stack() - rigid.stack()))
 
 

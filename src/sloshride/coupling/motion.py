@@ -57,16 +57,19 @@ class TankMotion:
                                  f"expected finite values of the time grid's shape {n}")
 
     @classmethod
-    def from_halfcar(cls, time: np.ndarray, outputs: Mapping[str, np.ndarray], *, g: float = GRAVITY) -> TankMotion:
+    def from_halfcar(cls, time: np.ndarray, outputs: Mapping[str, np.ndarray], *, g: float = GRAVITY,
+                     lateral_acceleration: np.ndarray | None = None) -> TankMotion:
         """Motion of the half-car body from its outputs (:data:`sloshride.vehicle.halfcar.OUTPUTS`, one scenario).
 
-        O is the roll centre, which does not move laterally (``a_y = 0``);
-        ``body_acceleration`` is ``Z_b''``.
+        O is the roll centre; it moves laterally with the vehicle's `lateral_acceleration` ``a_y``
+        (a manoeuvre's input; None: ``a_y = 0``, a road alone); ``body_acceleration`` is ``Z_b''``.
         """
         return cls(time=np.asarray(time, dtype=float), roll_angle=np.asarray(outputs["roll_angle"], dtype=float),
                    roll_rate=np.asarray(outputs["roll_rate"], dtype=float),
                    roll_acceleration=np.asarray(outputs["roll_acceleration"], dtype=float),
-                   heave_acceleration=np.asarray(outputs["body_acceleration"], dtype=float), g=g)
+                   heave_acceleration=np.asarray(outputs["body_acceleration"], dtype=float),
+                   lateral_acceleration=None if lateral_acceleration is None else np.asarray(lateral_acceleration,
+                                                                                             dtype=float), g=g)
 
     @property
     def a_y(self) -> np.ndarray:

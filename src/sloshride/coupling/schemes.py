@@ -81,7 +81,7 @@ def iqn_ils_update(residuals: Sequence[np.ndarray], answers: Sequence[np.ndarray
 
 def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[TankMotion], LiquidLoads], *,
            case: str, tolerance: float, max_iterations: int, relaxation: float, scheme: str,
-           initial: np.ndarray | None = None) -> CoupledResult:
+           initial: np.ndarray | None = None, sloshing_reference: str = "linear") -> CoupledResult:
     """Waveform relaxation of the half-car (liquid rigid) and a fluid supplying the sloshing part.
 
     Iteration k: the half-car `system` (slosh off, gravity roll stiffness
@@ -107,7 +107,9 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     :data:`IQN_RCOND` of the largest dropped: their directions are CFD noise),
     first step as ``constant``. Force and moment columns are scaled by the
     liquid's weight ``m g`` and ``m g B / 2`` in Aitken's products and in
-    ``V``. `initial` is ``Q_1`` (default 0: the frozen liquid).
+    ``V``. `initial` is ``Q_1`` (default 0: the frozen liquid). `sloshing_reference` is the frozen liquid
+    subtracted from the fluid's loads (:func:`~sloshride.coupling.loads.sloshing_part`: ``linear`` C3 or
+    ``exact`` C2).
 
     Raises :class:`CouplingError` naming `case` when ``max_iterations`` pass
     without convergence or a history turns non-finite, with the history.
@@ -130,7 +132,7 @@ def couple(system: HalfCarSystem, road: np.ndarray, dt: float, fluid: Callable[[
     for k in range(1, max_iterations + 1):
         run = simulate_with_loads(system, road, dt, q)
         loads = fluid(run.motion)
-        s = sloshing_part(loads, run.motion, system.liquid)
+        s = sloshing_part(loads, run.motion, system.liquid, reference=sloshing_reference)
         answer = external_from(s)
         residual = answer - q
         roll = run.motion.roll_angle

@@ -9,8 +9,11 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from sloshride.plotting import report_figsize
+from sloshride.plotting.coupled import STYLES as LINES
 
 STYLES = {"rigid": ("k", "-"), "exact": ("C3", "-"), "equivalent": ("C0", "--"), "pendulum": ("C2", ":")}
+#: Lines of the CFD check: the coupled reference's, and the one-way CFD with the linear frozen-liquid reference.
+CHECK_LINES = {**LINES, "one_way_cfd_linear_reference": {"color": "C9", "lw": 0.9, "ls": "-."}}
 
 
 def worst_fill(ds: xr.Dataset) -> float:
@@ -84,4 +87,33 @@ def histories_at_threshold(h: xr.Dataset) -> Figure:
     axes[0, 0].set_ylabel("LTR (-)")
     axes[1, 0].set_ylabel("roll angle (deg)")
     fig.suptitle(f"At the dynamic threshold, fill {fill:.2f} - {_note(h)}", fontsize=10)
+    return fig
+
+
+def cfd_check(ds: xr.Dataset, *, sources: tuple[str, ...] = ()) -> Figure:
+    """LTR histories of the frozen liquid, the equivalent models `sources` and the CFD at each case's amplitude
+    (one column per fill), and the thresholds they imply against fill (``results/rollover/cfd_check.nc``)."""
+    fills = ds.fill.values
+    models = ["frozen", *sources, "one_way_cfd", "coupled_cfd", "one_way_cfd_linear_reference"]
+    fig = Figure(figsize=report_figsize(13.0, 6.5), layout="constrained")
+    axes = fig.subplots(1, len(fills) + 1, squeeze=False)[0]
+    for j, fill in enumerate(fills):
+        ax, sel = axes[j], ds.sel(fill=fill)
+        for k, model in enumerate(models):
+            y = sel.load_transfer_ratio.sel(model=model).values
+            if not np.all(np.isnan(y)):
+                ax.plot(ds.time, y, label=model, **CHECK_LINES.get(model, {"color": f"C{k}", "lw": 0.9}))
+        ax.axhline(1.0, color="k", lw=0.5)
+        ax.axhline(-1.0, color="k", lw=0.5)
+        ax.set(xlabel="time (s)", ylabel="LTR (-), linear tyre",
+               title=f"fill {fill:.1f}: {float(sel.amplitude):.3f} g ({sel.cfd_status.item()})")
+    axes[0].legend(fontsize=7)
+    ax = axes[-1]
+    for k, model in enumerate(models):
+        y = ds.implied_threshold.sel(model=model).values
+        if not np.all(np.isnan(y)):
+            ax.plot(fills, y, "o-", label=model, color=CHECK_LINES.get(model, {"color": f"C{k}"})["color"])
+    ax.set(xlabel="fill (-)", ylabel="implied dynamic threshold (g)", title="amplitude / peak |LTR|")
+    fig.suptitle(textwrap.fill(f"{ds.attrs.get('manoeuvre', '?')} at the frozen liquid's dynamic threshold: "
+                               f"{ds.attrs.get('cfd_reference_note', '')}", 160), fontsize=8)
     return fig

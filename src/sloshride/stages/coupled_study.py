@@ -21,7 +21,9 @@ CFD loads and convergence record as a Dataset. :func:`ride_models` and
 from __future__ import annotations
 
 import json
+import logging
 import shutil
+import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -45,6 +47,8 @@ from ..vehicle.halfcar import (
 )
 from .ride import liquid_at, road_tracks, select_parameters
 from .validation_equivalent import compare_moments
+
+log = logging.getLogger(__name__)
 
 #: Motion outputs of the half-car that make a :class:`TankMotion`.
 MOTION_OUTPUTS = ("roll_angle", "roll_rate", "roll_acceleration", "body_acceleration")
@@ -80,10 +84,11 @@ def case_road(tracks: np.ndarray, system_on: HalfCarSystem, *, road_type: str, d
 
 
 def halfcar_motion(system: HalfCarSystem, road: np.ndarray, dt: float) -> tuple[TankMotion, np.ndarray]:
-    """Tank motion and load transfer ratio of `system` (linear tyre) on `road` (2, n)."""
+    """Tank motion and load transfer ratio of `system` (linear tyre) on `road` (2, n), or (3, n) with a_y."""
     out = simulate.simulate(system, road[None], dt, outputs=[*MOTION_OUTPUTS, "load_transfer_ratio"])
     time = np.arange(road.shape[1]) * dt
-    motion = TankMotion.from_halfcar(time, {k: out[k][0] for k in MOTION_OUTPUTS}, g=system.g)
+    motion = TankMotion.from_halfcar(time, {k: out[k][0] for k in MOTION_OUTPUTS}, g=system.g,
+                                     lateral_acceleration=road[2] if system.lateral else None)
     return motion, out["load_transfer_ratio"][0]
 
 
@@ -135,7 +140,7 @@ def check_roll_axis(vehicle: VehicleParameters) -> None:
 
 def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarray, dt: float, *, case: str,
                  max_iterations: int, tolerance: float, relaxation: float, scheme: str, attrs: Mapping,
-                 checkpoint: str | Path | None = None) -> xr.Dataset:
+                 checkpoint: str | Path | None = None, sloshing_reference: str = "linear") -> xr.Dataset:
     """Iterate half-car and CFD from the one-way start; every iteration's record as a Dataset.
 
     ``max_iterations = 1`` is the one-way check alone (``status = one_way``).
@@ -143,15 +148,18 @@ def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarra
     with ``status = not_converged`` (its histories and residuals are the
     report), never dropped. With `checkpoint`, the records so far are
     written there after every CFD run (``status = incomplete``; residuals
-    of the last run not yet known), so an interrupted case keeps its runs.
+    of the last run not yet known), so an interrupted case keeps its runs. `sloshing_reference`: the frozen
+    liquid subtracted from the CFD's loads (:func:`sloshride.coupling.loads.sloshing_part`), recorded in the
+    attrs (the default run's :func:`cfd_sloshing` reads it back).
     """
     check_roll_axis(system_on.vehicle)
     liquid = system_on.liquid
-    system_off = build_system(system_on.vehicle, liquid, slosh=False, gravity_roll_stiffness=True, g=system_on.g)
+    system_off = build_system(system_on.vehicle, liquid, slosh=False, gravity_roll_stiffness=True, g=system_on.g,
+                              lateral=system_on.lateral)
     motion_on, _ = halfcar_motion(system_on, road, dt)
     initial = external_from(equivalent_sloshing(motion_on, liquid, system_on.fixed_liquid_inertia))
     attrs = {**attrs, "case": case, "tolerance": tolerance, "max_iterations": max_iterations,
-             "relaxation": relaxation, "scheme": scheme}
+             "relaxation": relaxation, "scheme": scheme, "sloshing_reference": sloshing_reference}
 
     def save(rec: _Recorder) -> None:
         write_netcdf(_case_dataset(rec, [], fluid.runs, road, dt, status="incomplete", message="", attrs=attrs),
@@ -160,12 +168,36 @@ def run_cfd_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, road: np.ndarra
     recorder = _Recorder(fluid, save if checkpoint is not None else None)
     try:
         result = couple(system_off, road, dt, recorder, case=case, tolerance=tolerance,
-                        max_iterations=max_iterations, relaxation=relaxation, scheme=scheme, initial=initial)
+                        max_iterations=max_iterations, relaxation=relaxation, scheme=scheme, initial=initial,
+                        sloshing_reference=sloshing_reference)
         history, status, message = result.history, "converged", ""
     except CouplingError as err:
         history, message = err.history, str(err)
         status = "one_way" if max_iterations == 1 else "not_converged"
     return _case_dataset(recorder, history, fluid.runs, road, dt, status=status, message=message, attrs=attrs)
+
+
+def case_fluid(tank, fill: float, *, settings, work_dir: str, case: str, max_roll_angle: float,
+               foam_bashrc: str, niceness: int) -> OpenFOAMFluid:
+    """The interFoam tank of a coupled case: `tank` at `fill`, CFD `settings`, runs in ``work_dir/case``."""
+    return OpenFOAMFluid(tank_radius=tank.radius, tank_length=tank.length, density=tank.density, fill=fill,
+                         settings=settings, work_dir=f"{work_dir}/{case}", case=case, max_roll_angle=max_roll_angle,
+                         run_options={"foam_bashrc": foam_bashrc, "niceness": niceness})
+
+
+def run_timed_case(fluid: OpenFOAMFluid, system_on: HalfCarSystem, inputs: np.ndarray, dt: float, *,
+                   coupling: Mapping, tolerance: float, attrs: Mapping, sloshing_reference: str = "linear"
+                   ) -> xr.Dataset:
+    """:func:`run_cfd_case` with a case's `coupling` settings (:func:`case_coupling`), its checkpoint in the
+    fluid's work directory and its wall time (attr ``total_wall_time``, s), logged."""
+    start = time.perf_counter()
+    ds = run_cfd_case(fluid, system_on, inputs, dt, case=fluid.case, max_iterations=coupling["max_iterations"],
+                      tolerance=tolerance, relaxation=coupling["relaxation"], scheme=coupling["scheme"], attrs=attrs,
+                      checkpoint=Path(fluid.work_dir) / "partial.nc", sloshing_reference=sloshing_reference)
+    ds.attrs["total_wall_time"] = time.perf_counter() - start
+    log.info("%s: %s after %d iteration(s); residuals %s; wall %.0f s", fluid.case, ds.attrs["status"],
+             ds.sizes["iteration"], [round(float(v), 4) for v in ds.roll_residual.values], ds.attrs["total_wall_time"])
+    return ds
 
 
 def _case_dataset(recorder: _Recorder, history: list[dict], runs: list[dict], road: np.ndarray, dt: float, *,
@@ -177,6 +209,9 @@ def _case_dataset(recorder: _Recorder, history: list[dict], runs: list[dict], ro
     ds.attrs.update(status=status, message=message)
     ds["road_left"] = ("time", road[0], {"units": "m", "long_name": "left road displacement (case input)"})
     ds["road_right"] = ("time", road[1], {"units": "m", "long_name": "right road displacement (case input)"})
+    if road.shape[0] == 3:
+        ds["lateral_acceleration"] = ("time", road[2], {"units": "m/s^2", "long_name": (
+            "lateral acceleration of the vehicle (case input), the tank's O with it")})
     for name, (unit, long_name) in MOTION_ATTRS.items():
         ds[name] = (("iteration", "time"), np.stack([getattr(m, name) for m in recorder.motions[:n]]),
                     {"units": unit, "long_name": f"{long_name}, the motion given to the CFD"})
@@ -192,14 +227,21 @@ def _case_dataset(recorder: _Recorder, history: list[dict], runs: list[dict], ro
 
 
 # --------------------------------------------------------------------------- default run (reads the data)
-def cfd_sloshing(case: xr.Dataset, iteration: int, liquid: LiquidParameters, g: float) -> tuple[TankMotion,
-                                                                                                 LiquidLoads]:
-    """Motion given to the CFD at `iteration` and the sloshing part of the CFD's loads under it."""
+def cfd_sloshing(case: xr.Dataset, iteration: int, liquid: LiquidParameters, g: float,
+                 reference: str | None = None) -> tuple[TankMotion, LiquidLoads]:
+    """Motion given to the CFD at `iteration` and the sloshing part of the CFD's loads under it.
+
+    A case of a manoeuvre carries the vehicle's ``lateral_acceleration``, the motion's ``a_y``. The frozen
+    liquid subtracted is `reference`, by default the case's attr ``sloshing_reference`` (cases without it,
+    the road cases of 2026-12-14, were iterated with ``linear``).
+    """
     it = case.sel(iteration=iteration)
     t = case.time.values
-    motion = TankMotion(t, *(it[k].values for k in MOTION_ATTRS), g=g)
+    a_y = case["lateral_acceleration"].values if "lateral_acceleration" in case else None
+    motion = TankMotion(t, *(it[k].values for k in MOTION_ATTRS), lateral_acceleration=a_y, g=g)
     total = LiquidLoads(t, *(it[f"cfd_{k}"].values for k in LOAD_ATTRS))
-    return motion, sloshing_part(total, motion, liquid)
+    reference = reference or case.attrs.get("sloshing_reference", "linear")
+    return motion, sloshing_part(total, motion, liquid, reference=reference)
 
 
 def load_comparison(case: xr.Dataset, liquids: Mapping[str, LiquidParameters], *, period: float, g: float,
@@ -226,9 +268,10 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
     with the last iteration of a converged two-way case (NaN otherwise).
     """
     check_roll_axis(vehicle)
-    road = np.stack([case.road_left.values, case.road_right.values])
+    road = case_inputs(case)
+    lateral = road.shape[0] == 3
     ref_liquid = next(iter(liquids.values()))
-    off = build_system(vehicle, ref_liquid, slosh=False, gravity_roll_stiffness=True, g=g)
+    off = build_system(vehicle, ref_liquid, slosh=False, gravity_roll_stiffness=True, g=g, lateral=lateral)
     n = road.shape[1]
     out: dict[str, dict[str, np.ndarray]] = {}
     run = simulate_with_loads(off, road, dt, np.zeros((n, 2)))
@@ -236,7 +279,8 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
     others = [o for o in FIXED_LIQUID_INERTIAS if o != fixed_liquid_inertia]
     for option in (fixed_liquid_inertia, *others):
         for src, lq in liquids.items():
-            on = build_system(vehicle, lq, slosh=True, gravity_roll_stiffness=True, g=g, fixed_liquid_inertia=option)
+            on = build_system(vehicle, lq, slosh=True, gravity_roll_stiffness=True, g=g, fixed_liquid_inertia=option,
+                              lateral=lateral)
             motion, ltr = halfcar_motion(on, road, dt)
             loads = EquivalentFluid(lq, fixed_liquid_inertia=option)(motion)
             out[src if option == fixed_liquid_inertia else f"{src}_{option}"] = {
@@ -252,6 +296,12 @@ def ride_models(case: xr.Dataset, vehicle: VehicleParameters, liquids: Mapping[s
         total = LiquidLoads(motion.time, *(case.sel(iteration=it)[f"cfd_{k}"].values for k in LOAD_ATTRS))
         out[name] = _entry(off, run, road, total)
     return out
+
+
+def case_inputs(case: xr.Dataset) -> np.ndarray:
+    """The half-car inputs of a case, (2, n) road tracks or, for a manoeuvre's case, (3, n) with ``a_y``."""
+    names = ["road_left", "road_right"] + (["lateral_acceleration"] if "lateral_acceleration" in case else [])
+    return np.stack([case[k].values for k in names])
 
 
 def _entry(system: HalfCarSystem, run, road: np.ndarray, loads: LiquidLoads) -> dict[str, np.ndarray]:
@@ -442,6 +492,14 @@ def case_liquid(parameters: xr.Dataset, *, tank, fill: float, method: str, allow
     return liquid_at(tank, fill, p.sel(fill=fill))
 
 
+def case_liquids(parameters: Mapping[str, xr.Dataset], halfcar_sources: Mapping[str, Mapping], *, tank,
+                 fills: Sequence[float]) -> dict[float, dict[str, LiquidParameters]]:
+    """fill -> source -> LiquidParameters of every source in `parameters` (config ``halfcar.sources`` settings)."""
+    return {fill: {src: case_liquid(ds, tank=tank, fill=fill, method=halfcar_sources[src]["method"],
+                                    allow_flagged=halfcar_sources[src]["allow_flagged"], source=src)
+                   for src, ds in parameters.items()} for fill in fills}
+
+
 def case_input(liquid: LiquidParameters, vehicle: VehicleParameters, *, road: str, road_spec: Mapping, dt: float,
                duration: float, window: float, ramp: float, bump_duration: float,
                fixed_liquid_inertia: str = DEFAULT_FIXED_LIQUID_INERTIA) -> tuple[HalfCarSystem, np.ndarray, float]:
@@ -496,8 +554,9 @@ def coupled_stage(cases: Mapping[tuple[float, str], xr.Dataset], vehicle: Vehicl
     return ride, metrics_dataset(ride, comparisons, attrs=attrs)
 
 
-def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[Path]:
-    """Copy the case files `names` (``<road>/fill_<F>``) and the PROVENANCE.md and JSON checks to `dst_dir`.
+def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str],
+            extras: Sequence[str] = ("PROVENANCE.md", "exact_checks.json", "resolution.json")) -> list[Path]:
+    """Copy the case files `names` (``<road>/fill_<F>``) and the files `extras` (provenance, checks) to `dst_dir`.
 
     The (iteration, time) histories are stored as float32 with zlib (about 7 significant digits: far below
     the CFD's own noise); done by hand after the checks pass (no rule writes data/raw).
@@ -512,7 +571,7 @@ def publish(src_dir: str | Path, dst_dir: str | Path, names: list[str]) -> list[
         out.parent.mkdir(parents=True, exist_ok=True)
         ds.to_netcdf(out, encoding=enc)
         written.append(out)
-    for extra in ("PROVENANCE.md", "exact_checks.json", "resolution.json"):
+    for extra in extras:
         shutil.copy(src / extra, dst / extra)
         written.append(dst / extra)
     return written

@@ -631,6 +631,43 @@ def rollover_equivalent(datasets: Mapping[str, xr.Dataset], *, tolerance: float)
                   rows)
 
 
+def rollover_cfd_table(ds: xr.Dataset, *, tolerance: float) -> str:
+    """The CFD check of the dynamic threshold (``results/rollover/cfd_check.nc``): per fill the frozen liquid's
+    threshold (the amplitude run), the peak |LTR| there and the threshold each model implies, the equivalent of
+    the check's source (attr ``parameter_source``) against the CFD (coupled where it converged, else one-way);
+    then the answer: where the equivalent is within `tolerance` (``rollover.equivalent_tolerance``) of the CFD."""
+    source = ds.attrs["parameter_source"]
+    rows, gaps = [], []
+    for fill in ds.fill.values:
+        q = ds.sel(fill=fill)
+        status = str(q.cfd_status.values)
+        ref = "coupled_cfd" if status == "converged" else "one_way_cfd"
+        eq, cfd = float(q.implied_threshold.sel(model=source)), float(q.implied_threshold.sel(model=ref))
+        gaps.append((float(fill), _change(eq, cfd), ref))
+        coupled = float(q.peak_ltr.sel(model="coupled_cfd"))
+        rows.append([f"{fill:g}", _g(float(q.amplitude)), f"{float(q.peak_ltr.sel(model=source)):.3f}",
+                     f"{float(q.peak_ltr.sel(model='one_way_cfd')):.3f}",
+                     f"{coupled:.3f}" if np.isfinite(coupled) else status.replace("_", "-"),
+                     f"{float(q.peak_ltr.sel(model='one_way_cfd_linear_reference')):.3f}", _g(eq), _g(cfd),
+                     _pct(gaps[-1][1])])
+    worst = max(gaps, key=lambda x: abs(x[1]))
+    beyond = [f"{f:g}" for f, gap, _ in gaps if abs(gap) > tolerance]
+    higher = sum(gap > 0 for _, gap, _ in gaps)
+    answer = (f"\n\nAt the amplitude where the frozen liquid's wheel just lifts, the linear equivalent's "
+              f"{ds.attrs.get('manoeuvre', '')} threshold is within {_pct(abs(worst[1])).lstrip('+')} of the CFD's "
+              f"(largest at fill {worst[0]:g}, against {worst[2]}); beyond {100 * tolerance:g} % "
+              f"(rollover.equivalent_tolerance): {', '.join(beyond) if beyond else 'none'}. It is the higher "
+              f"(optimistic) one at {higher} of {len(gaps)} fills. Implied threshold: amplitude / peak |LTR| of the "
+              "linear tyre (exact for the linear models, first-order for the CFD). The CFD's loads enter the linear "
+              "half-car minus the exact frozen liquid (C2); minus the linear one (C3) they would also carry the "
+              "frozen liquid's large-angle kinematics (the C3 column, docs/model/coupled.md). CFD: OpenFOAM "
+              "simulations made by this pipeline (data/raw/coupled_rollover), not measurements.")
+    return _table(["fill", "frozen-liquid threshold = amplitude run (g)", f"peak LTR, equivalent `{source}`",
+                   "peak LTR, one-way CFD", "peak LTR, coupled CFD", "peak LTR, one-way CFD minus linear frozen "
+                   "liquid (C3)", f"implied threshold, `{source}` (g)", "implied threshold, CFD (g)",
+                   "equivalent vs CFD"], rows) + answer
+
+
 #: Fills the shape-comparison block reports (those of them that the comparison has).
 SHAPE_FILLS = (0.25, 0.5, 0.75)
 
@@ -700,12 +737,16 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       coupled_settings: Mapping | None = None, resolution: Sequence[Mapping] | None = None,
                       rollover: Mapping[str, xr.Dataset] | None = None, rollover_fills: Sequence[float] | None = None,
                       equivalent_tolerance: float | None = None, expected: xr.Dataset | None = None,
-                      ensemble: xr.Dataset | None = None, shapes: xr.Dataset | None = None) -> str:
+                      ensemble: xr.Dataset | None = None, shapes: xr.Dataset | None = None,
+                      rollover_cfd: xr.Dataset | None = None,
+                      section_validation: Mapping[str, xr.Dataset] | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading.
 
     `expected` and `ensemble` (``results/halfcar/<road_source>_expected.nc`` and ``_ensemble.nc``) give the
     random-road blocks; the half-car tables then leave the ISO 8608 roads out. `shapes`
-    (``results/shapes/comparison.nc``) gives the block comparing tank cross-sections.
+    (``results/shapes/comparison.nc``) gives the block comparing tank cross-sections, `rollover_cfd`
+    (``results/rollover/cfd_check.nc``) the CFD check of the dynamic threshold, `section_validation` (dataset
+    name -> ``results/validation/equivalent_<name>.nc``) a pass-count block per CFD dataset of another section.
     """
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -756,6 +797,10 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
         parts += [f"## Roll stability: rollover thresholds, parameter source `{source}`", "",
                   block("rollover-static", rollover_static_table(rollover[source], rollover_fills)), "",
                   block("rollover-dynamic", rollover_dynamic_table(rollover[source])), "",
+                  *([f"## Roll stability: the CFD check of the dynamic threshold, "
+                     f"{rollover_cfd.attrs.get('manoeuvre', '')}", "",
+                     block("rollover-cfd", rollover_cfd_table(rollover_cfd, tolerance=equivalent_tolerance)), ""]
+                    if rollover_cfd is not None else []),
                   "## Roll stability: is the linear equivalent good enough quasi-statically?", "",
                   block("rollover-equivalent", rollover_equivalent(rollover, tolerance=equivalent_tolerance)), ""]
     if table3 is not None and table4 is not None:
@@ -767,6 +812,9 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
         if "cfd_natural_frequency" in shapes:
             parts += ["## Tank cross-sections: CFD beside linear theory", "",
                       block("shapes-cfd", shapes_cfd_table(shapes)), ""]
+    for name, eq in (section_validation or {}).items():
+        parts += [f"## Validation pass counts: dataset `{name}` (its own section; `theory` is that section's)", "",
+                  block(f"validation-{name}", validation_table(eq, None, settings)), ""]
     return "\n".join(parts)
 
 

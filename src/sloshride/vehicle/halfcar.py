@@ -303,6 +303,11 @@ class HalfCarSystem:
     vehicle: VehicleParameters = field(repr=False)
     liquid: LiquidParameters = field(repr=False)
 
+    @property
+    def lateral(self) -> bool:
+        """True for the lateral half-car (inputs ``z_tL, z_tR, a_y``; ``build_system(..., lateral=True)``)."""
+        return self.road_input.shape[1] == 3
+
 
 def fixed_part_inertia(liquid: LiquidParameters, fixed_liquid_inertia: str) -> float:
     """Roll inertia ``J0`` about O of the equivalent model's fixed mass, kg m^2 (docs/model/halfcar.md).
