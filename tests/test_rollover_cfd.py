@@ -131,6 +131,7 @@ def test_implied_thresholds_lie_in_the_bisection_bracket(stand_in_check):
     for slosh, model in enumerate(("frozen", "stand")):
         implied = ds.implied_threshold.sel(model=model).values
         assert np.all(implied >= lo[:, slosh] - 1e-9) and np.all(implied <= hi[:, slosh] + 1e-9)
+    assert list(ds.iteration.values) == [1] and ds.convergence.dims == ("fill", "iteration")
     # the frozen liquid at its own threshold: peak |LTR| just at or above 1, by at most the bracket's width
     assert np.all((ds.peak_ltr.sel(model="frozen") >= 1) & (ds.peak_ltr.sel(model="frozen") <= 1 + tol / lo[:, 0]))
 

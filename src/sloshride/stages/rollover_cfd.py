@@ -144,8 +144,9 @@ def check_dataset(cases: Mapping[float, xr.Dataset], vehicle: VehicleParameters,
                              "models; first-order for the CFD)")
     ds["cfd_status"] = ("fill", [cases[f].attrs["status"] for f in fills],
                         {"long_name": "one_way (iteration 1 only), converged or not_converged (two-way)"})
-    ds["convergence"] = (("fill", "iteration"), _padded([cases[f].roll_residual.values for f in fills],
-                                                        max(cases[f].sizes["iteration"] for f in fills)),
+    n_iter = max(cases[f].sizes["iteration"] for f in fills)
+    ds = ds.assign_coords(iteration=("iteration", np.arange(1, n_iter + 1), {"long_name": "coupling iteration"}))
+    ds["convergence"] = (("fill", "iteration"), _padded([cases[f].roll_residual.values for f in fills], n_iter),
                          {"units": "1", "long_name": "roll residual per iteration (criterion < coupled.tolerance)"})
     return ds
 
