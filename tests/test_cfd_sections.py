@@ -365,6 +365,10 @@ def test_elliptical_dataset_is_validated_against_the_ellipse_theory(default_work
         assert float(theory.natural_frequency.sel(fill=fill)) == pytest.approx(
             float(shapes.natural_frequency.sel(fill=fill)), rel=1e-12)
     assert int(theory.usable.sum()) == theory.fill.size  # h0 above the section at low fill is no flag here
+    # the ellipse's constrained fit is tied by its section theory's heights, and its file says so
+    assert xr.open_dataset(results / "parameters/openfoam_elliptical.nc").attrs["constrained_heights"].startswith(
+        "section theory: h1 = a1 - g/omega^2")
+    assert xr.open_dataset(results / "parameters/openfoam.nc").attrs["constrained_heights"] == "circular"
     summary = (results / "validation/summary_openfoam_elliptical.md").read_text()
     assert "is of the section `elliptical`" in summary and not (results / "validation/bench_openfoam_elliptical.nc"
                                                                    ).exists()

@@ -247,7 +247,8 @@ def parameters_dataset(moments: xr.Dataset, fits: xr.Dataset, *, tank: Tank, spe
                 log.warning("fill %.3f, method %s: %s", fill, method, "; ".join(fl))
             results[method].append((p, se, fl))
     ds = assemble_parameters(results, fills, tank=tank, attrs=moments.attrs)
-    ds.attrs.update(excitation=json_attr(dict(spec)) if spec is not None else FREE_DECAY, constrained_heights=heights)
+    ds.attrs.update(excitation=json_attr(dict(spec)) if spec is not None else FREE_DECAY,
+                    constrained_heights=heights if tank.circular or heights != "circular" else SECTION_HEIGHTS)
     return ds
 
 
@@ -323,6 +324,11 @@ def audit_table(params: xr.Dataset, table4: pd.DataFrame) -> pd.DataFrame:
 def paper_table(path: str) -> pd.DataFrame:
     """Read one of the paper's transcribed tables (``data/paper/*.csv``, '#' comment lines)."""
     return pd.read_csv(path, comment="#")
+
+
+#: The constrained method's height ties for a non-circular section (``constrained_heights`` attr), in place of
+#: the circular wall's h0 = R, h1 = R - g/omega^2 (:func:`sloshride.slosh.equivalent.constrained_method`).
+SECTION_HEIGHTS = "section theory: h1 = a1 - g/omega^2, h0 = (m z_M - m1 a1) / (m - m1) (wall arm a1, metacentre z_M)"
 
 
 def section_wall(tank: Tank, fill: float) -> tuple[float, float]:
