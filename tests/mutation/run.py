@@ -421,7 +421,7 @@ MUTATIONS = (
              'dynamic_rollover_threshold.sel(manoeuvre=manoeuvre, slosh=0)',
              'dynamic_rollover_threshold.sel(manoeuvre=manoeuvre, slosh=1)', ROLLOVER_CFD),
     Mutation("rollover CFD: tank motion without the lateral acceleration", "coupling/halfcar.py",
-             "lateral_acceleration=road[2] if m == 3 else None", "lateral_acceleration=None", ROLLOVER_CFD),
+             "lateral_acceleration=road[2] if system.lateral else None", "lateral_acceleration=None", ROLLOVER_CFD),
     Mutation("rollover CFD: the exact reference subtracts the linear frozen liquid", "coupling/loads.py",
              'rigid = rigid_part(motion, liquid, linear=reference == "linear")',
              "rigid = rigid_part(motion, liquid, linear=True)", ROLLOVER_CFD),

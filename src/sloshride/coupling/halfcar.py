@@ -65,7 +65,7 @@ def simulate_with_loads(system: HalfCarSystem, road: np.ndarray, dt: float, exte
     road = np.asarray(road, dtype=float)
     if road.ndim != 2 or road.shape[0] != m:
         raise ValueError(f"half-car inputs have shape {road.shape}; this system takes ({m}, N): "
-                         + ("left and right road, a_y" if m == 3 else "left and right road"))
+                         + ("left and right road, a_y" if system.lateral else "left and right road"))
     u = np.hstack([road.T, np.asarray(external, dtype=float)])
     ad, b0, b1 = lti.discretise(system.a, b_all, dt, hold="foh")
     x0 = simulate.equilibrium_state([system], u[None, 0, :m])[0]
@@ -78,7 +78,7 @@ def simulate_with_loads(system: HalfCarSystem, road: np.ndarray, dt: float, exte
     rate = x @ system.a.T + u @ b_all.T
     time = np.arange(x.shape[0]) * dt
     motion = TankMotion(time=time, roll_angle=x[:, 1], roll_rate=x[:, n + 1], roll_acceleration=rate[:, n + 1],
-                        heave_acceleration=rate[:, n], lateral_acceleration=road[2] if m == 3 else None,
+                        heave_acceleration=rate[:, n], lateral_acceleration=road[2] if system.lateral else None,
                         g=system.g)
     return HalfCarSolution(state=x, rate=rate, motion=motion)
 

@@ -586,8 +586,8 @@ def close_interrupted(partial: xr.Dataset, liquid: LiquidParameters, vehicle: Ve
     theta[S_k] the half-car (liquid rigid) under the CFD's sloshing loads; ``roll_change`` the change of
     theta_k from the previous run. The relaxation factors are not in a checkpoint (NaN).
     """
-    off = build_system(vehicle, liquid, slosh=False, gravity_roll_stiffness=True)
-    road = np.stack([partial.road_left.values, partial.road_right.values])
+    road = case_inputs(partial)
+    off = build_system(vehicle, liquid, slosh=False, gravity_roll_stiffness=True, lateral=road.shape[0] == 3)
     ds = partial.copy()
     residual, change, roll_rms = [], [], []
     previous = None
