@@ -1,5 +1,5 @@
 # sloshride configuration. Every key is described (with its allowed values and default) in
-# workflow/schemas/config.schema.yaml; unknown keys are errors. Fills are fractions: liquid depth / tank diameter.
+# workflow/schemas/config.schema.yaml; unknown keys are errors. Fills are fractions: liquid depth / tank height.
 
 # Dataset the default run (`snakemake -j2`) uses; a key of `datasets` below.
 dataset: openfoam

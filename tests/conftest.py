@@ -38,10 +38,10 @@ def largest_line_above(moment_file: Path, f_min: float = 2.0, duration: float = 
     return float(freqs[np.argmax(np.where(freqs > f_min, spectrum, 0.0))])
 
 
-def config_with_sweep(extra: str = "slurm.yaml") -> str:
-    """tests/config/test.yaml as YAML text with its `sweep` block replaced by that of tests/config/<extra>."""
+def config_with(extra: str = "slurm.yaml") -> str:
+    """tests/config/test.yaml as YAML text with each top-level block of tests/config/<extra> replacing its own."""
     config = yaml.safe_load((ROOT / "tests/config/test.yaml").read_text())
-    config["sweep"] = yaml.safe_load((ROOT / "tests/config" / extra).read_text())["sweep"]
+    config.update(yaml.safe_load((ROOT / "tests/config" / extra).read_text()))
     return yaml.safe_dump(config, sort_keys=False)
 
 

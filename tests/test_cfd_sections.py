@@ -1,11 +1,12 @@
-"""The OpenFOAM case of a non-circular section (sloshride.cfd.case ``stretch``, config ``cfd.section``).
+"""The OpenFOAM case of a non-circular section (sloshride.cfd.case ``stretch``, ``walls``; config ``cfd.section``).
 
 Without OpenFOAM: the geometry of the elliptical case (the circle of the same area, stretched), its sampling
 lines on the ellipse, the config errors, and the committed elliptical dataset (data/raw/openfoam_elliptical)
 against the section's linear theory (sloshride.theory.section_fem). With OpenFOAM (skipped without
-``interFoam``; slow): the exact checks per shape - a full elliptical tank under the lateral step moves
-rigidly, and a tank at rest under a constant roll angle, started in the tilted hydrostatic state of the
-ellipse (sloshride.section), stays there.
+``interFoam``; slow): the exact checks per shape (the ellipse, the circle with its central compartment wall) -
+a full tank under the lateral step moves rigidly, a tank at rest under a constant roll angle, started in the
+tilted hydrostatic state of its section (sloshride.section), stays there, and a slow lateral ramp leaves the
+exact shift. The committed linear check of the walled circle against its section theory.
 """
 
 from __future__ import annotations
@@ -26,8 +27,10 @@ from sloshride.cfd.case import (
     CaseSpec,
     geometry_from_tank,
     settings_from_config,
+    surface_line_positions,
     surface_line_spans,
     tank_from_config,
+    topo_set_dict,
 )
 from sloshride.cfd.post import read_forces_dat, tipping_moment, zero_crossing_frequency
 from sloshride.tank import Tank
@@ -39,6 +42,8 @@ RAW = ROOT / "data" / "raw" / "openfoam_elliptical"
 SMALL = ROOT / "data" / "raw" / "openfoam_elliptical_small"
 SMALL_FINE = ROOT / "data" / "raw" / "openfoam_elliptical_small_6.6mm"
 SMALL_FILLS = [0.1, 0.3, 0.5, 0.7, 0.9]
+#: The same linear check (1 m/s^2 step, 10 mm) of the circle with the central compartment wall.
+WALLED = ROOT / "data" / "raw" / "openfoam_circular_compartments_small"
 FILLS = [round(0.1 * k, 1) for k in range(1, 10)]
 RADIUS, LENGTH, DENSITY = 0.3, 1.0, 1000.0
 STEP = {"acceleration": 5.0, "duration": 0.1}
@@ -55,13 +60,18 @@ def _config(**cfd) -> dict:
     return cfg
 
 
+def _tank(section: str = "elliptical") -> Tank:
+    """The tank of `cfd.section = section`: a shapes.sections entry at the capacity of the paper's tank."""
+    return tank_from_config(_config(section=section))
+
+
 def _ellipse() -> Tank:
-    return tank_from_config(_config(section="elliptical"))
+    return _tank("elliptical")
 
 
-def _spec(fill: float, excitation: str = "step", params: dict | None = None, **settings) -> CaseSpec:
-    g = geometry_from_tank(_ellipse())
-    return CaseSpec(radius=g["radius"], stretch=g["stretch"], length=LENGTH, density=DENSITY, fill=fill,
+def _spec(fill: float, excitation: str = "step", params: dict | None = None, *, section: str = "elliptical",
+          **settings) -> CaseSpec:
+    return CaseSpec(**geometry_from_tank(_tank(section)), length=LENGTH, density=DENSITY, fill=fill,
                     excitation=excitation, excitation_params=STEP if params is None else params,
                     settings=settings_from_config(**settings))
 
@@ -97,14 +107,41 @@ def test_sampling_lines_end_on_the_ellipse():
 @pytest.mark.parametrize(("cfd", "match"), [
     ({"section": "rounded_rectangle"}, r"cfd\.section: shape 'rounded_rectangle' has no OpenFOAM case in this "
                                        r"version; allowed: circular, elliptical"),
-    ({"section": "circular_compartments"}, r"cfd\.section: compartments \[0\.0\]: the OpenFOAM case has no "
-                                           r"internal walls"),
     ({"section": "oval"}, r"cfd\.section = 'oval' is not a key of shapes\.sections; allowed: circular, "
                           r"elliptical, rounded_rectangle, circular_compartments"),
 ])
 def test_sections_without_an_openfoam_case_are_config_errors(cfd, match):
     with pytest.raises(config.ConfigError, match=match):
         config_checks.validate(_config(**cfd), config.load_schema())
+
+
+def test_central_wall_geometry_and_sampling_lines():
+    g = geometry_from_tank(_tank("circular_compartments"))
+    assert g == {"radius": pytest.approx(RADIUS, rel=1e-14), "stretch": (1.0, 1.0), "walls": (0.0,)}
+    spec = _spec(0.5, section="circular_compartments")
+    assert not spec.circular and not spec.stretched
+    y = surface_line_positions(spec)  # 41 lines; the one on the wall left out
+    assert y.size == spec.settings.surface_lines - 1 and np.min(np.abs(y)) > 0.01 * RADIUS
+    text = topo_set_dict(spec)
+    eps = 1e-3 * spec.settings.cell_size * spec.settings.scale
+    big = 10 * max(LENGTH, 2 * RADIUS) * spec.settings.scale  # beyond the slab and the section
+    assert f"box (-{big:.12g} -{eps:.12g} -{big:.12g}) ({big:.12g} {eps:.12g} {big:.12g})" in text
+    assert "setToFaceZone" in text
+
+
+def test_off_centre_walls_and_odd_divisions_are_refused():
+    cfg = _config(section="offset")
+    cfg["shapes"]["sections"]["offset"] = {"shape": "circular", "compartments": [0.1]}
+    with pytest.raises(config.ConfigError, match=r"cfd\.section: compartments \[0\.03\]: the OpenFOAM case has "
+                                                 r"a compartment wall at the centre only .* allowed: none or \[0\.0\]"):
+        config_checks.validate(cfg, config.load_schema())
+    with pytest.raises(ValueError, match=r"walls=\(0\.1,\): .* allowed: \(\) or \(0\.0,\)"):
+        CaseSpec(radius=RADIUS, length=LENGTH, density=DENSITY, fill=0.5, excitation="step", excitation_params=STEP,
+                 walls=(0.1,))
+    # round(1.21 R / 0.0099) = 37: no plane of faces at y = 0
+    with pytest.raises(ValueError, match=r"cfd\.settings\.cell_size = 0\.0099: the central wall needs an even "
+                                         r"number of O-grid divisions across \(round\(1\.21 R / cell_size\) = 37\)"):
+        _spec(0.5, section="circular_compartments", cell_size=0.0099)
 
 
 def test_bad_stretch_raises():
@@ -138,19 +175,20 @@ def test_committed_elliptical_dataset_and_provenance():
 
 
 @functools.cache
-def _theory_omega(fill: float) -> float:
-    """First natural frequency of the comparison's ellipse at `fill` from its linear theory, rad/s."""
-    return section_fem.first_mode(_ellipse().section, fill, gravity=GRAVITY, viscosity=1e-6)["natural_frequency"]
+def _theory_omega(fill: float, section: str = "elliptical") -> float:
+    """First natural frequency of the comparison's `section` at `fill` from its linear theory, rad/s."""
+    return section_fem.first_mode(_tank(section).section, fill, gravity=GRAVITY,
+                                  viscosity=1e-6)["natural_frequency"]
 
 
-def _frequency_errors(folder: Path, fills: list[float]) -> np.ndarray:
+def _frequency_errors(folder: Path, fills: list[float], section: str = "elliptical") -> np.ndarray:
     """CFD first-mode frequency (zero crossings of the step moment after 1 s, as for the circle) over the
-    ellipse's linear theory, minus 1, at `fills` of the committed step files in `folder`."""
+    section's linear theory, minus 1, at `fills` of the committed step files in `folder`."""
     out = []
     for f in fills:
         m = read_forces_dat(folder / "step" / f"fill_{f:.3f}.dat")
         w_cfd = zero_crossing_frequency(m["time"].to_numpy(), tipping_moment(m), t_start=1.0)
-        out.append(w_cfd / _theory_omega(f) - 1)
+        out.append(w_cfd / _theory_omega(f, section) - 1)
     return np.array(out)
 
 
@@ -159,6 +197,18 @@ def test_committed_linear_check_first_mode_frequency_against_section_theory():
     of the ellipse is within 2 % of the section's linear theory at every fill of the check."""
     errors = _frequency_errors(SMALL_FINE, SMALL_FILLS)
     assert np.all(np.abs(errors) < 0.02), dict(zip(SMALL_FILLS, np.round(errors, 4), strict=True))
+
+
+def test_committed_central_wall_check_first_mode_frequency_against_section_theory():
+    """Issue 24 item 4 for compartments: the circle with its central wall (each chamber a half circle) under a
+    1 m/s^2 step on the default 10 mm mesh: the CFD first-mode frequency is within 2 % of the section's linear
+    theory (the chambers' first mode, sloshride.theory.section_fem) at every fill of the check."""
+    errors = _frequency_errors(WALLED, SMALL_FILLS, "circular_compartments")
+    assert np.all(np.abs(errors) < 0.02), dict(zip(SMALL_FILLS, np.round(errors, 4), strict=True))
+    text = (WALLED / "PROVENANCE.md").read_text()
+    assert "# Provenance of data/raw/openfoam_circular_compartments_small" in text
+    assert "'compartments': [0.0]" in text and "`topoSet` + `createBaffles`" in text
+    assert "'step': {'type': 'step', 'acceleration': 1.0, 'duration': 0.1}" in text
 
 
 def test_committed_elliptical_frequency_error_falls_with_the_cell_size():
@@ -199,11 +249,13 @@ def test_committed_elliptical_surface_conserves_liquid_area():
 
 # --------------------------------------------------------------------------- with blockMesh: the initial state
 @needs_blockmesh
+@pytest.mark.parametrize("section", ["elliptical", "circular_compartments"])
 @pytest.mark.parametrize("tilt", [0.0, 0.3])
-def test_elliptical_initial_liquid_is_the_exact_state(tmp_path, tilt):
-    """The O-grid mapped onto the ellipse holds the liquid of `sloshride.section`: the same area and the same
-    centroid - level at ``F H`` or, with ``initial_roll``, re-levelled at that area normal to the tilted gravity -
-    to the polygonal wall's deficit."""
+def test_initial_liquid_is_the_exact_state(tmp_path, tilt, section):
+    """The O-grid mapped onto the ellipse (or the circle's with its central wall) holds the liquid of
+    `sloshride.section`: the same area and the same centroid - level at ``F H`` or, with ``initial_roll``,
+    re-levelled at that area normal to the tilted gravity (each chamber at its own area) - to the polygonal
+    wall's deficit."""
     from sloshride.cfd.case import mesh_case
     from sloshride.cfd.post import liquid_centroid
     from sloshride.coupling.motion import TankMotion, motion_table
@@ -211,15 +263,21 @@ def test_elliptical_initial_liquid_is_the_exact_state(tmp_path, tilt):
     t = np.linspace(0.0, 1.1, 12)
     zero = np.zeros_like(t)
     table = motion_table(TankMotion(t, np.full_like(t, tilt), zero, zero, zero), case="rest under roll")
-    spec = _spec(fill, "motion", {"table": table, "initial_roll": tilt}, end_time=1.0, monitoring_times=(0.5,))
+    spec = _spec(fill, "motion", {"table": table, "initial_roll": tilt}, section=section, end_time=1.0,
+                 monitoring_times=(0.5,))
     case = mesh_case(spec, tmp_path / "case", log=tmp_path / "mesh.log")
-    tank = _ellipse()
+    tank = _tank(section)
     got = np.array(liquid_centroid(case, spec, "0"))
     exact = np.array([float(v) for v in tank.tilted_liquid_centroid(fill, -tilt)])
     tol = 3 * _polygon_error(spec) * tank.section.height  # the wall's area deficit, in centroid terms
     np.testing.assert_allclose(got, exact, rtol=0, atol=tol)
-    if tilt:  # the centroid moved along the ellipse's own curve, far more than the tolerance
-        assert np.linalg.norm(exact - [0.0, float(tank.centroid_height(fill))]) > 50 * tol
+    if tilt:  # the centroid moved along the section's own curve, far more than the tolerance (the walls hold
+        # the liquid back: 22 tolerances at 0.3 rad for the circle with its central wall)
+        assert np.linalg.norm(exact - [0.0, float(tank.centroid_height(fill))]) > 15 * tol
+    if spec.walls:  # the wall: both sides of the n + 2 m faces on the vertical diameter joined the wall patch
+        from sloshride.cfd.case import _patch_range
+        n, m = spec.settings.mesh_divisions(spec.radius)
+        assert _patch_range(case / "constant/polyMesh/boundary", "walls")[1] == 4 * n + 2 * (n + 2 * m)
 
 
 # --------------------------------------------------------------------------- with OpenFOAM: exact checks
@@ -241,10 +299,12 @@ def _polygon_error(spec: CaseSpec) -> float:
 
 @pytest.mark.slow
 @needs_interfoam
-def test_full_elliptical_tank_under_step_is_rigid_openfoam(tmp_path):
-    """Full ellipse, lateral step a: F_y = -m a, F_z = -m g, tipping moment -m a b (centroid at the centre
-    height b) during the step, zero after; m from the exact area, within the polygonal wall's deficit."""
-    spec = _spec(1.0, cell_size=0.015, end_time=0.3, monitoring_times=(0.3,))
+@pytest.mark.parametrize("section", ["elliptical", "circular_compartments"])
+def test_full_tank_under_step_is_rigid_openfoam(tmp_path, section):
+    """Full ellipse (or circle with its central wall, whose pressure the forces include), lateral step a:
+    F_y = -m a, F_z = -m g, tipping moment -m a b (centroid at the centre height b) during the step, zero after;
+    m from the exact area, within the polygonal wall's deficit."""
+    spec = _spec(1.0, section=section, cell_size=0.015, end_time=0.3, monitoring_times=(0.3,))
     force, moment = _run(spec, tmp_path / "full")
     m = DENSITY * LENGTH * math.pi * spec.half_width * spec.half_height
     tol = 1.5 * _polygon_error(spec)
@@ -270,9 +330,12 @@ def _ramp_table(a_max: float, ramp: float, end: float) -> np.ndarray:
 
 @pytest.mark.slow
 @needs_interfoam
-@pytest.mark.parametrize(("shape", "fill"), [("circular", 0.3), ("circular", 0.5), ("circular", 0.7),
-                                             ("elliptical", 0.5)])
-def test_slow_lateral_ramp_gives_the_exact_liquid_shift_openfoam(tmp_path, shape, fill):
+@pytest.mark.parametrize(("shape", "fill", "cell"), [
+    ("circular", 0.3, 0.015), ("circular", 0.5, 0.015), ("circular", 0.7, 0.015), ("elliptical", 0.5, 0.015),
+    # the walled chambers' four contact lines and smaller shift need the default 10 mm: 15 mm gives 2.05 % of the
+    # shift, 10 mm 0.90 % (second order: (10/15)^2 = 0.44; measured 2026-12-23, docs/model/cfd.md)
+    ("circular_compartments", 0.5, 0.01)])
+def test_slow_lateral_ramp_gives_the_exact_liquid_shift_openfoam(tmp_path, shape, fill, cell):
     """Issue 23 item 4: a lateral acceleration ramped slowly to 0.35 g leaves the liquid in the exact tilted
     state (free surface normal to the effective gravity at constant area): its centroid (from the alpha field)
     is `Tank.tilted_liquid_centroid` at ``-atan(a / g)`` - a circle about the axis, the ellipse along its own
@@ -286,9 +349,9 @@ def test_slow_lateral_ramp_gives_the_exact_liquid_shift_openfoam(tmp_path, shape
     half_period = math.pi / omega
     end = half_period * math.ceil((ramp + 1.5) / half_period)
     g = geometry_from_tank(tank)
-    spec = CaseSpec(radius=g["radius"], stretch=g["stretch"], length=LENGTH, density=DENSITY, fill=fill,
+    spec = CaseSpec(**g, length=LENGTH, density=DENSITY, fill=fill,
                     excitation="motion", excitation_params={"table": _ramp_table(a_max, ramp, end)},
-                    settings=settings_from_config(cell_size=0.015, end_time=end, write_interval=half_period,
+                    settings=settings_from_config(cell_size=cell, end_time=end, write_interval=half_period,
                                                   monitoring_times=(end,)))
     case = tmp_path / "ramp"
     _run(spec, case)
@@ -304,18 +367,20 @@ def test_slow_lateral_ramp_gives_the_exact_liquid_shift_openfoam(tmp_path, shape
 
 @pytest.mark.slow
 @needs_interfoam
-def test_elliptical_rest_under_constant_roll_is_tilted_hydrostatic_openfoam(tmp_path):
+@pytest.mark.parametrize("section", ["elliptical", "circular_compartments"])
+def test_rest_under_constant_roll_is_tilted_hydrostatic_openfoam(tmp_path, section):
     """Started in the tilted hydrostatic state the liquid stays there: F = m g (-sin, -cos) and the moment
-    about O of that weight acting at the exact tilted centroid of the ellipse (sloshride.section)."""
+    about O of that weight acting at the exact tilted centroid of the section (sloshride.section; with the
+    central wall each chamber re-levelled at its own area)."""
     from sloshride.coupling.motion import TankMotion, motion_table
     theta, fill, end = math.radians(5.0), 0.5, 1.0
     t = np.linspace(0.0, end + 0.1, 12)
     zero = np.zeros_like(t)
     table = motion_table(TankMotion(t, np.full_like(t, theta), zero, zero, zero), case="rest under roll")
-    spec = _spec(fill, "motion", {"table": table, "initial_roll": theta}, cell_size=0.015, end_time=end,
-                 monitoring_times=(0.5,))
+    spec = _spec(fill, "motion", {"table": table, "initial_roll": theta}, section=section, cell_size=0.015,
+                 end_time=end, monitoring_times=(0.5,))
     force, moment = _run(spec, tmp_path / "tilted")
-    sec = _ellipse().section
+    sec = _tank(section).section
     m = DENSITY * LENGTH * float(sec.liquid_area(fill))
     y_c, z_c = (float(v) for v in sec.tilted_liquid_centroid(fill, -theta))
     f_y, f_z = -m * GRAVITY * math.sin(theta), -m * GRAVITY * math.cos(theta)
@@ -325,18 +390,21 @@ def test_elliptical_rest_under_constant_roll_is_tilted_hydrostatic_openfoam(tmp_
     np.testing.assert_allclose(moment["total_x"].to_numpy(), y_c * f_z - z_c * f_y, rtol=0.01)
 
 
+def _fill_rows(heading: str, n_cells: int) -> list[list[str]]:
+    """The cells of the table rows with `n_cells` columns whose first cell is a fill, in docs/model/cfd.md from
+    `heading` on."""
+    text = (ROOT / "docs" / "model" / "cfd.md").read_text()
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in text[text.index(heading):].splitlines()]
+    return [cells for cells in rows if len(cells) == n_cells and cells[0].replace(".", "", 1).isdigit()]
+
+
 def test_docs_frequency_table_is_the_committed_data():
     """docs/model/cfd.md ("Any section") quotes the frequency errors of the three committed sets: each printed
     value is the data's to its printed precision (0.01 point; theory to 1e-4 rad/s)."""
-    text = (ROOT / "docs" / "model" / "cfd.md").read_text()
-    section_text = text[text.index("## Any section"):]
     sets = [(RAW, FILLS), (SMALL, SMALL_FILLS), (SMALL_FINE, SMALL_FILLS)]
     errors = [dict(zip(fills, _frequency_errors(folder, fills), strict=True)) for folder, fills in sets]
-    rows = 0
-    for line in section_text.splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) != 5 or not cells[0].replace(".", "", 1).isdigit():
-            continue
+    rows = _fill_rows("## Any section", 5)
+    for cells in rows:
         fill = float(cells[0])
         assert float(cells[1]) == pytest.approx(_theory_omega(fill), abs=5e-5)
         for cell, err in zip(cells[2:], errors, strict=True):
@@ -344,15 +412,25 @@ def test_docs_frequency_table_is_the_committed_data():
                 assert float(cell.rstrip(" %")) == pytest.approx(100 * err[fill], abs=0.005 + 1e-9), (fill, cell)
             else:
                 assert cell == ""
-        rows += 1
-    assert rows == len(FILLS)
+    assert len(rows) == len(FILLS)
+
+
+def test_docs_central_wall_table_is_the_committed_data():
+    """docs/model/cfd.md ("The central compartment wall") quotes the walled circle's frequency errors: each row is
+    the data's to its printed precision (0.01 point; theory to 1e-4 rad/s), one row per fill of the check."""
+    errors = dict(zip(SMALL_FILLS, _frequency_errors(WALLED, SMALL_FILLS, "circular_compartments"), strict=True))
+    rows = _fill_rows("### The central compartment wall", 3)
+    for fill, omega, error in ((float(c[0]), float(c[1]), float(c[2].rstrip(" %"))) for c in rows):
+        assert omega == pytest.approx(_theory_omega(fill, "circular_compartments"), abs=5e-5)
+        assert error == pytest.approx(100 * errors[fill], abs=0.005 + 1e-9), (fill, error)
+    assert len(rows) == len(SMALL_FILLS)
 
 
 @pytest.mark.slow
 def test_elliptical_dataset_is_validated_against_the_ellipse_theory(default_workdir):
     """The default run validates each shapes.cfd dataset; the ellipse's against the ellipse's own theory (the
     comparison's scaled section: its frequencies are the shape comparison's), never the circle's or Table 4's,
-    and without the free-surface check (its reference is the circle's)."""
+    and with the free-surface check against the ellipse's own forced linear response."""
     import xarray as xr
 
     results = default_workdir / "results"
@@ -369,6 +447,8 @@ def test_elliptical_dataset_is_validated_against_the_ellipse_theory(default_work
     assert xr.open_dataset(results / "parameters/openfoam_elliptical.nc").attrs["constrained_heights"].startswith(
         "section theory: h1 = a1 - g/omega^2")
     assert xr.open_dataset(results / "parameters/openfoam.nc").attrs["constrained_heights"] == "circular"
+    bench = xr.open_dataset(results / "validation/bench_openfoam_elliptical.nc")
+    assert bench.attrs["reference_label"].startswith("reference: linear theory")
+    assert bench.attrs["tank_height_m"] == pytest.approx(_ellipse().height, rel=1e-12)
     summary = (results / "validation/summary_openfoam_elliptical.md").read_text()
-    assert "is of the section `elliptical`" in summary and not (results / "validation/bench_openfoam_elliptical.nc"
-                                                                   ).exists()
+    assert "free-surface correlation" in summary and "compartment walls" not in summary

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sloshride import cli, config, config_checks
+from sloshride import cli, config, config_checks, section
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = config.load_schema()
@@ -126,7 +126,8 @@ def test_check_passes_the_shipped_config_and_names_each_bad_key(tmp_path, capsys
     assert cli.main(["check", str(bad)]) == 1
     assert capsys.readouterr().err.splitlines() == [f"{bad}: fills[0] = 1.2: 1.2 is greater than or equal to the "
                                                     "maximum of 1. Allowed: fill level as a fraction, liquid depth / "
-                                                    "tank diameter, strictly between 0 and 1"]
+                                                    "tank height (a circular tank's diameter), strictly between 0 "
+                                                    "and 1"]
     cfg["fills"][0] = 0.1  # schema clean: the checks across keys run
     bad.write_text(yaml.safe_dump(cfg))
     assert cli.main(["check", str(bad)]) == 1
@@ -151,6 +152,9 @@ def test_inspect_section_checks_and_describes_a_polygon(tmp_path, capsys):
     cfg["datasets"].update(snippet["datasets"])
     assert cfg["datasets"]["sump_cfd"]["section"] == "sump" and cfg["shapes"]["cfd"]["sump"] == "sump_cfd"
     config_checks.validate(config.with_defaults(cfg, config.load_schema()), config.load_schema())
+    # the commented whole-pipeline `tank` is a valid tank block of the same polygon
+    tank = yaml.safe_load(next(line for line in out.splitlines() if line.startswith("# tank:"))[2:])["tank"]
+    assert section.config_problems(tank) == [] and section.from_config(tank).area == pytest.approx(0.415, rel=1e-12)
     bad = tmp_path / "bad.csv"
     bad.write_text("0 0\n1 1\n1 0\n0 1\n")
     assert cli.main(["inspect", "--section", str(bad)]) == 1

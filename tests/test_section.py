@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import config_with
 
 from sloshride import config, config_checks, section, tank
 
@@ -181,16 +182,33 @@ def test_bad_sections_name_the_key(block, key):
         section.from_config(block)
 
 
-def test_config_refuses_a_non_circular_tank_and_bad_comparison_entries():
+def test_a_non_circular_tank_refuses_what_exists_only_for_the_paper_s_circular_tank():
     base = yaml.safe_load(Path("tests/config/test.yaml").read_text())
     schema = config.load_schema()
     bad = {**base, "tank": {**base["tank"], "shape": "elliptical", "width": 0.8, "height": 0.5}}
-    with pytest.raises(config.ConfigError, match="tank.shape"):
+    with pytest.raises(config.ConfigError) as err:
         config_checks.validate(bad, schema)
+    problems = str(err.value)
+    assert "halfcar.sources.paper_table4: tank.shape = 'elliptical'" in problems
+    assert "validation.equivalent.sources: tank.shape = 'elliptical'" in problems
+    assert "datasets.paper: tank.shape = 'elliptical'" in problems  # the synthetic reconstruction (dataset: paper)
+    shipped = yaml.safe_load(Path("config.yaml").read_text())
+    elliptical = yaml.safe_load(config_with("elliptical.yaml"))
+    with pytest.raises(config.ConfigError, match=r"coupled: tank.shape = 'elliptical'.*no `coupled` block"):
+        config_checks.validate({**elliptical, "coupled": shipped["coupled"]}, schema)
+    config_checks.validate(elliptical, schema)  # the test config of an elliptical tank is valid
+    # its dataset holds the tank's section; on a circular tank it is refused as the run's dataset
+    with pytest.raises(config.ConfigError, match=r"datasets\.openfoam_elliptical\.section = 'elliptical' is not the "
+                                                 r"section of `tank`"):
+        config_checks.validate({**elliptical, "tank": base["tank"]}, schema)
+
+
+def test_config_refuses_bad_comparison_entries():
+    base = yaml.safe_load(Path("tests/config/test.yaml").read_text())
     bad = {**base, "shapes": {"sections": {"mine": {"shape": "polygon", "vertices": [[0, 0], [1, 1], [1, 0],
                                                                                       [0, 1]]}}}}
     with pytest.raises(config.ConfigError, match="shapes.sections.mine.vertices"):
-        config_checks.validate(bad, schema)
+        config_checks.validate(bad, config.load_schema())
 
 
 def test_surface_inertia_of_an_off_centre_chamber():

@@ -171,8 +171,8 @@ def test_cfd_dataset_must_have_the_compared_section():
         config_checks.validate(cfg, config.load_schema())
     cfg["shapes"]["cfd"] = {}
     cfg["dataset"] = "openfoam_elliptical"
-    with pytest.raises(config.ConfigError, match=r"datasets\.openfoam_elliptical has its own section \('elliptical'\)"
-                                                 r".*allowed as dataset or halfcar\.sources: paper, openfoam"):
+    with pytest.raises(config.ConfigError, match=r"datasets\.openfoam_elliptical\.section = 'elliptical' is not the "
+                                                 r"section of `tank` \(shape 'circular'\)"):
         config_checks.validate(cfg, config.load_schema())
     # the circle of shapes.sections is the tank's own section (equal area): the openfoam dataset is its CFD
     tank = Tank(**cfg["tank"])

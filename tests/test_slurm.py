@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import ROOT, config_with_sweep
+from conftest import ROOT, config_with
 
 SLURM_CONF = Path("/etc/slurm/slurm.conf")
 MARKER = "# written by sloshride tests/test_slurm.py; removed when the test ends; pid "
@@ -158,7 +158,7 @@ def slurm(tmp_path_factory):
 def _workdir(path: Path) -> Path:
     path.mkdir()
     shutil.copytree(ROOT / "data", path / "data")
-    (path / "config.yaml").write_text(config_with_sweep())  # the test config with slurm.yaml's sweep
+    (path / "config.yaml").write_text(config_with())  # the test config with slurm.yaml's sweep
     return path
 
 

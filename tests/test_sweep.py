@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import config_with_sweep
+from conftest import config_with
 
 from sloshride import config
 from sloshride.stages import extraction, ride, sweep
@@ -155,7 +155,7 @@ def dry_run(tmp_path: Path, config_text: str) -> subprocess.CompletedProcess:
 
 
 def test_sweep_target_is_batches_plus_one_gather(tmp_path):
-    text = config_with_sweep()
+    text = config_with()
     proc = dry_run(tmp_path, text)
     assert proc.returncode == 0, proc.stderr[-3000:]
     batches = yaml.safe_load(text)["sweep"]["small"]["batches"]
@@ -168,7 +168,7 @@ def test_no_sweep_block_or_a_bad_source_stops_with_a_message(tmp_path):
     del config["sweep"]
     proc = dry_run(tmp_path / "none", yaml.safe_dump(config))
     assert proc.returncode != 0 and "no `sweep` block" in proc.stderr + proc.stdout
-    config = yaml.safe_load(config_with_sweep())
+    config = yaml.safe_load(config_with())
     config["sweep"]["small"]["source"] = "nowhere"
     proc = dry_run(tmp_path / "bad", yaml.safe_dump(config))
     message = "sweep.small.source = 'nowhere' is not a key of halfcar.sources"
@@ -257,7 +257,7 @@ def test_a_sweep_over_a_vehicle_parameter_gathers_it_as_a_dimension_equal_to_dir
 def test_bad_vehicle_design_stops_before_any_job(tmp_path, vehicle, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         sweep.check_design({**SPEC, "vehicle": vehicle}, name="small")
-    text = config_with_sweep()
+    text = config_with()
     config = yaml.safe_load(text)
     config["sweep"]["small"]["vehicle"] = vehicle
     proc = dry_run(tmp_path, yaml.safe_dump(config))
@@ -335,7 +335,7 @@ def test_bad_parameter_sources_stop_before_any_job(tmp_path, source, message):
         sweep.check_sources({**SPEC, "source": source}, name="small", allowed=["paper_table4", "theory"])
     if source:  # one dry run (the empty list) is enough to show the workflow stops with the same message
         return
-    text = config_with_sweep()
+    text = config_with()
     config = yaml.safe_load(text)
     config["sweep"]["small"]["source"] = source
     proc = dry_run(tmp_path, yaml.safe_dump(config))

@@ -309,7 +309,7 @@ def test_datasets_are_consistent_and_annotated():
     ds = theory_dataset(fills, TANK, n_modes=2, resolution=4, n_surface=11)
     for name in list(ds.data_vars) + list(ds.coords):
         assert {"units", "long_name"} <= set(ds[name].attrs), name
-    assert ds["fill"].attrs["long_name"] == "fill level (liquid depth / tank diameter)"
+    assert ds["fill"].attrs["long_name"] == "fill level (liquid depth / tank height)"
     assert list(ds["mode"].values) == [1, 2]
     assert {"method", "resolution", "accuracy"} <= set(ds.attrs)
     mass = TANK.liquid_mass(np.array(fills))

@@ -16,9 +16,11 @@ from conftest import ROOT, run_snakemake
 from sloshride import GRAVITY, config
 from sloshride.io import InputError
 from sloshride.io import surfaces as bench_traces
+from sloshride.slosh import excitation
 from sloshride.stages import validation_bench, validation_equivalent, validation_summary
 from sloshride.tank import Tank
 from sloshride.theory import modes as theory
+from sloshride.theory import section_response
 
 R = 0.3
 #: Least covered share of the free-surface width a trace needs in the default run (the schema's default).
@@ -108,7 +110,7 @@ def _rows(fill, times, **kw):
 
 
 def _read(path, **kw):
-    opts = {"radius": R, "fills": [0.5], "monitor_times": [0.3, 0.6], "min_coverage": MIN_COVERAGE} | kw
+    opts = {"tank": TANK, "fills": [0.5], "monitor_times": [0.3, 0.6], "min_coverage": MIN_COVERAGE} | kw
     return bench_traces.read_surface_curves(path, **opts)
 
 
@@ -124,13 +126,51 @@ def test_reader_reads_fill_column_file_and_sorts(tmp_path):
 def test_reader_drops_dry_wall_points_of_a_cfd_style_file(tmp_path):
     # CFD-style: 21 lines across the whole tank; outside the free surface the level is the wall height (dry)
     y = R * (-1 + (2 * np.arange(21) + 1) / 21)
-    level = np.maximum(2 * R * 0.3, bench_traces.wall_height(y, R))
+    level = np.maximum(2 * R * 0.3, bench_traces.wall_height(y, TANK))
     path = _write(tmp_path / "surface_0.300.csv", [(0.3, yi, zi) for yi, zi in zip(y, level)],
                   header="time,y,elevation")
-    (c,) = bench_traces.read_surface_curves(path, radius=R, fills=[0.3], fill=0.3, monitor_times=[0.3],
+    (c,) = bench_traces.read_surface_curves(path, tank=TANK, fills=[0.3], fill=0.3, monitor_times=[0.3],
                                            min_coverage=MIN_COVERAGE)
     b = 0.5 * float(TANK.free_surface_width(0.3))
     assert np.all(np.abs(c.position) < b) and c.position.size == np.sum(np.abs(y) < b)
+
+
+ELLIPSE = Tank(radius=R, length=1.0, density=1000.0, shape="elliptical", width=0.76, height=0.47)
+
+
+def test_the_ellipse_wall_height_is_the_closed_form():
+    a, b = 0.38, 0.235
+    y = np.linspace(-a, a, 101)
+    np.testing.assert_allclose(bench_traces.wall_height(y, ELLIPSE), b - b * np.sqrt(np.clip(1 - (y / a) ** 2, 0, 1)),
+                               rtol=0, atol=1e-6 * 2 * b)
+
+
+def test_reader_takes_an_elliptical_tank_s_cfd_style_file(tmp_path):
+    a, fill = 0.38, 0.3
+    y = a * (-1 + (2 * np.arange(21) + 1) / 21)
+    level = np.maximum(0.47 * fill, bench_traces.wall_height(y, ELLIPSE))
+    path = _write(tmp_path / "surface_0.300.csv", [(0.3, yi, zi) for yi, zi in zip(y, level)],
+                  header="time,y,elevation")
+    (c,) = bench_traces.read_surface_curves(path, tank=ELLIPSE, fills=[fill], fill=fill, monitor_times=[0.3],
+                                           min_coverage=MIN_COVERAGE)
+    half = 0.5 * float(ELLIPSE.free_surface_width(fill))
+    assert c.position.size == np.sum(np.abs(y) < half)  # the wet lines of the ellipse, not of a circle
+    bad = _write(tmp_path / "wide.csv", [(0.3, 0.39, 0.2)], header="time,y,elevation")
+    with pytest.raises(InputError, match=r"position y = 0\.39 m is outside the tank \(-0\.38 <= y <= 0\.38 m\)"):
+        bench_traces.read_surface_curves(bad, tank=ELLIPSE, fills=[fill], fill=fill, monitor_times=[0.3],
+                                         min_coverage=MIN_COVERAGE)
+
+
+def test_linear_theory_curves_of_an_ellipse_come_from_its_section_modes():
+    spec = {"type": "step", "acceleration": 5.0, "duration": 0.1}
+    (c,) = validation_bench.linear_theory_curves([0.5], ELLIPSE, spec, monitor_times=[0.6], n_modes=3, resolution=4,
+                                                 viscosity=1e-6, n_points=21, section_resolution=32)
+    dt = 1e-3
+    accel = excitation.acceleration(spec, dt * np.arange(601))
+    r = section_response.surface_elevation(ELLIPSE, 0.5, accel, dt, snapshot_times=[0.6], n_modes=3, resolution=32,
+                                           n_surface=21)
+    np.testing.assert_allclose(c.elevation, 0.47 * 0.5 + r.elevation.values[0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(c.position, r.lateral_position.values, rtol=0, atol=0)
 
 
 @pytest.mark.parametrize("edit, match", [
@@ -177,7 +217,7 @@ def test_read_pattern_one_file_per_fill(tmp_path):
     for f in (0.2, 0.5):
         _write(tmp_path / f"harmonic_fill_{f:.3f}.csv", [r[1:] for r in _rows(f, [0.3])], header="time,y,elevation")
     curves = bench_traces.read_pattern(str(tmp_path / "{excitation}_fill_{fill}.csv"), excitation="harmonic",
-                                       fills=[0.2, 0.5], radius=R, monitor_times=[0.3], min_coverage=MIN_COVERAGE)
+                                       fills=[0.2, 0.5], tank=TANK, monitor_times=[0.3], min_coverage=MIN_COVERAGE)
     assert [c.fill for c in curves] == [0.2, 0.5]
 
 
@@ -403,7 +443,7 @@ def _synthetic_dataset(wd: Path, settings: dict) -> None:
     for c in curves:
         level = still + 1.1 * (np.interp(lines, c.position, c.elevation) - still)
         inside = np.abs(lines) <= c.position[-1]
-        level = np.maximum(np.where(inside, level, 0.0), bench_traces.wall_height(lines, R))
+        level = np.maximum(np.where(inside, level, 0.0), bench_traces.wall_height(lines, TANK))
         cfd += [(c.time, y, z) for y, z in zip(lines, level)]
         y = np.linspace(0.9 * c.position[-1], 0.9 * c.position[0], 15)  # decreasing y, as a digitiser may
         z = np.interp(y, c.position, c.elevation)

@@ -165,7 +165,13 @@ def section_report(path: Path, *, name: str) -> str:
            f"    description: your CFD of the {name} section (solver, mesh, what was run)",
            "    provenance: cfd",
            f"    section: {name}      # the shapes.sections entry the simulations are of",
-           f"    moments: data/raw/{name}_cfd/{{excitation}}/fill_{{fill}}.dat"]
+           f"    moments: data/raw/{name}_cfd/{{excitation}}/fill_{{fill}}.dat",
+           "# or the whole pipeline on this section (docs/model/sections.md, \"A non-circular tank through the "
+           "pipeline\"):",
+           "# this `tank` (with your length and density), its CFD as `dataset` (without `section`), no `coupled`",
+           "# block, and parameter sources of this section (theory, your dataset)",
+           "# tank: {shape: polygon, vertices: [" + ", ".join(f"[{y:.6g}, {z:.6g}]" for _, (y, z) in rows)
+           + "], length: 1.0, density: 1000.0}"]
     return "\n".join(out)
 
 

@@ -10,7 +10,8 @@ Each error names the config key (``fills[8]``, ``tank.radius``), the bad
 value and what is allowed (the schema's own description), e.g.::
 
     config.yaml: fills[8] = 1.2 is not allowed: must be below 1.
-    Allowed: fill level as a fraction, liquid depth / tank diameter, strictly between 0 and 1
+    Allowed: fill level as a fraction, liquid depth / tank height (a circular tank's diameter), strictly
+    between 0 and 1
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from .cfd import case as cfd_case
 from .config import FREE_DECAY, RESERVED_SOURCES, ConfigError, with_defaults
 from .stages import rollover_cfd, shapes, sweep
 from .stages.coupled_study import case_key, check_cases
+from .tank import Tank, tank_with_section
 from .vehicle import manoeuvres
 
 
@@ -169,6 +171,50 @@ def _rollover_cfd_checks(config: Mapping, source: str) -> list[str]:
     return problems
 
 
+def _tank_section_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
+    """The section every ride stage reads is `tank`'s: the run's dataset and each ``halfcar.sources`` dataset
+    must hold it (no ``section`` key, or one of the same section); a non-circular tank excludes what exists
+    only for the paper's circular tank (:func:`_circular_only_checks`)."""
+    datasets, sections = config["datasets"], config["shapes"]["sections"]
+    try:
+        tank = Tank(**config["tank"])
+    except ValueError:
+        return []  # reported by section.config_checks
+    problems = [f"{source}: datasets.{name}.section = {ds['section']!r} is not a key of shapes.sections; allowed: "
+                f"{', '.join(sections)}" for name, ds in datasets.items()
+                if ds.get("section") is not None and ds["section"] not in sections]
+    used = [n for n in dict.fromkeys([config["dataset"], *config["halfcar"]["sources"]]) if n in datasets]
+    for name in used:
+        own = datasets[name].get("section")
+        if own in sections and not shapes.same_section(tank_with_section(config, own, key=f"datasets.{name}.section"),
+                                                       tank):
+            problems.append(f"{source}: datasets.{name}.section = {own!r} is not the section of `tank` "
+                            f"(shape {tank.shape or 'circular'!r}): the run's dataset and the halfcar.sources "
+                            "datasets must hold the tank's section; allowed: a dataset without `section` or with "
+                            "that of `tank`; compare other sections with shapes.cfd")
+    return problems if tank.circular else problems + _circular_only_checks(config, source, schema, tank, used)
+
+
+def _circular_only_checks(config: Mapping, source: str, schema: Mapping, tank: Tank, used: list[str]) -> list[str]:
+    """What a non-circular `tank` cannot use: the ``paper_table4`` source, a synthetic reconstruction of the
+    paper's moments among the `used` datasets, and the coupled CFD reference (its cases and data are circular)."""
+    why = (f"tank.shape = {tank.shape!r}, tank.compartments = {tank.compartments!r}: not the paper's circular tank "
+           "without walls, which")
+    paper = [f"halfcar.sources.{n}" for n, spec in config["halfcar"]["sources"].items()
+             if spec.get("method") == "paper_table4"]
+    paper += ["validation.equivalent.sources"] * ("paper_table4" in validation_settings(config, schema)["equivalent"][
+        "sources"])
+    problems = [f"{source}: {key}: {why} the paper's Table 4 describes; allowed: theory or a dataset of this "
+                "section" for key in paper]
+    problems += [f"{source}: datasets.{n}: {why} its synthetic reconstruction of the paper's moments assumes; "
+                 "allowed: a dataset of this section (CFD of the tank)" for n in used if "synthetic" in config[
+                     "datasets"][n]]
+    if "coupled" in config:
+        problems.append(f"{source}: coupled: {why} the coupled CFD-vehicle reference meshes (its committed data "
+                        "are circular); allowed: no `coupled` block for this tank")
+    return problems
+
+
 def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     """Checks the schema cannot express (names that must be keys of other blocks); `config` has its defaults."""
     problems = _validation_checks(config, source, schema) + _sweep_checks(config, source) + _coupled_checks(
@@ -181,17 +227,7 @@ def _cross_checks(config: Mapping, source: str, schema: Mapping) -> list[str]:
     if config["dataset"] not in datasets:
         problems.append(f"{source}: dataset = {config['dataset']!r} is not a key of datasets; "
                         f"allowed: {', '.join(datasets)}")
-    own_section = [n for n, ds in datasets.items() if ds.get("section") is not None]
-    for name in own_section:
-        sections = config["shapes"]["sections"]
-        if datasets[name]["section"] not in sections:
-            problems.append(f"{source}: datasets.{name}.section = {datasets[name]['section']!r} is not a key of "
-                            f"shapes.sections; allowed: {', '.join(sections)}")
-        if name == config["dataset"] or name in config.get("halfcar", {}).get("sources", {}):
-            problems.append(f"{source}: datasets.{name} has its own section ({datasets[name]['section']!r}): in "
-                            "this version it runs through extraction and the shape comparison (shapes.cfd) only; "
-                            "the half-car, drain and validation stages use the section of `tank`; allowed as "
-                            f"dataset or halfcar.sources: {', '.join(n for n in datasets if n not in own_section)}")
+    problems += _tank_section_checks(config, source, schema)
     for name, ds in datasets.items():
         if name in RESERVED_SOURCES:
             problems.append(f"{source}: datasets.{name}: the name is reserved for a built-in parameter source; "

@@ -11,7 +11,7 @@ import xarray as xr
 
 from . import __version__
 
-FILL_ATTRS = {"units": "1", "long_name": "fill level (liquid depth / tank diameter)"}
+FILL_ATTRS = {"units": "1", "long_name": "fill level (liquid depth / tank height)"}
 TIME_ATTRS = {"units": "s", "long_name": "time"}
 
 

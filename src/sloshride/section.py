@@ -496,16 +496,11 @@ def config_problems(block: Mapping, *, key: str = "tank") -> list[str]:
 def config_checks(config: Mapping, source: str) -> list[str]:
     """Cross-key checks of ``tank`` and ``shapes.sections.*`` for :func:`sloshride.config_checks.validate`.
 
-    A non-circular ``tank.shape`` (or compartments) is refused: in this version the dataset, half-car,
-    drain and sweep stages still assume the circular section; other sections run in the shape comparison
-    (``shapes.sections``) and the library.
+    Any section of :data:`SHAPES` (and compartments) is a valid ``tank``; what a non-circular tank excludes
+    (the paper's circular-tank sources, the coupled CFD reference) is checked in
+    :func:`sloshride.config_checks.validate`.
     """
-    tank = config["tank"]
-    problems = [f"{source}: {p}" for p in config_problems(tank, key="tank")]
-    if not problems and (tank.get("shape", "circular") != "circular" or tank.get("compartments")):
-        problems.append(f"{source}: tank.shape = {tank.get('shape')!r}, tank.compartments = "
-                        f"{tank.get('compartments')!r}: the pipeline's dataset, half-car, drain and sweep stages "
-                        "assume the circular section without walls; compare other sections with shapes.sections")
+    problems = [f"{source}: {p}" for p in config_problems(config["tank"], key="tank")]
     for name, entry in config.get("shapes", {}).get("sections", {}).items():
         problems += [f"{source}: {p}" for p in config_problems(_entry_block(entry), key=f"shapes.sections.{name}")]
     return problems

@@ -33,7 +33,7 @@ def check_fill(fill: ArrayLike, *, closed: bool = True, name: str = "fill") -> n
     if np.any(bad):
         allowed = "[0, 1]" if closed else "(0, 1), end points excluded"
         raise ValueError(f"{name}={f[bad].ravel()[0]!r} is outside the allowed range {allowed} "
-                         "(fill is liquid depth / tank diameter)")
+                         "(fill is liquid depth / tank height)")
     return f
 
 

@@ -52,6 +52,7 @@ SHAPES = ("tests/test_shapes.py",)
 CFD_SECTIONS = ("tests/test_cfd_sections.py",)
 FINDINGS_SHAPES = ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)
 ROLLOVER_CFD = ("tests/test_rollover_cfd.py",)
+SECTION_THEORY = ("tests/test_section_theory.py",)
 FINDINGS_ROLLOVER_CFD = ("tests/test_findings.py::test_rollover_cfd_block_compares_the_equivalent_with_the_best_cfd"
                          "_reference",)
 MUTATIONS = (
@@ -411,6 +412,46 @@ MUTATIONS = (
              ("tests/test_findings.py::test_shapes_cfd_block_sets_cfd_against_theory",)),
     Mutation("shape comparison: flagged CFD fits shown", "stages/shapes.py",
              "if near.any() and int(p.usable.values[near][0]):", "if near.any():", SHAPES),
+    # --- issue 24 item 5: the theory stage of a non-circular tank (results/theory/modes.nc)
+    Mutation("section theory: mass ratio over the section, not the liquid area", "theory/section_theory.py",
+             '"sloshing_mass_ratio": m_area / area,', '"sloshing_mass_ratio": m_area / tank.section.area,',
+             SECTION_THEORY),
+    Mutation("section theory: mirror multiplicity dropped", "theory/section_theory.py",
+             "rows += [(chamber.kappa[n], count * chamber.sloshing_mass[n],",
+             "rows += [(chamber.kappa[n], chamber.sloshing_mass[n],", SECTION_THEORY),
+    Mutation("section theory: chambers' modes not sorted", "theory/section_theory.py",
+             "return sorted(rows, key=lambda row: row[0])[:n_modes]", "return rows[:n_modes]", SECTION_THEORY),
+    Mutation("section theory: frequency g kappa, not its root", "theory/section_theory.py",
+             "omega = np.sqrt(gravity * kappa)", "omega = gravity * kappa", SECTION_THEORY),
+    Mutation("section theory: circular tank through the section FEM", "theory/section_theory.py",
+             "    if tank.circular:\n        return modes.theory_dataset(",
+             "    if False:\n        return modes.theory_dataset(", SECTION_THEORY),
+    Mutation("extraction: tank height attribute = radius", "stages/extraction.py",
+             'ds.attrs.update(heights_reference="tank bottom centre", tank_height_m=tank.section.height)',
+             'ds.attrs.update(heights_reference="tank bottom centre", tank_height_m=tank.radius)',
+             ("tests/test_pipeline_section.py::test_theory_stage_solves_the_section",)),
+    Mutation("section response: quasi-static rest about y = 0, not the surface centre", "theory/section_response.py",
+             "residual = positions - centre - modes.lateral_moment @ shapes",
+             "residual = positions - modes.lateral_moment @ shapes", ("tests/test_section_response.py",)),
+    Mutation("section response: Stokes damping doubled", "theory/section_response.py",
+             "zeta = np.sqrt(viscosity / (2 * omega)) * modes.wall_dissipation / (2 * modes.kappa)",
+             "zeta = np.sqrt(viscosity / (2 * omega)) * modes.wall_dissipation / modes.kappa",
+             ("tests/test_section_response.py",)),
+    Mutation("surfaces: the circle's wall for any section", "io/surfaces.py",
+             "    if tank.circular:\n        return tank.radius - np.sqrt(",
+             "    if True:\n        return tank.radius - np.sqrt(", ("tests/test_validation.py", "-k", "ellipse")),
+    Mutation("validation bench: still level 2 R F for any section", "stages/validation_bench.py",
+             "still = tank.section.height * float(fill)", "still = 2 * tank.radius * float(fill)",
+             ("tests/test_validation.py", "-k", "ellipse")),
+    Mutation("config: a non-circular tank takes the paper's Table 4", "config_checks.py",
+             "return problems if tank.circular else problems + _circular_only_checks(config, source, schema, tank, used)",
+             "return problems", ("tests/test_section.py", "-k", "refuses")),
+    Mutation("cfd wall: one level for both chambers under a tilt", "cfd/case.py",
+             "    if not spec.walls:\n        return [index]", "    if True:\n        return [index]",
+             ("tests/test_cfd_sections.py", "-k", "initial_liquid")),
+    Mutation("cfd wall: the sampling line on the wall kept", "cfd/case.py",
+             "return y[np.abs(y) > 1e-9 * spec.radius] if spec.walls else y", "return y",
+             ("tests/test_cfd_sections.py", "-k", "central_wall")),
     # --- the rollover CFD check (issue 23, item 4)
     Mutation("rollover CFD: implied threshold amplitude x peak", "stages/rollover_cfd.py",
              "(ds.amplitude / ds.peak_ltr)", "(ds.amplitude * ds.peak_ltr)", ROLLOVER_CFD),

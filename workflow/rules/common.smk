@@ -63,6 +63,18 @@ def dataset_tank(name):
     )
 
 
+def paper_tank():
+    """True when `tank` is a circular section without walls, the paper's: its Tables 3 and 4 are overlaid and
+    compared (a figure, a findings block) only then."""
+    return sloshride_tank.Tank(**config["tank"]).circular
+
+
+def tank_section_resolution():
+    """shapes.resolution for the theory of a non-circular `tank` (section finite elements); None for the circular
+    tank, whose theory does not read it (so that the key reruns nothing of it)."""
+    return None if paper_tank() else config["shapes"]["resolution"]
+
+
 def section_tank(section):
     """The tank keys of `tank` with the section of the shapes.sections entry `section` (the shape comparison's)."""
     return dataclasses.asdict(sloshride_tank.tank_with_section(config, section, key="section"))
@@ -298,10 +310,15 @@ def validation_thresholds():
 
 
 def has_surface_check(name):
-    """True if the dataset has CFD free surfaces or bench traces (the free-surface check can run) and the
-    tank's circular section (its linear-theory surface reference is the circle's)."""
+    """True if the dataset has CFD free surfaces or bench traces (the free-surface check can run) and its tank one
+    free surface (the linear-theory reference of a section with compartment walls is not built)."""
     ds = dataset_config(name)
-    return ("surfaces" in ds or "bench" in ds) and ds.get("section") is None
+    return ("surfaces" in ds or "bench" in ds) and not sloshride_tank.Tank(**dataset_tank(name)).compartments
+
+
+def dataset_section_resolution(name):
+    """shapes.resolution for the free-surface theory of a dataset's non-circular tank; None for a circular one."""
+    return None if sloshride_tank.Tank(**dataset_tank(name)).circular else config["shapes"]["resolution"]
 
 
 def validation_sources(name):

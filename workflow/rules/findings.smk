@@ -14,14 +14,15 @@ rule findings:
         road_histories=f"results/halfcar/{findings_road_source()}.nc",
         expected=([f"results/halfcar/{findings_road_source()}_expected.nc"] if has_iso_roads() else []),
         ensemble=([f"results/halfcar/{findings_road_source()}_ensemble.nc"] if has_iso_roads() else []),
-        table3="data/paper/table3_coefficients.csv",
-        table4="results/parameters/paper_table4.nc",
+        table3=(["data/paper/table3_coefficients.csv"] if paper_tank() else []),
+        table4=(["results/parameters/paper_table4.nc"] if paper_tank() else []),
         coupled=(["results/coupled/ride_metrics.nc"] if "coupled" in config else []),
         resolution=coupled_resolution_file(),
         rollover=expand("results/rollover/{source}.nc", source=config["halfcar"]["sources"]),
         shapes="results/shapes/comparison.nc",
         rollover_cfd=rollover_cfd_outputs(),
         section_validation=[f"results/validation/equivalent_{n}.nc" for n in section_cfd_datasets()],
+        section_bench=[f"results/validation/bench_{n}.nc" for n in section_cfd_datasets() if has_surface_check(n)],
     output:
         report(
             "results/summary/findings.md",

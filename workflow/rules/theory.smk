@@ -16,6 +16,7 @@ rule theory_modes:
         n_modes=config["theory"]["n_modes"],
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
+        section_resolution=tank_section_resolution(),
         tank=config["tank"],
     script:
         "../scripts/theory_modes.py"
@@ -33,6 +34,7 @@ rule theory_parameters:
         fills=theory_fills(),
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
+        section_resolution=tank_section_resolution(),
         tank=config["tank"],
     script:
         "../scripts/theory_parameters.py"
@@ -54,6 +56,7 @@ rule section_theory_parameters:
         fills=theory_fills(),
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
+        section_resolution=config["shapes"]["resolution"],
         tank=lambda w: section_tank(w.section),
     script:
         "../scripts/theory_parameters.py"
@@ -62,8 +65,9 @@ rule section_theory_parameters:
 rule plot_theory:
     input:
         modes=rules.theory_modes.output[0],
-        table3="data/paper/table3_coefficients.csv",
-        parameters=[f"results/parameters/{config['dataset']}.nc", "results/parameters/paper_table4.nc"],
+        table3=(["data/paper/table3_coefficients.csv"] if paper_tank() else []),
+        parameters=[f"results/parameters/{config['dataset']}.nc"]
+        + (["results/parameters/paper_table4.nc"] if paper_tank() else []),
     output:
         frequency=report(
             "results/theory/frequency_vs_fill.png", caption="../report/theory_frequency.rst", category="Theory"

@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: sloshride configuration (config.yaml). Fills are fractions of the tank diameter (liquid depth / 2R).
+description: sloshride configuration (config.yaml). Fills are fractions of the tank height (liquid depth / 2R for the circular tank).
 type: object
 additionalProperties: false
 required: [datasets, tank, excitations, fit, equivalent, halfcar, roads, drain, theory]
@@ -8,7 +8,7 @@ $defs:
     type: number
     exclusiveMinimum: 0
     exclusiveMaximum: 1
-    description: fill level as a fraction, liquid depth / tank diameter, strictly between 0 and 1
+    description: fill level as a fraction, liquid depth / tank height (a circular tank's diameter), strictly between 0 and 1
   section_shape:
     enum: [circular, elliptical, rounded_rectangle, polygon]
     default: circular

@@ -3,8 +3,8 @@
 Outputs (``snakemake.output``): ``moment`` (fill_<F>.dat), ``force``
 (force_<F>.dat), ``surface`` (surface_<F>.csv) in physical units, and
 ``checks`` (JSON: run statistics and exact-check numbers for PROVENANCE.md).
-Settings arrive through ``snakemake.params`` (``geometry``: radius and
-stretch of the section, `sloshride.cfd.case.geometry_from_section`; ``n_procs``: MPI ranks of
+Settings arrive through ``snakemake.params`` (``geometry``: radius,
+stretch and walls of the section, `sloshride.cfd.case.geometry_from_tank`; ``n_procs``: MPI ranks of
 interFoam, 1 = serial); the solver output (with ``decomposePar`` and
 ``reconstructPar`` when parallel) goes to ``log.solver``, this script's
 messages to ``log.run``.
@@ -25,7 +25,8 @@ def main(*, tank: dict, geometry: dict, fill: float, excitation: str, excitation
          case_dir: str, out_dir: str, checks: str, solver_log: str, foam_bashrc: str,
          niceness: int, n_procs: int) -> dict:
     """Build, run and post-process the case; write ``checks``; return its content."""
-    spec = CaseSpec(radius=geometry["radius"], stretch=tuple(geometry["stretch"]), length=tank["length"],
+    spec = CaseSpec(radius=geometry["radius"], stretch=tuple(geometry["stretch"]),
+                    walls=tuple(geometry.get("walls", ())), length=tank["length"],
                     density=tank["density"], fill=fill, excitation=excitation,
                     excitation_params=dict(excitation_params), settings=settings_from_config(dict(settings)))
     logger.info("running %s fill %.3f in %s on %d MPI rank(s)", excitation, fill, case_dir, n_procs)

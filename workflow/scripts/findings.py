@@ -21,8 +21,9 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         equivalent=xr.open_dataset(inputs.equivalent),
         bench=xr.open_dataset(inputs.bench[0]) if inputs.bench else None, settings=thresholds,
         drains={s: xr.open_dataset(p) for s, p in zip(scenarios, inputs.drains, strict=True)},
-        moments=xr.open_dataset(inputs.moments), table3=extraction.paper_table(inputs.table3),
-        table4=xr.open_dataset(inputs.table4), road_source=road_source,
+        moments=xr.open_dataset(inputs.moments),
+        table3=extraction.paper_table(inputs.table3[0]) if inputs.table3 else None,
+        table4=_optional(inputs.table4), road_source=road_source,
         road_histories=xr.open_dataset(inputs.road_histories), roads=roads, track_width=track_width,
         coupled=xr.open_dataset(inputs.coupled[0]) if inputs.coupled else None,
         coupled_settings={"sources": coupled_sources, "agreement_roll_rms": agreement_roll_rms,
@@ -32,13 +33,14 @@ def main(inputs, output: str, *, dataset: str, provenance: str, sources: list[st
         rollover_fills=rollover_fills, equivalent_tolerance=equivalent_tolerance,
         expected=_optional(inputs.expected), ensemble=_optional(inputs.ensemble),
         shapes=xr.open_dataset(inputs.shapes), rollover_cfd=_optional(inputs.rollover_cfd),
-        section_validation={n: xr.open_dataset(p)
+        section_validation={n: (xr.open_dataset(p), _optional([b for b in inputs.section_bench
+                                                               if Path(b).name == f"bench_{n}.nc"]))
                             for n, p in zip(section_datasets, inputs.section_validation, strict=True)})
     Path(output).write_text(text)
 
 
 def _optional(paths) -> xr.Dataset | None:
-    """The one file of an input that may be absent (no ISO 8608 road configured)."""
+    """The one file of an input that may be absent (no ISO 8608 road configured, a non-circular tank)."""
     paths = [paths] if isinstance(paths, str) else list(paths)
     return xr.open_dataset(paths[0]) if paths else None
 

@@ -8,11 +8,13 @@ from sloshride.plotting import theory as plots
 from sloshride.stages import extraction
 
 
-def overlays(parameter_files: list[str], table3: str) -> tuple[dict, dict]:
-    """Legend label -> (fills, values) of natural frequency and m1/m from each parameter file and Table 3."""
+def overlays(parameter_files: list[str], table3: list[str]) -> tuple[dict, dict]:
+    """Legend label -> (fills, values) of natural frequency and m1/m from each parameter file and Table 3 (the
+    paper's circular tank: `table3` is empty for another)."""
     freq, mass = {}, {}
-    t3 = extraction.paper_table(table3)
-    freq["paper Table 3 (sqrt(B^2 + C^2))"] = (t3.fill.values, np.hypot(t3.B, t3.C).values)
+    for path in table3:
+        t3 = extraction.paper_table(path)
+        freq["paper Table 3 (sqrt(B^2 + C^2))"] = (t3.fill.values, np.hypot(t3.B, t3.C).values)
     for path in parameter_files:
         p = xr.open_dataset(path)
         for method in p.identification.values:
@@ -26,7 +28,8 @@ def overlays(parameter_files: list[str], table3: str) -> tuple[dict, dict]:
     return freq, mass
 
 
-def main(modes: str, parameter_files: list[str], table3: str, out_freq: str, out_mass: str, out_shapes: str) -> None:
+def main(modes: str, parameter_files: list[str], table3: list[str], out_freq: str, out_mass: str,
+         out_shapes: str) -> None:
     theory = xr.open_dataset(modes)
     freq, mass = overlays(parameter_files, table3)
     plots.plot_frequency_vs_fill(theory, modes=(1, 2), overlays=freq).savefig(out_freq, dpi=120)
@@ -37,5 +40,5 @@ def main(modes: str, parameter_files: list[str], table3: str, out_freq: str, out
 
 if __name__ == "__main__":
     runlog.configure(snakemake.log[0])  # noqa: F821
-    main(snakemake.input.modes, list(snakemake.input.parameters), snakemake.input.table3,  # noqa: F821
+    main(snakemake.input.modes, list(snakemake.input.parameters), list(snakemake.input.table3),  # noqa: F821
          snakemake.output.frequency, snakemake.output.mass, snakemake.output.shapes)  # noqa: F821

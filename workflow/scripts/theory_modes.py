@@ -2,16 +2,18 @@
 
 from sloshride import results, runlog
 from sloshride.tank import Tank
-from sloshride.theory import modes as theory
+from sloshride.theory import section_theory
 
-#: The `theory` config keys this stage reads (the rule passes each as its own param).
-SETTINGS = ("n_modes", "resolution", "viscosity")
+#: The `theory` config keys this stage reads (the rule passes each as its own param), and shapes.resolution
+#: (`section_resolution`), used and recorded for a non-circular tank only.
+SETTINGS = ("n_modes", "resolution", "viscosity", "section_resolution")
 
 
 def main(output: str, *, fills: list[float], settings: dict, tank: dict) -> None:
-    ds = theory.theory_dataset(fills, Tank(**tank), n_modes=settings["n_modes"], resolution=settings["resolution"],
-                               viscosity=settings["viscosity"])
-    ds.attrs.update(stage="theory", settings=results.json_attr(settings), data_provenance="theory")
+    tank_ = Tank(**tank)
+    ds = section_theory.tank_theory_dataset(fills, tank_, **settings)
+    used = {k: v for k, v in settings.items() if k != "section_resolution" or not tank_.circular}
+    ds.attrs.update(stage="theory", settings=results.json_attr(used), data_provenance="theory")
     results.write_netcdf(ds, output)
 
 

@@ -9,13 +9,16 @@ from sloshride.stages import extraction
 from sloshride.tank import Tank
 from sloshride.theory import modes as theory
 
-#: The `theory` config keys this stage reads (the rule passes each as its own param).
-SETTINGS = ("resolution", "viscosity")
+#: The `theory` config keys this stage reads (the rule passes each as its own param), and shapes.resolution
+#: (`section_resolution`), used and recorded for a non-circular section only.
+SETTINGS = ("resolution", "viscosity", "section_resolution")
 
 
 def main(output: str, *, fills: list[float], settings: dict, tank: dict) -> None:
     tank_ = Tank(**tank)
-    p = theory.first_mode_parameters(fills, tank_, resolution=settings["resolution"], viscosity=settings["viscosity"])
+    p = theory.first_mode_parameters(fills, tank_, resolution=settings["resolution"], viscosity=settings["viscosity"],
+                                     section_resolution=settings["section_resolution"])
+    settings = {k: v for k, v in settings.items() if k != "section_resolution" or not tank_.circular}
     # the circle's h0 = R, h1 < R lie in the tank; another section's h0 is the quasi-static moment's equivalent
     # height, above the section at low fill (docs/model/sections.md), so only its sign is checked there
     height_max = tank_.section.height if tank_.circular else np.inf

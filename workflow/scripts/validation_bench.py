@@ -9,22 +9,21 @@ from sloshride.tank import Tank
 
 #: The validation.bench and theory config keys this stage reads (rule validation_bench passes each as a param).
 SETTINGS = ("grid_points", "min_coverage", "min_correlation", "figure_fills")
-THEORY_SETTINGS = ("n_modes", "resolution", "viscosity")
+THEORY_SETTINGS = ("n_modes", "resolution", "viscosity", "section_resolution")
 
 
 def main(table6: str, output: str, table_figure: str, curves_figure: str, *, name: str, dataset: dict,
          fills: list[float], excitation: str, spec: dict, settings: dict, monitor_times: list[float],
          theory: dict, tank: dict) -> None:
     tank_ = Tank(**tank)
-    read = {"radius": tank_.radius, "monitor_times": monitor_times, "min_coverage": settings["min_coverage"],
+    read = {"tank": tank_, "monitor_times": monitor_times, "min_coverage": settings["min_coverage"],
             "excitation": excitation, "fills": fills}
     if "surfaces" not in dataset and "bench" not in dataset:
         raise ValueError(f"dataset {name!r} has neither `surfaces` nor `bench`: no free-surface check")
     theory_curves = None
     if "surfaces" not in dataset or "bench" not in dataset:
         theory_curves = validation_bench.linear_theory_curves(
-            fills, tank_, spec, monitor_times=monitor_times, n_modes=theory["n_modes"],
-            resolution=theory["resolution"], viscosity=theory["viscosity"], n_points=settings["grid_points"])
+            fills, tank_, spec, monitor_times=monitor_times, n_points=settings["grid_points"], **theory)
     theory_label = (f"{validation_bench.LINEAR_THEORY} (forced linear response, {theory['n_modes']} modes, "
                     "Stokes-layer damping)")
     if "surfaces" in dataset:
@@ -40,7 +39,7 @@ def main(table6: str, output: str, table_figure: str, curves_figure: str, *, nam
         reference, reference_label = theory_curves, f"reference: {theory_label}"
     attrs = results.provenance(dataset=name, dataset_config=dataset, stage="validation (free surface)",
                                settings={"bench": settings, "monitoring_times": monitor_times, "spec": spec})
-    ds = validation_bench.bench_dataset(simulated, reference, radius=tank_.radius, n_points=settings["grid_points"],
+    ds = validation_bench.bench_dataset(simulated, reference, tank=tank_, n_points=settings["grid_points"],
                                         simulated_label=simulated_label, reference_label=reference_label,
                                         excitation_name=excitation, attrs=attrs)
     results.write_netcdf(ds, output)

@@ -16,11 +16,11 @@ def main(equivalent: str, bench: list[str], output: str, *, name: str, dataset: 
         surface = xr.open_dataset(bench[0])
         checks += validation_bench.bench_checks(surface, thresholds["bench"])
         notes += validation_bench.linear_theory_notes(surface)
-    elif dataset.get("section") is not None:
+    elif "surfaces" in dataset or "bench" in dataset:  # has_surface_check: a tank with compartment walls
         not_run.append(("free-surface correlation (bench test, Eq. 13, Table 6)",
-                        f"dataset `{name}` is of the section `{dataset['section']}`: its free-surface reference "
-                        "(the forced linear response's surface) exists for the circular section only in this "
-                        "version; the dataset's CFD surfaces are kept, not compared."))
+                        f"the tank of dataset `{name}` has compartment walls: the free-surface reference (the forced "
+                        "linear response) is built for a section of one chamber only in this version; the "
+                        "dataset's free surfaces are kept, not compared."))
     else:
         not_run.append(("free-surface correlation (bench test, Eq. 13, Table 6)",
                         f"dataset `{name}` has neither `surfaces` (CFD free-surface CSVs) nor `bench` (measured "

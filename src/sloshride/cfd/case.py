@@ -16,7 +16,12 @@ centre is at ``z = R``. The mesh is a blockMesh O-grid (a central square and
 four arc blocks). An elliptical section (``CaseSpec.stretch``) is the exact
 affine image of that circle's mesh: ``transformPoints -scale (1 s_y s_z)``
 about O maps every wall point onto the ellipse of semi-axes ``(s_y R, s_z R)``
-(the same map as `sloshride.section.elliptical`, a scaled circle).
+(the same map as `sloshride.section.elliptical`, a scaled circle). A central
+compartment wall (``CaseSpec.walls = (0.0,)``, a ``compartments: [0.0]`` section)
+is the plane of mesh faces at ``y = 0`` (the O-grid has one when its divisions
+``n`` are even) made a wall by ``topoSet`` (the faces, as a face zone) and
+``createBaffles`` (both sides added to the ``walls`` patch, so the forces
+include the pressure on the wall).
 
 Dynamic similarity (``Similarity``). interFoam at lab scale is unstable with
 this build on non-orthogonal meshes (see docs/model/cfd.md), so the case is
@@ -250,7 +255,9 @@ class CaseSpec:
     ``stretch = (s_y, s_z)``: the section is the circle of ``radius`` mapped by
     ``(y, z) -> (s_y y, s_z z)`` about O, an ellipse of semi-axes ``(s_y R, s_z R)``
     (``(1, 1)``: the circular tank; `geometry_from_tank` gives it for a tank's
-    section). Fill is liquid depth over section height ``2 s_z R``.
+    section). Fill is liquid depth over section height ``2 s_z R``. ``walls``:
+    lateral positions (m) of compartment walls; ``()`` or ``(0.0,)`` (the
+    central wall, on the plane of faces at y = 0: `CENTRAL_WALL`).
     """
 
     radius: float
@@ -261,9 +268,18 @@ class CaseSpec:
     excitation_params: dict = field(default_factory=dict)
     settings: CaseSettings = field(default_factory=lambda: settings_from_config({}))
     stretch: tuple[float, float] = (1.0, 1.0)
+    walls: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         check_fill(self.fill)
+        if tuple(self.walls) not in ((), CENTRAL_WALL):
+            raise ValueError(f"walls={self.walls!r}: the O-grid case has a compartment wall at y = 0 only (its "
+                             f"plane of faces); allowed: () or {CENTRAL_WALL}")
+        n, _ = self.settings.mesh_divisions(self.radius)
+        if self.walls and n % 2:
+            raise ValueError(f"cfd.settings.cell_size = {self.settings.cell_size!r}: the central wall needs an even "
+                             f"number of O-grid divisions across (round(1.21 R / cell_size) = {n}); allowed: a cell "
+                             "size that makes it even")
         if len(self.stretch) != 2 or not all(np.isfinite(s) and s > 0 for s in self.stretch):
             raise ValueError(f"stretch={self.stretch!r} must be two positive numbers (s_y, s_z)")
         if self.excitation not in EXCITATIONS:
@@ -291,8 +307,13 @@ class CaseSpec:
 
     @property
     def circular(self) -> bool:
-        """True for the circular section (``stretch == (1, 1)``)."""
-        return tuple(self.stretch) == (1.0, 1.0)
+        """True for the circular section without walls (``stretch == (1, 1)``, no ``walls``)."""
+        return not self.stretched and not self.walls
+
+    @property
+    def stretched(self) -> bool:
+        """True when the mesh is mapped onto an ellipse (``stretch != (1, 1)``)."""
+        return tuple(self.stretch) != (1.0, 1.0)
 
     @property
     def half_width(self) -> float:
@@ -324,28 +345,35 @@ class CaseSpec:
 
 #: Sections the OpenFOAM case can mesh: the O-grid of a circle and its affine image.
 CFD_SHAPES = ("circular", "elliptical")
+#: The compartment walls the OpenFOAM case can have: none, or one on the plane of faces at y = 0.
+CENTRAL_WALL = (0.0,)
 
 
 def geometry_from_tank(tank: Tank, *, key: str = "cfd.section") -> dict:
-    """``{"radius": R, "stretch": (s_y, s_z)}`` of `CaseSpec` for a tank's section.
+    """``{"radius": R, "stretch": (s_y, s_z)}`` of `CaseSpec` for a tank's section, with ``"walls": (0.0,)``
+    for a central compartment wall.
 
     A circle of radius ``R``: ``(R, (1, 1))``. An ellipse of width ``2a`` and
     height ``2b``: the circle of the same area, ``R = sqrt(a b)``, stretched by
     ``(a / R, b / R)`` (so the mesh keeps that circle's divisions). Other shapes
-    and compartment walls raise ``ValueError`` naming ``key`` and the allowed shapes.
+    and walls other than the central one raise ``ValueError`` naming ``key`` and
+    what is allowed.
     """
     shape = tank.shape or "circular"
     if shape not in CFD_SHAPES:
         raise ValueError(f"{key}: shape {shape!r} has no OpenFOAM case in this version; allowed: "
                          f"{', '.join(CFD_SHAPES)}")
-    if tank.compartments:
-        raise ValueError(f"{key}: compartments {list(tank.compartments)!r}: the OpenFOAM case has no internal "
-                         "walls in this version; allowed: none")
+    walls = tuple(float(w) for w in tank.compartments or ())
+    if walls not in ((), CENTRAL_WALL):
+        raise ValueError(f"{key}: compartments {list(walls)!r}: the OpenFOAM case has a compartment wall at the "
+                         f"centre only (its plane of faces at y = 0); allowed: none or {list(CENTRAL_WALL)}")
     if shape == "circular":
-        return {"radius": float(tank.radius), "stretch": (1.0, 1.0)}
-    a, b = 0.5 * float(tank.width), 0.5 * float(tank.height)
-    r = math.sqrt(a * b)
-    return {"radius": r, "stretch": (a / r, b / r)}
+        out = {"radius": float(tank.radius), "stretch": (1.0, 1.0)}
+    else:
+        a, b = 0.5 * float(tank.width), 0.5 * float(tank.height)
+        r = math.sqrt(a * b)
+        out = {"radius": r, "stretch": (a / r, b / r)}
+    return {**out, "walls": walls} if walls else out
 
 
 def tank_from_config(config: Mapping) -> Tank:
@@ -492,10 +520,12 @@ def surface_line_positions(spec: CaseSpec) -> np.ndarray:
     """Lateral positions (physical, m) of the vertical free-surface sampling lines.
 
     ``surface_lines`` points evenly spread over ``(-a, a)`` (``a`` the lateral
-    semi-axis), at the centres of equal intervals so that none touches the wall.
+    semi-axis), at the centres of equal intervals so that none touches the wall;
+    with the central wall the line on it (odd ``surface_lines``) is left out.
     """
     k = spec.settings.surface_lines
-    return spec.stretch[0] * (spec.radius * (-1 + (2 * np.arange(k) + 1) / k))
+    y = spec.stretch[0] * (spec.radius * (-1 + (2 * np.arange(k) + 1) / k))
+    return y[np.abs(y) > 1e-9 * spec.radius] if spec.walls else y
 
 
 def surface_line_spans(spec: CaseSpec) -> list[tuple[float, float, float]]:
@@ -642,9 +672,35 @@ def write_case(spec: CaseSpec, case_dir: str | Path, *, n_procs: int = 1) -> Pat
     }
     if n_procs > 1:
         files["system/decomposeParDict"] = decompose_par_dict(n_procs)
+    if spec.walls:
+        files["system/topoSetDict"] = topo_set_dict(spec)
+        files["system/createBafflesDict"] = CREATE_BAFFLES_DICT
     for rel, text in files.items():
         (case / rel).write_text(text)
     return case
+
+
+def topo_set_dict(spec: CaseSpec) -> str:
+    """topoSetDict of the central wall: the internal faces whose centres lie on y = 0 (within a thousandth of a
+    cell; the nearest other face centres are half a cell away), as the face zone ``compartmentWall``."""
+    sim = spec.similarity
+    eps = 1e-3 * float(sim.length(spec.settings.cell_size))
+    big = 10 * float(sim.length(max(spec.length, 2 * spec.half_height)))
+    return (_header("dictionary", "topoSetDict", "system") + "actions\n(\n"
+            "    {\n        name compartmentWallFaces;\n        type faceSet;\n        action new;\n"
+            f"        source boxToFace;\n        box ({-big:.12g} {-eps:.12g} {-big:.12g}) ({big:.12g} {eps:.12g} "
+            f"{big:.12g});\n    }}\n"
+            "    {\n        name compartmentWall;\n        type faceZoneSet;\n        action new;\n"
+            "        source setToFaceZone;\n        faceSet compartmentWallFaces;\n    }\n);\n")
+
+
+#: createBafflesDict: both sides of the face zone ``compartmentWall`` join the ``walls`` patch (forces, no-slip).
+CREATE_BAFFLES_DICT = (_header("dictionary", "createBafflesDict", "system")
+                       + "internalFacesOnly true;\n\nbaffles\n{\n    compartmentWall\n    {\n"
+                       "        type faceZone;\n        zoneName compartmentWall;\n        patches\n        {\n"
+                       "            master\n            {\n                name walls;\n                type wall;\n"
+                       "            }\n            slave\n            {\n                name walls;\n"
+                       "                type wall;\n            }\n        }\n    }\n}\n")
 
 
 def _acceleration_file(spec: CaseSpec) -> str:
@@ -727,6 +783,15 @@ def clip_below(poly: np.ndarray, level: float) -> np.ndarray:
     return np.array(out) if out else np.empty((0, 2))
 
 
+def _chambers(polys: list[np.ndarray], spec: CaseSpec) -> list[np.ndarray]:
+    """Indices of the cells of each chamber: all cells, or those on either side of the central wall."""
+    index = np.array([i for i, p in enumerate(polys) if len(p)])
+    if not spec.walls:
+        return [index]
+    y = np.array([polygon_centroid(polys[i])[0] for i in index])
+    return [index[y < 0], index[y > 0]]
+
+
 def write_initial_alpha(spec: CaseSpec, case_dir: str | Path) -> float:
     """Write ``0/alpha.water`` with the exact area fraction of each cell below ``z = F H s``.
 
@@ -736,8 +801,9 @@ def write_initial_alpha(spec: CaseSpec, case_dir: str | Path) -> float:
     rotated by ``+theta0`` about the section's centre and clipped below a
     level with the same liquid area, so the free surface is normal to the
     tilted gravity. For the circle that level is ``F H s`` itself (the
-    rotation maps the circle onto itself); for an ellipse it is solved for
-    (Brent, to ``1e-12`` of the height). Returns the liquid cross-section area
+    rotation maps the circle onto itself); for an ellipse, and for each
+    chamber of a section with the central wall (its own area), it is solved
+    for (Brent, to ``1e-12`` of the height). Returns the liquid cross-section area
     of the mesh (model units, m^2); it differs from the section's exact area
     (`sloshride.tank.segment_area` for the circle) by the polygonal wall only.
     """
@@ -749,16 +815,22 @@ def write_initial_alpha(spec: CaseSpec, case_dir: str | Path) -> float:
     def wet_areas(cells: list[np.ndarray], z: float) -> np.ndarray:
         return np.array([polygon_area(clip_below(p, z)) if len(p) else 0.0 for p in cells])
 
+    wet = wet_areas(polys, level)
     if tilt:
-        target = None if spec.circular else wet_areas(polys, level).sum()
         centre = np.array([0.0, float(spec.similarity.length(spec.half_height))])
         c, s = math.cos(tilt), math.sin(tilt)
         rot = np.array([[c, -s], [s, c]])
-        polys = [(p - centre) @ rot.T + centre if len(p) else p for p in polys]
-        if target is not None:
-            lo, hi = min(p[:, 1].min() for p in polys if len(p)), max(p[:, 1].max() for p in polys if len(p))
-            level = brentq(lambda z: wet_areas(polys, z).sum() - target, lo, hi, xtol=1e-12 * centre[1])
-    wet = wet_areas(polys, level)
+        tilted = [(p - centre) @ rot.T + centre if len(p) else p for p in polys]
+        if spec.circular:  # the rotation maps the circle onto itself: the same level holds the same area
+            wet = wet_areas(tilted, level)
+        else:  # each chamber (cells on either side of the wall) re-levelled at its own area
+            for cells in _chambers(polys, spec):
+                part = [tilted[i] for i in cells]
+                lo, hi = min(p[:, 1].min() for p in part), max(p[:, 1].max() for p in part)
+                target = wet[cells].sum()
+                z = brentq(lambda z, part=part, target=target: wet_areas(part, z).sum() - target, lo, hi,
+                           xtol=1e-12 * centre[1])
+                wet[cells] = wet_areas(part, z)
     alpha = np.clip(wet / areas, 0.0, 1.0)
     values = "".join(f"{a:.12g}\n" for a in alpha)
     text = _field("volScalarField", "alpha.water", "[0 0 0 0 0 0 0]",
@@ -799,14 +871,21 @@ def run_tool(cmd: str, case: Path, *, log: str | Path, foam_bashrc: str = FOAM_B
 def mesh_case(spec: CaseSpec, case_dir: str | Path, *, log: str | Path, foam_bashrc: str = FOAM_BASHRC,
               niceness: int = 10, n_procs: int = 1) -> Path:
     """Write the case (`write_case`), mesh it (``blockMesh``; for an ellipse ``transformPoints -scale
-    (1 s_y s_z)`` about O) and write ``0/alpha.water`` (`write_initial_alpha`): everything before the solver.
+    (1 s_y s_z)`` about O; for the central wall ``topoSet`` and ``createBaffles -overwrite``) and write
+    ``0/alpha.water`` (`write_initial_alpha`): everything before the solver.
     Starts `log` afresh. Returns the case directory."""
     case = write_case(spec, case_dir, n_procs=n_procs)
     Path(log).write_text("")
-    run_tool("blockMesh", case, log=log, foam_bashrc=foam_bashrc, niceness=niceness)
-    if not spec.circular:
-        run_tool(f"transformPoints -scale '(1 {spec.stretch[0]:.15g} {spec.stretch[1]:.15g})'", case, log=log,
-                 foam_bashrc=foam_bashrc, niceness=niceness)
+
+    def tool(cmd: str) -> None:
+        run_tool(cmd, case, log=log, foam_bashrc=foam_bashrc, niceness=niceness)
+
+    tool("blockMesh")
+    if spec.stretched:
+        tool(f"transformPoints -scale '(1 {spec.stretch[0]:.15g} {spec.stretch[1]:.15g})'")
+    if spec.walls:
+        tool("topoSet")
+        tool("createBaffles -overwrite")
     write_initial_alpha(spec, case)
     return case
 

@@ -323,12 +323,15 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
 
     ``cases`` holds one dict per case with keys ``excitation, fill, wall_time``
     and those of `run_summary` and `write_raw_dataset`; ``tank`` is the section
-    block and ``stretch`` its `CaseSpec.stretch`.
+    block (its ``compartments``: the central wall) and ``stretch`` its `CaseSpec.stretch`.
     """
     first = cases[0]
     mapped = ("" if tuple(stretch) == (1.0, 1.0) else
               f", mapped onto the ellipse by `transformPoints -scale '(1 {stretch[0]:.12g} {stretch[1]:.12g})'`"
               " about O (the exact affine image of the circle's mesh)")
+    if tank.get("compartments"):
+        mapped += (f", with the compartment wall at y = {tank['compartments']} m (`topoSet` + `createBaffles`: the "
+                   "plane of faces at y = 0 made a wall of both chambers, part of the patch `walls`)")
     lines = [
         f"# Provenance of data/raw/{Path(path).parent.name}",
         "",
@@ -357,7 +360,7 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
         "",
         f"Files `fill_<F>.dat` hold the moment about O (bottom centre of the tank, N m) in "
         "OpenFOAM axes: x along the tank, y lateral, z up. The tipping moment of "
-        "/tmp/conventions.md (positive when it tips the tank towards +y) is "
+        "docs/model.md, Conventions (positive when it tips the tank towards +y) is "
         f"**sloshride moment = {'-' if MOMENT_SIGN < 0 else '+'}{MOMENT_COLUMN}** "
         f"(dataset config: `moment_column: {MOMENT_COLUMN}`, `moment_sign: {MOMENT_SIGN:+.0f}`).",
         "Check: a full tank under the step gives total_x = +m a h_c, i.e. tipping moment -m a h_c "

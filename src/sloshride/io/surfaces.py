@@ -17,13 +17,14 @@ line, then one row per point::
 ``elevation``
     free-surface height above the tank bottom O, m;
 ``fill``
-    fill fraction (liquid depth / diameter). Optional when the file holds
+    fill fraction (liquid depth / tank height). Optional when the file holds
     one fill (the fill is then given by the caller, from the file name).
 
 The rows of one curve (one fill and monitoring time) are in order of
 strictly increasing or strictly decreasing ``y``. Along a line where the
-wall is dry the level equals the wall height ``z_b(y) = R - sqrt(R^2 - y^2)``
-(what the CFD stage writes at sampling lines outside the liquid); such dry
+wall is dry the level equals the wall height ``z_b(y)`` (``R - sqrt(R^2 - y^2)``
+for the circular tank, the lower boundary of the section for another; what
+the CFD stage writes at sampling lines outside the liquid); such dry
 points at either end of a curve are not part of the free surface and are
 dropped before the checks below.
 """
@@ -36,17 +37,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import tank as tank_geometry
+from ..tank import Tank
 from .common import InputError
 from .tables import read_table
 
 #: Required columns of a free-surface file; ``fill`` is optional.
 COLUMNS = ("time", "y", "elevation")
 
-#: A point within this fraction of R above the wall is dry (the CFD stage writes z_b to 1e-6 m).
+#: A point within this fraction of the half-height (R) above the wall is dry (the CFD stage writes z_b to 1e-6 m).
 DRY_TOLERANCE = 1e-3
 
-#: A point more than this fraction of R below the wall is outside the tank (digitising error allowance).
+#: A point more than this fraction of the half-height (R) below the wall is outside the tank (digitising error).
 WALL_TOLERANCE = 1e-2
 
 #: Two times within this many seconds are the same monitoring time (camera frames are >= 1e-4 s apart).
@@ -68,13 +69,23 @@ class SurfaceCurve:
     first_line: int
 
 
-def wall_height(position: np.ndarray, radius: float) -> np.ndarray:
-    """Height of the circular wall above the tank bottom at lateral position y: ``R - sqrt(R^2 - y^2)``."""
+def wall_height(position: np.ndarray, tank: Tank) -> np.ndarray:
+    """Height of the tank's lower wall above its bottom at lateral position y: ``R - sqrt(R^2 - y^2)`` for the
+    circular tank; for another section the lowest crossing of the vertical at y with its outline (a polygon of
+    4096 points: within 1e-6 of the height for the analytic shapes, exact for a polygon's straight edges)."""
     y = np.asarray(position, dtype=float)
-    return radius - np.sqrt(np.clip(radius**2 - y**2, 0.0, None))
+    if tank.circular:
+        return tank.radius - np.sqrt(np.clip(tank.radius**2 - y**2, 0.0, None))
+    (y0, z0), (y1, z1) = (tank.section.outline(4096), np.roll(tank.section.outline(4096), -1, axis=1))
+    lo, hi = np.minimum(y0, y1), np.maximum(y0, y1)
+    flat = y1 == y0
+    u = (y[..., None] - y0) / np.where(flat, 1.0, y1 - y0)
+    z = np.where((y[..., None] >= lo) & (y[..., None] <= hi), np.where(flat, np.minimum(z0, z1), z0 + u * (z1 - z0)),
+                 np.inf)
+    return np.min(z, axis=-1)
 
 
-def read_surface_curves(path: str | Path, *, radius: float, fills: Sequence[float],
+def read_surface_curves(path: str | Path, *, tank: Tank, fills: Sequence[float],
                         monitor_times: Sequence[float], fill: float | None = None,
                         min_coverage: float) -> list[SurfaceCurve]:
     """Read the free-surface curves of `fills` at `monitor_times` from one file.
@@ -83,10 +94,10 @@ def read_surface_curves(path: str | Path, *, radius: float, fills: Sequence[floa
     ----------
     path : str or Path
         CSV in the module's format.
-    radius : float
-        Tank radius R, m: positions must satisfy ``|y| <= R``, elevations
-        ``0 <= elevation <= 2R`` and lie no more than ``WALL_TOLERANCE R``
-        below the wall.
+    tank : Tank
+        The tank: positions must lie within its section's width (``|y| <= R``
+        for the circle), elevations between 0 and its height (2R) and no more
+        than ``WALL_TOLERANCE`` of its half-height below the wall.
     fills : sequence of float
         Fills wanted from this file; rows of other fills are ignored.
     monitor_times : sequence of float
@@ -96,7 +107,7 @@ def read_surface_curves(path: str | Path, *, radius: float, fills: Sequence[floa
         name). With a ``fill`` column every row must have this fill.
     min_coverage : float
         Smallest allowed span of a curve's wetted points, as a fraction of the
-        still free-surface width ``2 R sin(theta / 2)`` (:func:`sloshride.tank.free_surface_width`).
+        still free-surface width (:meth:`sloshride.tank.Tank.free_surface_width`).
 
     Returns
     -------
@@ -132,7 +143,7 @@ def read_surface_curves(path: str | Path, *, radius: float, fills: Sequence[floa
     data = np.asarray(table.rows, dtype=float)
     lines = np.asarray(table.lines)
     col = {name: table.columns.index(name) for name in table.columns}
-    _check_values(path, data, lines, col, radius)
+    _check_values(path, data, lines, col, tank)
     row_fill = data[:, col["fill"]] if has_fill else np.full(len(data), float(fill))
     if has_fill and fill is not None:
         off = np.flatnonzero(np.abs(row_fill - fill) > FILL_TOLERANCE)
@@ -147,31 +158,33 @@ def read_surface_curves(path: str | Path, *, radius: float, fills: Sequence[floa
             if rows.size == 0:
                 raise InputError(path, f"no curve for fill {f:g} at monitoring time {t:g} s")
             curves.append(_curve(path, f, t, data[rows, col["y"]], data[rows, col["elevation"]],
-                                 lines[rows], radius, min_coverage))
+                                 lines[rows], tank, min_coverage))
     return curves
 
 
-def _check_values(path: Path, data: np.ndarray, lines: np.ndarray, col: dict, radius: float) -> None:
+def _check_values(path: Path, data: np.ndarray, lines: np.ndarray, col: dict, tank: Tank) -> None:
     used = [col[c] for c in (*COLUMNS, "fill") if c in col]
     bad = ~np.isfinite(data[:, used]).all(axis=1)
     if bad.any():
         raise InputError(path, "NaN or inf value", int(lines[np.argmax(bad)]))
     y, z = data[:, col["y"]], data[:, col["elevation"]]
+    (lo, hi), height = tank.section.extent(0), tank.section.height
+    slack = 1e-9 * height
     checks = [
-        (np.abs(y) > radius * (1 + 1e-9),
-         lambda k: f"position y = {y[k]:g} m is outside the tank (|y| <= R = {radius:g} m); "
+        ((y < lo - slack) | (y > hi + slack),
+         lambda k: f"position y = {y[k]:g} m is outside the tank ({lo:g} <= y <= {hi:g} m); "
                    "positions are in metres from the centre line"),
-        ((z < 0) | (z > 2 * radius * (1 + 1e-9)),
-         lambda k: f"elevation {z[k]:g} m is outside the tank (0 to 2R = {2 * radius:g} m above the "
+        ((z < 0) | (z > height + slack),
+         lambda k: f"elevation {z[k]:g} m is outside the tank (0 to its height {height:g} m above the "
                    "tank bottom); elevations are in metres"),
-        (z < wall_height(y, radius) - WALL_TOLERANCE * radius,
+        (z < wall_height(y, tank) - WALL_TOLERANCE * height / 2,
          lambda k: f"elevation {z[k]:g} m at y = {y[k]:g} m is below the tank wall "
-                   f"({float(wall_height(y[k], radius)):.4g} m there): outside the tank"),
+                   f"({float(wall_height(y[k], tank)):.4g} m there): outside the tank"),
     ]
     if "fill" in col:
         f = data[:, col["fill"]]
         checks.append(((f <= 0) | (f >= 1),
-                       lambda k: f"fill {f[k]:g} is not a fraction in (0, 1) (liquid depth / diameter)"))
+                       lambda k: f"fill {f[k]:g} is not a fraction in (0, 1) (liquid depth / tank height)"))
     for mask, message in checks:
         if mask.any():
             k = int(np.argmax(mask))
@@ -179,7 +192,7 @@ def _check_values(path: Path, data: np.ndarray, lines: np.ndarray, col: dict, ra
 
 
 def _curve(path: Path, fill: float, time: float, y: np.ndarray, z: np.ndarray, lines: np.ndarray,
-           radius: float, min_coverage: float) -> SurfaceCurve:
+           tank: Tank, min_coverage: float) -> SurfaceCurve:
     where = f"curve at fill {fill:g}, time {time:g} s"
     step = np.diff(y)
     if np.any(step == 0):
@@ -193,11 +206,11 @@ def _curve(path: Path, fill: float, time: float, y: np.ndarray, z: np.ndarray, l
                          "decreasing y", int(lines[k]))
     order = np.argsort(y)
     y, z, lines = y[order], z[order], lines[order]
-    wet = np.flatnonzero(z > wall_height(y, radius) + DRY_TOLERANCE * radius)
+    wet = np.flatnonzero(z > wall_height(y, tank) + DRY_TOLERANCE * tank.section.height / 2)
     if wet.size < 3:
         raise InputError(path, f"{where}: {wet.size} wetted point(s), at least 3 needed", int(lines.min()))
     keep = slice(wet[0], wet[-1] + 1)
-    width = float(tank_geometry.free_surface_width(fill, radius))
+    width = float(tank.free_surface_width(fill))
     coverage = float(y[keep][-1] - y[keep][0]) / width
     if coverage < min_coverage:
         raise InputError(path, f"{where}: the curve covers {100 * coverage:.0f} % of the free-surface width "
@@ -207,7 +220,7 @@ def _curve(path: Path, fill: float, time: float, y: np.ndarray, z: np.ndarray, l
     return SurfaceCurve(float(fill), float(time), y[keep], z[keep], str(path), int(lines.min()))
 
 
-def read_pattern(pattern: str, *, excitation: str, fills: Sequence[float], radius: float,
+def read_pattern(pattern: str, *, excitation: str, fills: Sequence[float], tank: Tank,
                  monitor_times: Sequence[float], min_coverage: float) -> list[SurfaceCurve]:
     """Curves of `fills` from the files a dataset's path pattern names.
 
@@ -216,7 +229,7 @@ def read_pattern(pattern: str, *, excitation: str, fills: Sequence[float], radiu
     every fill in its ``fill`` column. ``{excitation}`` is replaced by
     `excitation` where present. See :func:`read_surface_curves`.
     """
-    options = {"radius": radius, "monitor_times": monitor_times, "min_coverage": min_coverage}
+    options = {"tank": tank, "monitor_times": monitor_times, "min_coverage": min_coverage}
     if "{fill}" not in pattern:
         return read_surface_curves(pattern.format(excitation=excitation), fills=fills, **options)
     curves = []

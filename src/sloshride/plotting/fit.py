@@ -49,7 +49,7 @@ def overlays(moments: xr.Dataset, fits: xr.Dataset) -> Figure:
 def _clip(ax, var: str, params: xr.Dataset) -> None:
     """Keep mass and height panels on the physical range; wilder (flagged) values are left off-axis."""
     m_max = float(params.liquid_mass.max())
-    height = 2 * float(params.attrs.get("tank_radius_m", params.centroid_height.max()))
+    height = float(params.attrs["tank_height_m"])
     limits = {"sloshing_mass": (-0.5 * m_max, 2.0 * m_max), "fixed_mass": (-0.5 * m_max, 2.0 * m_max),
               "sloshing_height": (-height, 3 * height), "fixed_height": (-height, 3 * height)}
     if var in limits:

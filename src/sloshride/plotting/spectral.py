@@ -33,7 +33,7 @@ def slosh_change_curves(curves: xr.Dataset) -> Figure:
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
         axes[0, j].set_title(f"road {road}", fontsize=9)
-        axes[-1, j].set_xlabel("fill (liquid depth / tank diameter)")
+        axes[-1, j].set_xlabel("fill (liquid depth / tank height)")
     axes[0, 0].legend(fontsize=8, title="speed")
     fig.suptitle(f"Expected slosh change, linear tyre (random-vibration theory) - parameters: "
                  f"{curves.attrs.get('parameter_source', '?')}", fontsize=10)
@@ -93,7 +93,7 @@ def speed_fill_map(expected_map: xr.Dataset) -> Figure:
         fig.colorbar(mesh, ax=ax, label=unit)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("speed (m/s)")
-        ax.set_ylabel("fill (liquid depth / tank diameter)")
+        ax.set_ylabel("fill (liquid depth / tank height)")
     fig.suptitle(f"Expected values, road {expected_map.attrs.get('road_name', '?')}, linear tyre (random-vibration "
                  f"theory) - parameters: {expected_map.attrs.get('parameter_source', '?')}", fontsize=10)
     return fig

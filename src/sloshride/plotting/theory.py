@@ -58,8 +58,10 @@ def plot_frequency_vs_fill(theory: xr.Dataset, *, modes: Sequence[int] = (1,), o
 
 def plot_mass_ratio_vs_fill(theory: xr.Dataset, *, modes: Sequence[int] = (1,), show_fixed: bool = True,
                             overlays: Overlays | None = None, ax: Axes | None = None) -> Figure:
-    """Sloshing-mass ratio m_n/m of `modes` (and the impulsive m0/m) against fill, with optional overlays."""
+    """Sloshing-mass ratio m_n/m of `modes` (and the impulsive m0/m, where the dataset has it: the circular
+    tank's) against fill, with optional overlays."""
     ax = _axes(ax)
+    show_fixed = show_fixed and "fixed_mass_ratio" in theory
     for mode in _modes(theory, modes):
         ax.plot(theory["fill"], theory["sloshing_mass_ratio"].sel(mode=mode), label=f"$m_{mode}/m$, linear theory")
     if show_fixed:
@@ -74,7 +76,8 @@ def plot_mass_ratio_vs_fill(theory: xr.Dataset, *, modes: Sequence[int] = (1,), 
 
 def plot_surface_shapes(theory: xr.Dataset, *, fill: float, symmetric: bool = False,
                         ax: Axes | None = None) -> Figure:
-    """Free-surface mode shapes at one `fill` of the dataset against the lateral position (m)."""
+    """Free-surface mode shapes at one `fill` of the dataset against the lateral position (m), over the whole
+    surface (circular tank) or each mode's own chamber (any section: ``surface_position`` has a mode dim)."""
     fills = theory["fill"].values
     if not np.any(np.isclose(fills, fill)):
         raise ValueError(f"fill={fill!r} not in the theory dataset; available fills are {fills.tolist()}")
@@ -83,7 +86,9 @@ def plot_surface_shapes(theory: xr.Dataset, *, fill: float, symmetric: bool = Fa
     ax = _axes(ax)
     kind = "symmetric" if symmetric else "antisymmetric"
     for mode in at["mode"].values:
-        ax.plot(at["surface_position"], shapes.sel(mode=mode), label=f"{kind} mode {int(mode)}")
+        position = at["surface_position"]
+        ax.plot(position.sel(mode=mode) if "mode" in position.dims else position, shapes.sel(mode=mode),
+                label=f"{kind} mode {int(mode)}")
     ax.axhline(0.0, color="0.6", linewidth=0.8)
     ax.set_xlabel("lateral position $y$ (m)")
     ax.set_ylabel("free-surface elevation shape (-)")

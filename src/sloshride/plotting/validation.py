@@ -63,7 +63,7 @@ def surface_overlays(bench: xr.Dataset, *, fills: Sequence[float]) -> Figure:
             ax.plot(q.position, q.reference_elevation, color="k", lw=1.2, label=bench.attrs["reference_label"])
             ax.plot(q.position, q.simulated_elevation, color="C0", lw=1.2, ls="--",
                     label=bench.attrs["simulated_label"])
-            ax.axhline(2 * float(bench.attrs["radius_m"]) * fill, color="0.7", lw=0.6)
+            ax.axhline(float(bench.attrs["tank_height_m"]) * fill, color="0.7", lw=0.6)
             ax.set_title(f"fill {fill:g}, t = {t:g} s: r = {float(q.correlation):.3f}", fontsize=8)
             if i == len(rows) - 1:
                 ax.set_xlabel("y (m)")

@@ -106,7 +106,7 @@ def simulate_drain(params: xr.Dataset, *, method: str, tank: Tank, vehicle: half
         unit, long_name, _ = halfcar.OUTPUTS[name]
         ds[name] = ("time", out[name], {"units": unit, "long_name": long_name})
     ds["fill"] = ("time", fill_history(time, tank=tank, initial_fill=initial_fill, flow_rate=flow_rate),
-                  {"units": "1", "long_name": "instantaneous fill level (liquid depth / tank diameter)"})
+                  {"units": "1", "long_name": "instantaneous fill level (liquid depth / tank height)"})
     ds["static_tyre_load"] = ("time", static, {"units": "N", "long_name": "static load of each tyre (current mass)"})
     ds.attrs.update(segment_s=segment, flow_rate_l_per_min=flow_rate, initial_fill=initial_fill)
     return ds

@@ -20,6 +20,7 @@ from .. import io
 from ..config import FREE_DECAY
 from ..io import moment_centre
 from ..results import TIME_ATTRS, fill_coord, json_attr
+from ..section import SECTION_KEYS
 from ..slosh import equivalent, excitation, fitting
 from ..tank import Tank
 from ..theory import modes as theory
@@ -273,7 +274,11 @@ def assemble_parameters(results: Mapping[str, Sequence[tuple[Mapping, Mapping, S
     ds["liquid_mass"] = ("fill", tank.liquid_mass(fills), {"units": "kg", "long_name": "liquid mass"})
     ds["centroid_height"] = ("fill", tank.centroid_height(fills),
                              {"units": "m", "long_name": "liquid centre-of-mass height above the tank bottom"})
-    ds.attrs.update(heights_reference="tank bottom centre", tank_radius_m=tank.radius)
+    ds.attrs.update(heights_reference="tank bottom centre", tank_height_m=tank.section.height)
+    if tank.circular:
+        ds.attrs["tank_radius_m"] = tank.radius
+    else:
+        ds.attrs["tank_section"] = json_attr({k: getattr(tank, k) for k in SECTION_KEYS if k != "radius"})
     return ds
 
 

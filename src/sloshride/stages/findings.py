@@ -739,14 +739,15 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
                       equivalent_tolerance: float | None = None, expected: xr.Dataset | None = None,
                       ensemble: xr.Dataset | None = None, shapes: xr.Dataset | None = None,
                       rollover_cfd: xr.Dataset | None = None,
-                      section_validation: Mapping[str, xr.Dataset] | None = None) -> str:
+                      section_validation: Mapping[str, tuple[xr.Dataset, xr.Dataset | None]] | None = None) -> str:
     """The whole findings file: the generated header, then every block with a heading.
 
     `expected` and `ensemble` (``results/halfcar/<road_source>_expected.nc`` and ``_ensemble.nc``) give the
     random-road blocks; the half-car tables then leave the ISO 8608 roads out. `shapes`
     (``results/shapes/comparison.nc``) gives the block comparing tank cross-sections, `rollover_cfd`
     (``results/rollover/cfd_check.nc``) the CFD check of the dynamic threshold, `section_validation` (dataset
-    name -> ``results/validation/equivalent_<name>.nc``) a pass-count block per CFD dataset of another section.
+    name -> (``results/validation/equivalent_<name>.nc``, ``bench_<name>.nc`` or None)) a pass-count block per
+    CFD dataset of another section.
     """
     label = "SYNTHETIC data, not CFD output or measurements" if provenance == "synthetic" else provenance
     parts = [HEADER, "", f"# Findings: dataset `{dataset}` ({label})", ""]
@@ -812,9 +813,9 @@ def findings_markdown(*, dataset: str, provenance: str, halfcar: Mapping[str, xr
         if "cfd_natural_frequency" in shapes:
             parts += ["## Tank cross-sections: CFD beside linear theory", "",
                       block("shapes-cfd", shapes_cfd_table(shapes)), ""]
-    for name, eq in (section_validation or {}).items():
+    for name, (eq, surfaces) in (section_validation or {}).items():
         parts += [f"## Validation pass counts: dataset `{name}` (its own section; `theory` is that section's)", "",
-                  block(f"validation-{name}", validation_table(eq, None, settings)), ""]
+                  block(f"validation-{name}", validation_table(eq, surfaces, settings)), ""]
     return "\n".join(parts)
 
 

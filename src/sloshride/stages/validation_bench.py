@@ -15,12 +15,12 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
-from .. import tank as tank_geometry
 from ..io.surfaces import SurfaceCurve
 from ..results import fill_coord
 from ..slosh import excitation
 from ..tank import Tank
 from ..theory import modes as theory
+from ..theory import section_fem, section_response
 from ..theory.response import forced_response
 from .validation_summary import Check, within
 
@@ -109,6 +109,7 @@ def compare_curves(simulated: SurfaceCurve, reference: SurfaceCurve, *, n_points
 
 def linear_theory_curves(fills: Sequence[float], tank: Tank, spec: Mapping, *, monitor_times: Sequence[float],
                          n_modes: int, resolution: int, viscosity: float, n_points: int,
+                         section_resolution: int = section_fem.DEFAULT_RESOLUTION,
                          dt: float = 1e-3) -> list[SurfaceCurve]:
     """Free surface of linear theory's forced response at `monitor_times` (the reference without bench data).
 
@@ -118,25 +119,33 @@ def linear_theory_curves(fills: Sequence[float], tank: Tank, spec: Mapping, *, m
     Stokes-layer damping, static correction) is exact for an acceleration
     piecewise linear between samples `dt` apart: second order in `dt` for the
     harmonic, a ramp of one `dt` at each edge of a step. Elevations are above
-    the tank bottom (still level ``2 R F`` plus the linear elevation), on
-    `n_points` positions across the still free surface.
+    the tank bottom (still level ``F H``, H the tank height, plus the linear
+    elevation), on `n_points` positions across the still free surface. A
+    non-circular single-chamber tank: the section modes of
+    :func:`sloshride.theory.section_response.surface_elevation`
+    (`section_resolution` elements per height) instead of the circle's.
     """
     t_end = float(max(monitor_times))
     time = dt * np.arange(int(np.ceil(t_end / dt - 1e-9)) + 1)
     accel = excitation.acceleration(spec, time)
     curves = []
     for fill in fills:
-        modes = theory.sloshing_modes(float(fill), tank.radius, n_modes=n_modes, resolution=resolution)
-        r = forced_response(modes, tank, accel, dt, viscosity=viscosity, snapshot_times=list(monitor_times),
-                            n_surface=n_points)
-        still = 2 * tank.radius * float(fill)
+        if tank.circular:
+            modes = theory.sloshing_modes(float(fill), tank.radius, n_modes=n_modes, resolution=resolution)
+            r = forced_response(modes, tank, accel, dt, viscosity=viscosity, snapshot_times=list(monitor_times),
+                                n_surface=n_points)
+        else:
+            r = section_response.surface_elevation(tank, float(fill), accel, dt, snapshot_times=monitor_times,
+                                                   n_modes=n_modes, resolution=section_resolution,
+                                                   viscosity=viscosity, n_surface=n_points)
+        still = tank.section.height * float(fill)
         for t in monitor_times:
             curves.append(SurfaceCurve(float(fill), float(t), r.lateral_position.values,
                                        r.elevation.sel(snapshot_time=t).values + still, LINEAR_THEORY, 0))
     return curves
 
 
-def bench_dataset(simulated: Sequence[SurfaceCurve], reference: Sequence[SurfaceCurve], *, radius: float,
+def bench_dataset(simulated: Sequence[SurfaceCurve], reference: Sequence[SurfaceCurve], *, tank: Tank,
                   n_points: int, simulated_label: str, reference_label: str, excitation_name: str,
                   attrs: Mapping) -> xr.Dataset:
     """Table 6 over (fill, monitor_time): Eq. 13 and the amplitude errors, with the resampled curves.
@@ -158,7 +167,7 @@ def bench_dataset(simulated: Sequence[SurfaceCurve], reference: Sequence[Surface
         i, j = fills.index(round(c.fill, 6)), times.index(round(c.time, 6))
         if (fills[i], times[j]) not in key:
             raise ValueError(f"no reference curve for fill {c.fill:g} at {c.time:g} s")
-        width = float(tank_geometry.free_surface_width(c.fill, radius))
+        width = float(tank.free_surface_width(c.fill))
         res = compare_curves(c, key[fills[i], times[j]], n_points=n_points, width=width)
         for m in metrics:
             out[m][i, j] = res[m]
@@ -185,11 +194,11 @@ def bench_dataset(simulated: Sequence[SurfaceCurve], reference: Sequence[Surface
                                  {"units": "m", "long_name": "simulated free-surface elevation above the tank bottom"})
     ds["reference_elevation"] = ((*dims, "point"), curves["reference"],
                                  {"units": "m", "long_name": "reference free-surface elevation above the tank bottom"})
-    widths = tank_geometry.free_surface_width(np.asarray(fills), radius)[:, None]
+    widths = tank.free_surface_width(np.asarray(fills))[:, None]
     ds["reference_steepness"] = (dims, out["reference_wave_height"] / widths, {"units": "1", "long_name":
                                  "reference wave height / still free-surface width (small for linear theory)"})
     ds.attrs.update(simulated_label=simulated_label, reference_label=reference_label, excitation=excitation_name,
-                    radius_m=radius,
+                    tank_height_m=tank.section.height,
                     grid=f"{n_points} uniform points over the overlap of both curves, linear interpolation")
     return ds
 

@@ -210,7 +210,8 @@ def spring_mass_parameters(modes: SloshModes, tank: Tank) -> xr.Dataset:
     )
 
 
-def _check_fills(fills: ArrayLike) -> np.ndarray:
+def check_fills(fills: ArrayLike) -> np.ndarray:
+    """`fills` as a non-empty 1-D array strictly inside (0, 1); ``ValueError`` naming ``fills`` otherwise."""
     f = tank_geometry.check_fill(fills, closed=False, name="fills")
     if f.ndim != 1 or f.size == 0:
         raise ValueError(f"fills must be a non-empty 1-D sequence, got shape {f.shape}")
@@ -234,7 +235,7 @@ def theory_dataset(fills: Sequence[float] | ArrayLike, tank: Tank, *, n_modes: i
     modulus of 1 and positive at the ``+y`` wall, on the coordinate ``surface``
     = y / b, with ``surface_position`` = y in m.
     """
-    f = _check_fills(fills)
+    f = check_fills(fills)
     if not isinstance(n_surface, (int, np.integer)) or n_surface < 2:
         raise ValueError(f"n_surface must be an integer >= 2, got {n_surface!r}")
     xi = np.linspace(-1.0, 1.0, n_surface)
@@ -298,7 +299,7 @@ def first_mode_parameters(fills: Sequence[float] | ArrayLike, tank: Tank, *, gra
     here is ``m - m1``, larger than the impulsive mass of
     :func:`theory_dataset` by the higher modal masses.
     """
-    f = _check_fills(fills)
+    f = check_fills(fills)
     rows = []
     for fill in f:
         if not tank.circular:  # any other section: finite elements on the liquid domain

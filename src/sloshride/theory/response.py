@@ -52,6 +52,47 @@ def _augmented(omega: float, zeta: float) -> np.ndarray:
                      [0.0, 0.0, 0.0, 0.0]])
 
 
+def _propagate(omega: np.ndarray, zeta: np.ndarray, a: np.ndarray, dt: float) -> np.ndarray:
+    """(y_n, y_n') of each oscillator at every sample ``k dt`` (shape (time, mode, 2)), from rest, under the
+    acceleration `a` held piecewise linear: each step is the exact matrix exponential of :func:`_augmented`."""
+    slope = np.diff(a) / dt
+    steps = np.array([expm(_augmented(w, z) * dt)[:2] for w, z in zip(omega, zeta)])  # (mode, 2, 4)
+    state = np.zeros((a.size, omega.size, 2))
+    for k in range(a.size - 1):
+        drive = np.array([a[k], slope[k]])
+        state[k + 1] = (np.einsum("nij,nj->ni", steps[:, :, :2], state[k])
+                        + np.einsum("nij,j->ni", steps[:, :, 2:], drive))
+    return state
+
+
+def _at_times(omega: np.ndarray, zeta: np.ndarray, a: np.ndarray, dt: float, state: np.ndarray,
+              times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(y_n at `times` (time, mode), a at `times`): each propagated exactly from the sample before it."""
+    slope = np.diff(a) / dt
+    y_t, a_t = np.zeros((times.size, omega.size)), np.zeros(times.size)
+    for i, t in enumerate(times):
+        k = min(int(t // dt), a.size - 2)
+        delta = t - k * dt
+        a_t[i] = a[k] + slope[k] * delta
+        y_t[i] = [expm(_augmented(w, z) * delta)[0] @ np.array([*state[k, n], a[k], slope[k]])
+                  for n, (w, z) in enumerate(zip(omega, zeta))]
+    return y_t, a_t
+
+
+def modal_states(omega: ArrayLike, zeta: ArrayLike, acceleration: ArrayLike, dt: float,
+                 times: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Modal coordinates of ``y_n'' + 2 zeta_n omega_n y_n' + omega_n^2 y_n = -a(t)`` from rest at `times` (s),
+    shape (time, mode), and ``a`` there, for `acceleration` sampled every `dt` s and held piecewise linear (exact
+    matrix-exponential steps, as :func:`forced_response`)."""
+    omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+    a, times = np.asarray(acceleration, dtype=float), np.atleast_1d(np.asarray(times, dtype=float))
+    if a.ndim != 1 or a.size < 2 or np.any(~np.isfinite(a)):
+        raise ValueError(f"acceleration must be a finite 1-D array of at least 2 samples, got shape {a.shape}")
+    if np.any(times < 0) or np.any(times > dt * (a.size - 1) * (1 + 1e-12)):
+        raise ValueError(f"times must lie in [0, {dt * (a.size - 1)!r}] s, got {times!r}")
+    return _at_times(omega, zeta, a, dt, _propagate(omega, zeta, a, dt), times)
+
+
 def _damping(modes: SloshModes, damping_ratio: float | ArrayLike | None, viscosity: float) -> np.ndarray:
     if damping_ratio is None:
         return stokes_damping_ratio(modes, viscosity=viscosity)
@@ -116,14 +157,7 @@ def forced_response(modes: SloshModes, tank: Tank, acceleration: ArrayLike, dt: 
 
     omega = modes.natural_frequency
     zeta = _damping(modes, damping_ratio, viscosity)
-    slope = np.diff(a) / dt
-    generators = [_augmented(w, z) for w, z in zip(omega, zeta)]
-    steps = np.array([expm(g * dt)[:2] for g in generators])  # (mode, 2, 4)
-    state = np.zeros((a.size, modes.n_modes, 2))
-    for k in range(a.size - 1):
-        drive = np.array([a[k], slope[k]])
-        state[k + 1] = (np.einsum("nij,nj->ni", steps[:, :, :2], state[k])
-                        + np.einsum("nij,j->ni", steps[:, :, 2:], drive))
+    state = _propagate(omega, zeta, a, dt)
     y, v = state[..., 0], state[..., 1]
     y_acc = -(omega**2) * y - 2 * zeta * omega * v - a[:, None]
 
@@ -139,16 +173,12 @@ def forced_response(modes: SloshModes, tank: Tank, acceleration: ArrayLike, dt: 
 
     positions = np.linspace(-b, b, n_surface)
     shapes = modes.surface_shape(positions)  # (mode, position)
+    y_t, a_t = _at_times(omega, zeta, a, dt, state, snaps)
     elevation = np.zeros((snaps.size, n_surface))
-    for i, t in enumerate(snaps):
-        k = min(int(t // dt), a.size - 2)
-        delta = t - k * dt
-        a_t = a[k] + slope[k] * delta
-        y_t = np.array([expm(gen * delta)[0] @ np.array([*state[k, n], a[k], slope[k]])
-                        for n, gen in enumerate(generators)])
-        elevation[i] = (modes.frequency_parameter * modes.lateral_moment * y_t) @ shapes
+    for i in range(snaps.size):  # row by row: the same sums (to the last bit) as one snapshot at a time
+        elevation[i] = (modes.frequency_parameter * modes.lateral_moment * y_t[i]) @ shapes
         if static_correction:
-            elevation[i] -= a_t / g * (positions - radius * modes.lateral_moment @ shapes)
+            elevation[i] -= a_t[i] / g * (positions - radius * modes.lateral_moment @ shapes)
 
     time = dt * np.arange(a.size)
     mode = np.arange(1, modes.n_modes + 1)

@@ -46,7 +46,11 @@ DEFAULT_RESOLUTION = 48
 
 @dataclass(frozen=True)
 class ChamberModes:
-    """Modes of one chamber (per unit length, unit density; SI units), lowest first, laterally excited only."""
+    """Modes of one chamber (per unit length, unit density; SI units), lowest first, laterally excited only.
+
+    ``surface_trace`` (mode, node): f_n at the free-surface nodes of the P2 mesh, at lateral positions
+    ``surface_position`` (m, increasing); normalised by ``int_S f_n^2 dy = 1`` with ``P_n > 0``.
+    """
 
     area: float
     centroid: np.ndarray
@@ -58,6 +62,8 @@ class ChamberModes:
     wall_dissipation: np.ndarray
     symmetric_kappa: np.ndarray
     n_elements: int
+    surface_position: np.ndarray
+    surface_trace: np.ndarray
 
     @property
     def sloshing_mass(self) -> np.ndarray:
@@ -255,6 +261,8 @@ def chamber_modes(sec: sections.Section, pieces: list, fill: float, *, n_modes: 
     p = np.abs(p)
     liquid = sec.chamber_liquid(pieces, fill)
     region = liquid.region
+    nodes = np.unique(volume.get_dofs(surface).flatten())
+    along = np.argsort(volume.doflocs[0, nodes])
     lateral = values * p**2 > SYMMETRIC_MASS * region.area
     if np.count_nonzero(lateral) < n_modes:
         raise RuntimeError(f"only {np.count_nonzero(lateral)} laterally excited modes among the lowest {n_eig}")
@@ -264,7 +272,8 @@ def chamber_modes(sec: sections.Section, pieces: list, fill: float, *, n_modes: 
         area=region.area, centroid=region.centroid, surface_inertia=liquid.surface_inertia,
         kappa=values[idx], lateral_moment=p[idx], wall_force=asm(_lateral_derivative, volume) @ xs,
         wall_moment=asm(_angular, volume) @ xs + p[idx], wall_dissipation=np.sum(xs * (tangential @ xs), axis=0),
-        symmetric_kappa=values[~lateral][values[~lateral] < values[idx[-1]]], n_elements=mesh.nelements)
+        symmetric_kappa=values[~lateral][values[~lateral] < values[idx[-1]]], n_elements=mesh.nelements,
+        surface_position=volume.doflocs[0, nodes[along]], surface_trace=xs[nodes[along]].T)
 
 
 def section_modes(sec: sections.Section, fill: float, *, n_modes: int = 1,
