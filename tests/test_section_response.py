@@ -49,7 +49,7 @@ def test_the_circle_through_the_section_path_is_the_conformal_response(fill):
     np.testing.assert_allclose(ours.lateral_position.values, ref.lateral_position.values, rtol=0, atol=1e-12)
     peak = np.max(np.abs(ref.elevation.values))
     assert np.max(np.abs(ours.elevation.values - ref.elevation.values)) < 5e-3 * peak
-    # modes 1-4: measured at most 3e-4 (mode 4, fill 0.3), the two discretisations of the higher modes
+    # modes 1-4: measured at most 2.5e-4 (mode 4, fill 0.3), the two discretisations of the higher modes
     np.testing.assert_allclose(ours.natural_frequency.values, ref.natural_frequency.values, rtol=1e-3)
 
 

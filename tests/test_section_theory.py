@@ -6,9 +6,10 @@ free-surface shapes (sampled, scaled) and the dispatch of results/theory/modes.n
 
 Tolerances: the circle solved as an ellipse of equal axes against the conformal finite elements of
 sloshride.theory.modes (an independent discretisation) at fills 0.3 / 0.5 / 0.7, modes 1-2, default resolutions:
-measured at most 1.1e-5 (frequency), 6.3e-5 (mass ratio), 4.6e-6 (spring height), 3.5e-6 (damping estimate)
-and 1.5e-3 (surface shape, max |shape| = 1: linear interpolation between the P2 surface nodes); asserted
-about 3x. The rectangle's closed forms as in tests/test_section_fem.py (kappa_3 to 5e-5).
+measured at most 3.0e-6 (frequency), 1.5e-5 (mass ratio and mass), 2.1e-5 (stiffness), 1.6e-6 (spring height),
+1.4e-6 (damping estimate), asserted 10x, and 1.3e-3 (surface shape, max |shape| = 1: linear interpolation
+between the P2 surface nodes), asserted 3x. The rectangle's closed forms as in tests/test_section_fem.py
+(kappa_3 to 5e-5).
 """
 
 import numpy as np
@@ -30,9 +31,9 @@ def circle_pair():
             section_theory.theory_dataset(FILLS, as_ellipse, n_modes=2))
 
 
-@pytest.mark.parametrize(("name", "rel"), [("natural_frequency", 4e-5), ("sloshing_mass_ratio", 2e-4),
-                                           ("sloshing_mass", 2e-4), ("stiffness", 3e-4), ("spring_height", 2e-5),
-                                           ("damping_ratio_estimate", 1e-5), ("liquid_mass", 1e-12)])
+@pytest.mark.parametrize(("name", "rel"), [("natural_frequency", 3e-5), ("sloshing_mass_ratio", 1.5e-4),
+                                           ("sloshing_mass", 1.5e-4), ("stiffness", 2e-4), ("spring_height", 1.6e-5),
+                                           ("damping_ratio_estimate", 1.4e-5), ("liquid_mass", 1e-12)])
 def test_circle_through_the_section_path_matches_the_conformal_theory(circle_pair, name, rel):
     conformal, fem = circle_pair
     np.testing.assert_allclose(fem[name].values, conformal[name].values, rtol=rel)
@@ -43,7 +44,7 @@ def test_circle_surface_shapes_match_the_conformal_theory(circle_pair):
     np.testing.assert_allclose(fem.surface_position.values,
                                np.broadcast_to(conformal.surface_position.values[:, None, :], fem.surface_shape.shape),
                                rtol=0, atol=1e-12)
-    np.testing.assert_allclose(fem.surface_shape.values, conformal.surface_shape.values, rtol=0, atol=5e-3)
+    np.testing.assert_allclose(fem.surface_shape.values, conformal.surface_shape.values, rtol=0, atol=4e-3)
     assert np.all(fem.surface_shape.isel(surface=-1).values > 0)  # P_n > 0: here positive at the +y wall
     # scaled by the largest |f_n| over the surface nodes: the samples reach it at the walls or stay below
     assert np.all(np.abs(fem.surface_shape).max("surface").values <= 1 + 1e-12)
