@@ -122,7 +122,7 @@ def test_free_surface_check_uses_the_section_s_linear_theory(run):
     spec = CONFIG["excitations"]["harmonic"]
     dt = 1e-3  # linear_theory_curves' step
     accel = excitation.acceleration(spec, dt * np.arange(int(round(max(bench.monitor_time.values) / dt)) + 1))
-    tank = Tank(radius=0.3, **{k: v for k, v in CONFIG["tank"].items()})
+    tank = Tank(radius=0.3, **CONFIG["tank"])
     r = section_response.surface_elevation(tank, fill, accel, dt, snapshot_times=[time],
                                            n_modes=CONFIG["theory"]["n_modes"], n_surface=201)
     at = bench.sel(fill=fill, monitor_time=time)

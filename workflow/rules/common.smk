@@ -69,10 +69,10 @@ def paper_tank():
     return sloshride_tank.Tank(**config["tank"]).circular
 
 
-def tank_section_resolution():
-    """shapes.resolution for the theory of a non-circular `tank` (section finite elements); None for the circular
-    tank, whose theory does not read it (so that the key reruns nothing of it)."""
-    return None if paper_tank() else config["shapes"]["resolution"]
+def section_resolution(tank):
+    """shapes.resolution for the theory of a non-circular tank (tank keys `tank`: section finite elements); None
+    for a circular one, whose theory does not read it (so that the key reruns nothing of it)."""
+    return None if sloshride_tank.Tank(**tank).circular else config["shapes"]["resolution"]
 
 
 def section_tank(section):
@@ -314,11 +314,6 @@ def has_surface_check(name):
     free surface (the linear-theory reference of a section with compartment walls is not built)."""
     ds = dataset_config(name)
     return ("surfaces" in ds or "bench" in ds) and not sloshride_tank.Tank(**dataset_tank(name)).compartments
-
-
-def dataset_section_resolution(name):
-    """shapes.resolution for the free-surface theory of a dataset's non-circular tank; None for a circular one."""
-    return None if sloshride_tank.Tank(**dataset_tank(name)).circular else config["shapes"]["resolution"]
 
 
 def validation_sources(name):

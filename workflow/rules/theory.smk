@@ -16,7 +16,7 @@ rule theory_modes:
         n_modes=config["theory"]["n_modes"],
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
-        section_resolution=tank_section_resolution(),
+        section_resolution=section_resolution(config["tank"]),
         tank=config["tank"],
     script:
         "../scripts/theory_modes.py"
@@ -34,7 +34,7 @@ rule theory_parameters:
         fills=theory_fills(),
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
-        section_resolution=tank_section_resolution(),
+        section_resolution=section_resolution(config["tank"]),
         tank=config["tank"],
     script:
         "../scripts/theory_parameters.py"

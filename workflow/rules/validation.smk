@@ -46,7 +46,7 @@ rule validation_bench:
         n_modes=config["theory"]["n_modes"],
         resolution=config["theory"]["resolution"],
         viscosity=config["theory"]["viscosity"],
-        section_resolution=lambda w: dataset_section_resolution(w.dataset),
+        section_resolution=lambda w: section_resolution(dataset_tank(w.dataset)),
         tank=lambda w: dataset_tank(w.dataset),
     script:
         "../scripts/validation_bench.py"

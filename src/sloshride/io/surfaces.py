@@ -76,7 +76,8 @@ def wall_height(position: np.ndarray, tank: Tank) -> np.ndarray:
     y = np.asarray(position, dtype=float)
     if tank.circular:
         return tank.radius - np.sqrt(np.clip(tank.radius**2 - y**2, 0.0, None))
-    (y0, z0), (y1, z1) = (tank.section.outline(4096), np.roll(tank.section.outline(4096), -1, axis=1))
+    outline = tank.section.outline(4096)
+    (y0, z0), (y1, z1) = outline, np.roll(outline, -1, axis=1)
     lo, hi = np.minimum(y0, y1), np.maximum(y0, y1)
     flat = y1 == y0
     u = (y[..., None] - y0) / np.where(flat, 1.0, y1 - y0)

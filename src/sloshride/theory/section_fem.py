@@ -75,6 +75,12 @@ class ChamberModes:
         """h_n = M_n / F_n - g / omega_n^2 above O, m."""
         return self.wall_moment / self.wall_force - 1 / self.kappa
 
+    def damping_ratio(self, gravity: float, viscosity: float) -> np.ndarray:
+        """Stokes-layer estimate of each mode, ``zeta_n = sqrt(nu / (2 omega_n)) int_wall (d phi_n / ds)^2 ds /
+        (2 kappa_n)`` with ``omega_n = sqrt(g kappa_n)``."""
+        omega = np.sqrt(gravity * self.kappa)
+        return np.sqrt(viscosity / (2 * omega)) * self.wall_dissipation / (2 * self.kappa)
+
 
 # -- mesh ------------------------------------------------------------------------------------------------
 def _boundary(sec: sections.Section, pieces: list, level: float, h: float):
@@ -313,7 +319,7 @@ def first_mode(sec: sections.Section, fill: float, *, gravity: float, viscosity:
     omega = float(np.sqrt(gravity * kappa))
     m1 = count * float(first.sloshing_mass[0])
     arm = float(first.wall_moment[0] / first.wall_force[0])
-    zeta = float(np.sqrt(viscosity / (2 * omega)) * first.wall_dissipation[0] / (2 * kappa))
+    zeta = float(first.damping_ratio(gravity, viscosity)[0])
     return {"natural_frequency": omega, "damping_ratio": zeta, "sloshing_area": m1, "liquid_area": area,
             "sloshing_height": arm - 1 / kappa, "fixed_height": (area * z_m - m1 * arm) / (area - m1),
             "metacentre_height": z_m, "wall_arm": arm}

@@ -13,9 +13,9 @@ and the free-surface elevation is
 the last term the modes not computed, responding quasi-statically (mode-acceleration method); ``y_S`` is the
 free surface's centre (the uniform rise is excluded by volume conservation, ``int_S f_n dy = 0``). Under a
 steady acceleration every mode settles at ``y_n = -a / omega_n^2`` and ``eta = -(a/g) (y - y_S)``: the level
-normal to the effective gravity, exactly. ``zeta_n`` is the Stokes-layer estimate of each mode,
-``sqrt(nu / (2 omega_n)) D_n / (2 kappa_n)`` (``D_n`` the wall dissipation integral), as for the first mode in
-:func:`sloshride.theory.section_fem.first_mode`.
+normal to the effective gravity, exactly. ``zeta_n`` is the Stokes-layer estimate of each mode
+(:meth:`sloshride.theory.section_fem.ChamberModes.damping_ratio`, as for the first mode in
+:func:`sloshride.theory.section_fem.first_mode`).
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ def surface_elevation(tank: Tank, fill: float, acceleration: ArrayLike, dt: floa
                          "section of one chamber; allowed: none")
     (modes, _), = section_fem.section_modes(tank.section, float(fill), n_modes=n_modes, resolution=resolution)
     omega = np.sqrt(gravity * modes.kappa)
-    zeta = np.sqrt(viscosity / (2 * omega)) * modes.wall_dissipation / (2 * modes.kappa)
+    zeta = modes.damping_ratio(gravity, viscosity)
     a = np.asarray(acceleration, dtype=float)
     snaps = np.atleast_1d(np.asarray(snapshot_times, dtype=float))
     y_t, a_t = modal_states(omega, zeta, a, dt, snaps)

@@ -39,12 +39,15 @@ MODE_VARIABLES = {
 }
 
 
-def _section_modes(tank: Tank, fill: float, *, n_modes: int, resolution: int) -> list[tuple]:
-    """(kappa, sloshing area, spring height, surface position, surface trace) of the `n_modes` lowest
-    laterally excited modes over all chambers (mirror chambers counted by multiplicity), lowest first."""
+def _section_modes(tank: Tank, fill: float, *, n_modes: int, resolution: int, gravity: float,
+                   viscosity: float) -> list[tuple]:
+    """(kappa, sloshing area, spring height, Stokes damping ratio, surface position, surface trace) of the
+    `n_modes` lowest laterally excited modes over all chambers (mirror chambers counted by multiplicity), lowest
+    first."""
     rows = []
     for chamber, count in section_fem.section_modes(tank.section, fill, n_modes=n_modes, resolution=resolution):
-        rows += [(chamber.kappa[n], count * chamber.sloshing_mass[n], chamber.spring_height[n],
+        zeta = chamber.damping_ratio(gravity, viscosity)
+        rows += [(chamber.kappa[n], count * chamber.sloshing_mass[n], chamber.spring_height[n], zeta[n],
                   chamber.surface_position, chamber.surface_trace[n]) for n in range(n_modes)]
     return sorted(rows, key=lambda row: row[0])[:n_modes]
 
@@ -71,8 +74,10 @@ def theory_dataset(fills: Sequence[float] | ArrayLike, tank: Tank, *, n_modes: i
     damping = np.zeros(f.size)
     for i, fill in enumerate(f):
         area = tank.section.liquid_area(float(fill))
-        for n, (kappa, m_area, height, y, trace) in enumerate(
-                _section_modes(tank, float(fill), n_modes=n_modes, resolution=resolution)):
+        rows = _section_modes(tank, float(fill), n_modes=n_modes, resolution=resolution, gravity=gravity,
+                              viscosity=viscosity)
+        damping[i] = rows[0][3]  # the first mode's, as section_fem.first_mode
+        for n, (kappa, m_area, height, _, y, trace) in enumerate(rows):
             omega = np.sqrt(gravity * kappa)
             mass = tank.density * tank.length * m_area
             row = {"natural_frequency": omega, "sloshing_mass_ratio": m_area / area, "sloshing_mass": mass,
@@ -80,8 +85,6 @@ def theory_dataset(fills: Sequence[float] | ArrayLike, tank: Tank, *, n_modes: i
             for name in MODE_VARIABLES:
                 values[name][i, n] = row[name]
             positions[i, n], shapes[i, n] = _shape_on(xi, y, trace)
-        damping[i] = section_fem.first_mode(tank.section, float(fill), gravity=gravity, viscosity=viscosity,
-                                            resolution=resolution)["damping_ratio"]
     ds = xr.Dataset(
         {name: (("fill", "mode"), values[name], {"units": u, "long_name": long})
          for name, (u, long) in MODE_VARIABLES.items()},
