@@ -38,6 +38,16 @@ def largest_line_above(moment_file: Path, f_min: float = 2.0, duration: float = 
     return float(freqs[np.argmax(np.where(freqs > f_min, spectrum, 0.0))])
 
 
+def gmsh_or_skip():
+    """The gmsh module, or skip the test where the package or its X11/OpenGL libraries are missing (the wheel
+    raises OSError then, which pytest.importorskip does not catch)."""
+    from sloshride.cfd.section_mesh import load_gmsh
+    try:
+        return load_gmsh()
+    except RuntimeError as err:
+        pytest.skip(str(err))
+
+
 def config_with(extra: str = "slurm.yaml") -> str:
     """tests/config/test.yaml as YAML text with each top-level block of tests/config/<extra> replacing its own."""
     config = yaml.safe_load((ROOT / "tests/config/test.yaml").read_text())

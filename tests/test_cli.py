@@ -152,6 +152,12 @@ def test_inspect_section_checks_and_describes_a_polygon(tmp_path, capsys):
     cfg["datasets"].update(snippet["datasets"])
     assert cfg["datasets"]["sump_cfd"]["section"] == "sump" and cfg["shapes"]["cfd"]["sump"] == "sump_cfd"
     config_checks.validate(config.with_defaults(cfg, config.load_schema()), config.load_schema())
+    # the commented cfd block makes the dataset's files: its section is the snippet's, its output the moments' folder
+    cfd = yaml.safe_load(next(line for line in out.splitlines() if line.startswith("# cfd:"))[2:])["cfd"]
+    assert cfd["section"] == "sump"
+    assert cfg["datasets"]["sump_cfd"]["moments"].startswith(cfd["output_dir"].replace("results/cfd", "data/raw") + "/")
+    cfg["cfd"] = {**cfg.get("cfd", {}), **cfd}
+    config_checks.validate(config.with_defaults(cfg, config.load_schema()), config.load_schema())
     # the commented whole-pipeline `tank` is a valid tank block of the same polygon
     tank = yaml.safe_load(next(line for line in out.splitlines() if line.startswith("# tank:"))[2:])["tank"]
     assert section.config_problems(tank) == [] and section.from_config(tank).area == pytest.approx(0.415, rel=1e-12)

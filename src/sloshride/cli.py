@@ -166,6 +166,9 @@ def section_report(path: Path, *, name: str) -> str:
            "    provenance: cfd",
            f"    section: {name}      # the shapes.sections entry the simulations are of",
            f"    moments: data/raw/{name}_cfd/{{excitation}}/fill_{{fill}}.dat",
+           "# its CFD made by this pipeline (OpenFOAM and gmsh; docs/model/cfd.md, \"Any other section\"): with this",
+           f"# block `snakemake -j2 cfd`, then copy results/cfd/{name}_cfd to data/raw/{name}_cfd",
+           f"# cfd: {{section: {name}, output_dir: results/cfd/{name}_cfd, work_dir: results/cfd_cases_{name}}}",
            "# or the whole pipeline on this section (docs/model/sections.md, \"A non-circular tank through the "
            "pipeline\"):",
            "# this `tank` (with your length and density), its CFD as `dataset` (without `section`), no `coupled`",

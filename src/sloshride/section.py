@@ -33,6 +33,7 @@ SECTION_KEYS = ("shape", "radius", "width", "height", "corner_radius", "vertices
 _GAUSS_S, _GAUSS_W = np.polynomial.legendre.leggauss(3)
 _GAUSS_S, _GAUSS_W = 0.5 * (_GAUSS_S + 1), 0.5 * _GAUSS_W
 _FOURIER_SAMPLES = 16  # > 2 x degree 4: the sampled trigonometric integrands are resolved exactly
+_ON_CUT = 64 * np.finfo(float).eps  # a point this close (relative) to a clipping line lies on it (as `clip`'s gaps)
 
 
 @dataclass(frozen=True)
@@ -49,12 +50,15 @@ class Line:
         return p0[:, None] + (p1 - p0)[:, None] * s[None, :]
 
     def clip(self, u: np.ndarray, c: float) -> list[Line]:
-        """Part with ``u . x <= c`` (0 or 1 pieces)."""
-        f0, f1 = u @ np.asarray(self.start) - c, u @ np.asarray(self.end) - c
+        """Part with ``u . x <= c`` (0 or 1 pieces). An end within rounding of ``u . x = c`` is on it: a piece on
+        the line or above it up to one end on it is dropped, so a horizontal edge at the fill level (a sump's
+        shelf) leaves no zero-depth sliver or zero-length piece, and the chord closes the gap."""
+        tol = _ON_CUT * (1 + abs(c))
+        f0, f1 = (0.0 if abs(f) <= tol else f for f in (u @ np.asarray(self.start) - c, u @ np.asarray(self.end) - c))
+        if f0 >= 0 and f1 >= 0:
+            return []
         if f0 <= 0 and f1 <= 0:
             return [self]
-        if f0 > 0 and f1 > 0:
-            return []
         cut = tuple(self.point([f0 / (f0 - f1)])[:, 0])
         return [Line(self.start, cut)] if f0 <= 0 else [Line(cut, self.end)]
 
@@ -143,7 +147,7 @@ def clip(pieces: Sequence, u: ArrayLike, c: float) -> tuple[list, list[Line]]:
         closed.append(piece)
         nxt = kept[(i + 1) % len(kept)]
         gap = np.subtract(piece.end, nxt.start)
-        if np.any(np.abs(gap) > 64 * np.finfo(float).eps * (1 + np.abs(piece.end))):  # not a rounding gap
+        if np.any(np.abs(gap) > _ON_CUT * (1 + np.abs(piece.end))):  # not a rounding gap
             chords.append(Line(piece.end, nxt.start))
             closed.append(chords[-1])
     return closed, chords

@@ -50,6 +50,7 @@ SECTION = ("tests/test_section.py",)
 SECTION_FEM = ("tests/test_section_fem.py",)
 SHAPES = ("tests/test_shapes.py",)
 CFD_SECTIONS = ("tests/test_cfd_sections.py",)
+SECTION_MESH = ("tests/test_section_mesh.py", "tests/test_cfd_sections.py::test_other_sections_are_meshed_by_gmsh")
 FINDINGS_SHAPES = ("tests/test_findings.py::test_shapes_block_names_the_least_sloshing_section",)
 ROLLOVER_CFD = ("tests/test_rollover_cfd.py",)
 SECTION_THEORY = ("tests/test_section_theory.py",)
@@ -447,8 +448,34 @@ MUTATIONS = (
              "    if not spec.walls:\n        return [index]", "    if True:\n        return [index]",
              ("tests/test_cfd_sections.py", "-k", "initial_liquid")),
     Mutation("cfd wall: the sampling line on the wall kept", "cfd/case.py",
-             "return y[np.abs(y) > 1e-9 * spec.radius] if spec.walls else y", "return y",
+             "return y[gap > 1e-9 * spec.radius]", "return y",
              ("tests/test_cfd_sections.py", "-k", "central_wall")),
+    # --- issue 24 item 4: the gmsh mesh of any other section, walls anywhere
+    Mutation("gmsh: arcs as one chord each", "cfd/section_mesh.py",
+             "n = max(1, math.ceil(float(np.sum(np.hypot(*np.diff(dense, axis=1)))) / spacing))", "n = 1",
+             ("tests/test_section_mesh.py",)),
+    Mutation("gmsh: sampling span from the bottom, not the lowest crossing", "cfd/section_mesh.py",
+             "return float(z.min()), float(z.max())", "return 0.0, float(z.max())", SECTION_MESH),
+    Mutation("gmsh: walls not made baffles", "cfd/case.py",
+             '    if spec.walls:\n        tool("topoSet")', '    if spec.walls and not spec.gmsh:\n        tool("topoSet")',
+             ("tests/test_cfd_sections.py", "-k", "initial_liquid and sump")),
+    Mutation("gmsh: topoSet boxes at the physical wall positions on the model mesh", "cfd/case.py",
+             "for i, w in enumerate(float(sim.length(y)) for y in spec.walls))",
+             "for i, w in enumerate(float(y) for y in spec.walls))",
+             ("tests/test_cfd_sections.py", "-k", "initial_liquid and sump")),
+    Mutation("cfd chambers: physical wall positions on the model mesh", "cfd/case.py",
+             "side = np.searchsorted(spec.similarity.length(np.asarray(spec.walls)), y)",
+             "side = np.searchsorted(np.asarray(spec.walls), y)",
+             ("tests/test_cfd_sections.py", "-k", "initial_liquid and sump")),
+    Mutation("gmsh: pressure reference at the chamber's bottom", "cfd/case.py",
+             "point = (float(y), z_lo + 0.95 * (z_hi - z_lo))", "point = (float(y), z_lo + 0.05 * (z_hi - z_lo))",
+             ("tests/test_cfd_sections.py", "-k", "meshed_by_gmsh")),
+    Mutation("modal fit: modes not decaying", "cfd/post.py",
+             "decay = np.exp(-np.outer(tau, sigma))", "decay = np.ones_like(np.outer(tau, sigma))",
+             ("tests/test_cfd_sections.py", "-k", "modal")),
+    Mutation("section clip: a piece on the clipping line kept", "section.py",
+             "        if f0 >= 0 and f1 >= 0:\n            return []", "        if f0 > 0 and f1 > 0:\n            return []",
+             ("tests/test_section_mesh.py", "-k", "shelf")),
     # --- the rollover CFD check (issue 23, item 4)
     Mutation("rollover CFD: implied threshold amplitude x peak", "stages/rollover_cfd.py",
              "(ds.amplitude / ds.peak_ltr)", "(ds.amplitude * ds.peak_ltr)", ROLLOVER_CFD),

@@ -68,6 +68,7 @@ rule cfd_provenance:
     params:
         section=cfd_tank(),
         stretch=cfd_geometry()["stretch"],
+        gmsh="section" in cfd_geometry(),
         excitations={name: config["excitations"][name] for name in cfd_excitations()},
         settings=config["cfd"]["settings"],
     script:

@@ -467,5 +467,5 @@ def cfd_tank():
 
 
 def cfd_geometry():
-    """CaseSpec radius and stretch of the cfd target's section."""
+    """CaseSpec geometry keys of the cfd target's section (radius, stretch; walls, section where they apply)."""
     return sloshride_cfd_case.geometry_from_tank(sloshride_cfd_case.tank_from_config(config))

@@ -4,7 +4,8 @@ Outputs (``snakemake.output``): ``moment`` (fill_<F>.dat), ``force``
 (force_<F>.dat), ``surface`` (surface_<F>.csv) in physical units, and
 ``checks`` (JSON: run statistics and exact-check numbers for PROVENANCE.md).
 Settings arrive through ``snakemake.params`` (``geometry``: radius,
-stretch and walls of the section, `sloshride.cfd.case.geometry_from_tank`; ``n_procs``: MPI ranks of
+stretch, walls and, for a gmsh mesh, the section block,
+`sloshride.cfd.case.geometry_from_tank`; ``n_procs``: MPI ranks of
 interFoam, 1 = serial); the solver output (with ``decomposePar`` and
 ``reconstructPar`` when parallel) goes to ``log.solver``, this script's
 messages to ``log.run``.
@@ -26,7 +27,7 @@ def main(*, tank: dict, geometry: dict, fill: float, excitation: str, excitation
          niceness: int, n_procs: int) -> dict:
     """Build, run and post-process the case; write ``checks``; return its content."""
     spec = CaseSpec(radius=geometry["radius"], stretch=tuple(geometry["stretch"]),
-                    walls=tuple(geometry.get("walls", ())), length=tank["length"],
+                    walls=tuple(geometry.get("walls", ())), section=geometry.get("section"), length=tank["length"],
                     density=tank["density"], fill=fill, excitation=excitation,
                     excitation_params=dict(excitation_params), settings=settings_from_config(dict(settings)))
     logger.info("running %s fill %.3f in %s on %d MPI rank(s)", excitation, fill, case_dir, n_procs)

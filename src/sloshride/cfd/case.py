@@ -21,7 +21,9 @@ compartment wall (``CaseSpec.walls = (0.0,)``, a ``compartments: [0.0]`` section
 is the plane of mesh faces at ``y = 0`` (the O-grid has one when its divisions
 ``n`` are even) made a wall by ``topoSet`` (the faces, as a face zone) and
 ``createBaffles`` (both sides added to the ``walls`` patch, so the forces
-include the pressure on the wall).
+include the pressure on the wall). Every other section - a rounded
+rectangle, a polygon, walls anywhere (``CaseSpec.section``) - is meshed by
+gmsh (`sloshride.cfd.section_mesh`), its walls made baffles the same way.
 
 Dynamic similarity (``Similarity``). interFoam at lab scale is unstable with
 this build on non-orthogonal meshes (see docs/model/cfd.md), so the case is
@@ -48,6 +50,8 @@ from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from sloshride import GRAVITY, config
+from sloshride import section as sections
+from sloshride.cfd import section_mesh
 from sloshride.slosh.excitation import harmonic_acceleration, step_acceleration
 from sloshride.tank import Tank, check_fill, tank_with_section
 
@@ -203,6 +207,8 @@ class CaseSettings:
     radially, ``n^2 + 4 n m`` cells in all. An elliptical section keeps the
     divisions of its reference circle (`CaseSpec.stretch`): its cells are
     the circle's, stretched by ``s_y`` laterally and ``s_z`` vertically.
+    A gmsh section (`CaseSpec.section`) is meshed at the target edge
+    ``cell_size`` (`sloshride.cfd.section_mesh.write_msh`).
     """
 
     scale: float
@@ -258,6 +264,11 @@ class CaseSpec:
     section). Fill is liquid depth over section height ``2 s_z R``. ``walls``:
     lateral positions (m) of compartment walls; ``()`` or ``(0.0,)`` (the
     central wall, on the plane of faces at y = 0: `CENTRAL_WALL`).
+
+    ``section``: a section block (`sloshride.section.SECTION_KEYS`) meshed by
+    gmsh instead of the O-grid (`sloshride.cfd.section_mesh`): any shape, walls
+    anywhere (``walls`` must then be its ``compartments``, ``radius`` half its
+    height and ``stretch`` ``(1, 1)``; `geometry_from_tank` gives all three).
     """
 
     radius: float
@@ -269,14 +280,17 @@ class CaseSpec:
     settings: CaseSettings = field(default_factory=lambda: settings_from_config({}))
     stretch: tuple[float, float] = (1.0, 1.0)
     walls: tuple[float, ...] = ()
+    section: dict | None = None
 
     def __post_init__(self) -> None:
         check_fill(self.fill)
-        if tuple(self.walls) not in ((), CENTRAL_WALL):
+        if self.section is not None:
+            self._check_gmsh_geometry()
+        elif tuple(self.walls) not in ((), CENTRAL_WALL):
             raise ValueError(f"walls={self.walls!r}: the O-grid case has a compartment wall at y = 0 only (its "
                              f"plane of faces); allowed: () or {CENTRAL_WALL}")
         n, _ = self.settings.mesh_divisions(self.radius)
-        if self.walls and n % 2:
+        if self.walls and not self.gmsh and n % 2:
             raise ValueError(f"cfd.settings.cell_size = {self.settings.cell_size!r}: the central wall needs an even "
                              f"number of O-grid divisions across (round(1.21 R / cell_size) = {n}); allowed: a cell "
                              "size that makes it even")
@@ -301,14 +315,37 @@ class CaseSpec:
                                  f"cfd.write_interval={self.settings.write_interval} so that "
                                  "a time step ends exactly at the end of the step")
 
+    def _check_gmsh_geometry(self) -> None:
+        sec = self.outline_section
+        expected = {"radius": 0.5 * sec.height, "stretch": (1.0, 1.0), "walls": sec.compartments}
+        got = {"radius": self.radius, "stretch": tuple(self.stretch), "walls": tuple(self.walls)}
+        if not math.isclose(got["radius"], expected["radius"], rel_tol=1e-12) or any(
+                got[k] != expected[k] for k in ("stretch", "walls")):
+            raise ValueError(f"a gmsh case (section={self.section!r}) needs {expected}, got {got} "
+                             "(sloshride.cfd.case.geometry_from_tank)")
+
     @property
     def similarity(self) -> Similarity:
         return Similarity(self.settings.scale)
 
     @property
+    def gmsh(self) -> bool:
+        """True when the section is meshed by gmsh (`section` given), False for the O-grid."""
+        return self.section is not None
+
+    @property
+    def outline_section(self) -> sections.Section:
+        """The `sloshride.section.Section` of the case (tank frame, physical m)."""
+        if self.gmsh:
+            return sections.from_config(self.section, key="cfd.section")
+        if self.stretched:
+            return sections.elliptical(2 * self.half_width, 2 * self.half_height, self.walls)
+        return sections.circular(self.radius, self.walls)
+
+    @property
     def circular(self) -> bool:
-        """True for the circular section without walls (``stretch == (1, 1)``, no ``walls``)."""
-        return not self.stretched and not self.walls
+        """True for the circular O-grid section without walls (``stretch == (1, 1)``, no ``walls``)."""
+        return not self.stretched and not self.walls and not self.gmsh
 
     @property
     def stretched(self) -> bool:
@@ -343,37 +380,36 @@ class CaseSpec:
                                   points_per_period=self.settings.points_per_period)
 
 
-#: Sections the OpenFOAM case can mesh: the O-grid of a circle and its affine image.
-CFD_SHAPES = ("circular", "elliptical")
-#: The compartment walls the OpenFOAM case can have: none, or one on the plane of faces at y = 0.
+#: Sections the O-grid meshes: a circle and its affine image; every other section is meshed by gmsh.
+OGRID_SHAPES = ("circular", "elliptical")
+#: The compartment walls the O-grid can have: none, or one on its plane of faces at y = 0.
 CENTRAL_WALL = (0.0,)
 
 
-def geometry_from_tank(tank: Tank, *, key: str = "cfd.section") -> dict:
-    """``{"radius": R, "stretch": (s_y, s_z)}`` of `CaseSpec` for a tank's section, with ``"walls": (0.0,)``
-    for a central compartment wall.
+def geometry_from_tank(tank: Tank) -> dict:
+    """`CaseSpec` geometry keys of a tank's section: ``radius``, ``stretch``, and ``walls`` / ``section`` where
+    they apply.
 
-    A circle of radius ``R``: ``(R, (1, 1))``. An ellipse of width ``2a`` and
-    height ``2b``: the circle of the same area, ``R = sqrt(a b)``, stretched by
-    ``(a / R, b / R)`` (so the mesh keeps that circle's divisions). Other shapes
-    and walls other than the central one raise ``ValueError`` naming ``key`` and
-    what is allowed.
+    The O-grid (`OGRID_SHAPES`, no wall or `CENTRAL_WALL`): a circle of radius
+    ``R`` is ``(R, (1, 1))``; an ellipse of width ``2a`` and height ``2b`` the
+    circle of the same area, ``R = sqrt(a b)``, stretched by ``(a / R, b / R)``
+    (so the mesh keeps that circle's divisions); the central wall adds
+    ``"walls": (0.0,)``. Any other section (a rounded rectangle, a polygon,
+    walls elsewhere) is meshed by gmsh: ``radius`` half its height, no
+    stretch, ``walls`` its compartments and ``section`` its block.
     """
     shape = tank.shape or "circular"
-    if shape not in CFD_SHAPES:
-        raise ValueError(f"{key}: shape {shape!r} has no OpenFOAM case in this version; allowed: "
-                         f"{', '.join(CFD_SHAPES)}")
     walls = tuple(float(w) for w in tank.compartments or ())
-    if walls not in ((), CENTRAL_WALL):
-        raise ValueError(f"{key}: compartments {list(walls)!r}: the OpenFOAM case has a compartment wall at the "
-                         f"centre only (its plane of faces at y = 0); allowed: none or {list(CENTRAL_WALL)}")
-    if shape == "circular":
-        out = {"radius": float(tank.radius), "stretch": (1.0, 1.0)}
-    else:
-        a, b = 0.5 * float(tank.width), 0.5 * float(tank.height)
-        r = math.sqrt(a * b)
-        out = {"radius": r, "stretch": (a / r, b / r)}
-    return {**out, "walls": walls} if walls else out
+    if shape in OGRID_SHAPES and walls in ((), CENTRAL_WALL):
+        if shape == "circular":
+            out = {"radius": float(tank.radius), "stretch": (1.0, 1.0)}
+        else:
+            a, b = 0.5 * float(tank.width), 0.5 * float(tank.height)
+            r = math.sqrt(a * b)
+            out = {"radius": r, "stretch": (a / r, b / r)}
+        return {**out, "walls": walls} if walls else out
+    block = {"shape": shape, **{k: getattr(tank, k) for k in sections.SHAPES[shape]}, "compartments": list(walls)}
+    return {"radius": 0.5 * tank.section.height, "stretch": (1.0, 1.0), "walls": walls, "section": block}
 
 
 def tank_from_config(config: Mapping) -> Tank:
@@ -384,14 +420,14 @@ def tank_from_config(config: Mapping) -> Tank:
 
 def config_problems(config: Mapping, source: str) -> list[str]:
     """``cfd.section`` and ``cfd.excitations`` problems for `sloshride.config_checks.validate` (each names the
-    file and the key); none without a ``cfd`` block."""
+    file and the key); none without a ``cfd`` block. Every section has a case (`geometry_from_tank`)."""
     if "cfd" not in config:
         return []
     problems = [f"{source}: cfd.excitations[{i}] = {name!r} is not a key of excitations; allowed: "
                 f"{', '.join(config['excitations'])}" for i, name in enumerate(config["cfd"].get("excitations") or [])
                 if name not in config["excitations"]]
     try:
-        geometry_from_tank(tank_from_config(config))
+        tank_from_config(config)
     except ValueError as err:
         problems.append(f"{source}: {err}")
     return problems
@@ -519,13 +555,21 @@ def _control_dict(spec: CaseSpec, functions: str) -> str:
 def surface_line_positions(spec: CaseSpec) -> np.ndarray:
     """Lateral positions (physical, m) of the vertical free-surface sampling lines.
 
-    ``surface_lines`` points evenly spread over ``(-a, a)`` (``a`` the lateral
-    semi-axis), at the centres of equal intervals so that none touches the wall;
-    with the central wall the line on it (odd ``surface_lines``) is left out.
+    ``surface_lines`` points evenly spread over the section's lateral extent
+    (``(-a, a)``, ``a`` the lateral semi-axis, on the O-grid), at the centres
+    of equal intervals so that none touches the wall; a line on a compartment
+    wall (within ``1e-9`` of the section's height) is left out.
     """
     k = spec.settings.surface_lines
-    y = spec.stretch[0] * (spec.radius * (-1 + (2 * np.arange(k) + 1) / k))
-    return y[np.abs(y) > 1e-9 * spec.radius] if spec.walls else y
+    if spec.gmsh:
+        lo, hi = spec.outline_section.extent(0)
+        y = lo + (hi - lo) * (2 * np.arange(k) + 1) / (2 * k)
+    else:
+        y = spec.stretch[0] * (spec.radius * (-1 + (2 * np.arange(k) + 1) / k))
+    if not spec.walls:
+        return y
+    gap = np.min(np.abs(y[:, None] - np.asarray(spec.walls)[None, :]), axis=1)
+    return y[gap > 1e-9 * spec.radius]
 
 
 def surface_line_spans(spec: CaseSpec) -> list[tuple[float, float, float]]:
@@ -534,8 +578,16 @@ def surface_line_spans(spec: CaseSpec) -> list[tuple[float, float, float]]:
     On the reference circle of radius ``r`` (model) the line ``y_ref`` spans
     ``r -+ sqrt(r^2 - y_ref^2)``; the stretch maps it to ``y = s_y y_ref`` and
     the span to ``s_z`` times that (exactly the circle's numbers for ``(1, 1)``).
+    A gmsh section: the lowest and highest crossing of the line with the
+    section's outline (`sloshride.cfd.section_mesh.vertical_span`; 4096 points
+    per arc, so within ``1e-6`` of the height of the true outline).
     """
     sim = spec.similarity
+    if spec.gmsh:
+        outline = spec.outline_section.outline(4096).T
+        spans = [section_mesh.vertical_span(outline, y) for y in surface_line_positions(spec)]
+        return [(float(sim.length(y)), float(sim.length(0.5 * (lo + hi))), float(sim.length(0.5 * (hi - lo))))
+                for y, (lo, hi) in zip(surface_line_positions(spec), spans, strict=True)]
     r_m = float(sim.length(spec.radius))
     sy, sz = spec.stretch
     return [(y, sz * r_m, sz * math.sqrt(r_m**2 - (y / sy) ** 2))
@@ -569,8 +621,7 @@ def _functions(spec: CaseSpec) -> str:
 
 def _fv_solution(spec: CaseSpec) -> str:
     st, sim = spec.settings, spec.similarity
-    b_m = float(sim.length(spec.half_height))
-    ref = (0.5 * float(sim.length(spec.length)), 0.0, 1.9 * b_m)
+    ref = (0.5 * float(sim.length(spec.length)), *(float(v) for v in sim.length(reference_point(spec))))
     return (_header("dictionary", "fvSolution", "system")
             + "solvers\n{\n    \"alpha.water.*\"\n    {\n        nAlphaCorr      2;\n"
             f"        nAlphaSubCycles {st.n_alpha_subcycles};\n        cAlpha          {st.c_alpha:g};\n"
@@ -589,6 +640,27 @@ def _fv_solution(spec: CaseSpec) -> str:
             f"    nNonOrthogonalCorrectors {st.n_non_orth_correctors};\n"
             f"    pRefPoint       {_vec(ref)};\n    pRefValue       0;\n}}\n\n"
             "relaxationFactors\n{\n    equations\n    {\n        \".*\" 1;\n    }\n}\n")
+
+
+def reference_point(spec: CaseSpec) -> tuple[float, float]:
+    """``(y, z)`` (physical, m) of the pressure reference ``pRefPoint``, in the air of the first chamber.
+
+    The O-grid: ``(0, 1.9 b)`` on the vertical axis. A gmsh section: 95 % of
+    the way up the first chamber's vertical span at that chamber's lateral
+    centre (so inside it, and above the liquid up to fill 0.95 of that span);
+    ``ValueError`` naming ``cfd.section`` if that point is outside it.
+    """
+    if not spec.gmsh:
+        return 0.0, 1.9 * spec.half_height
+    first = section_mesh.chamber_outlines(spec.outline_section, spec.radius / 64)[0]
+    y = 0.5 * (first[:, 0].min() + first[:, 0].max())
+    z_lo, z_hi = section_mesh.vertical_span(first, y)
+    point = (float(y), z_lo + 0.95 * (z_hi - z_lo))
+    if not section_mesh.contains(first, point):
+        raise ValueError(f"cfd.section: the pressure reference point {point} m is outside the section's first "
+                         "chamber (a non-convex section); allowed: a section whose first chamber holds the point "
+                         "at its lateral centre, 95 % of the way up")
+    return point
 
 
 _FV_SCHEMES = ("ddtSchemes\n{\n    default Euler;\n}\n\ngradSchemes\n{\n    default Gauss linear;\n}\n\n"
@@ -646,7 +718,6 @@ def write_case(spec: CaseSpec, case_dir: str | Path, *, n_procs: int = 1) -> Pat
         (case / sub).mkdir(parents=True)
     st, sim = spec.settings, spec.similarity
     files = {
-        "system/blockMeshDict": block_mesh_dict(spec),
         "system/controlDict": _control_dict(spec, _functions(spec)),
         "system/fvSchemes": _header("dictionary", "fvSchemes", "system") + _FV_SCHEMES,
         "system/fvSolution": _fv_solution(spec),
@@ -672,6 +743,8 @@ def write_case(spec: CaseSpec, case_dir: str | Path, *, n_procs: int = 1) -> Pat
     }
     if n_procs > 1:
         files["system/decomposeParDict"] = decompose_par_dict(n_procs)
+    if not spec.gmsh:
+        files["system/blockMeshDict"] = block_mesh_dict(spec)
     if spec.walls:
         files["system/topoSetDict"] = topo_set_dict(spec)
         files["system/createBafflesDict"] = CREATE_BAFFLES_DICT
@@ -681,16 +754,19 @@ def write_case(spec: CaseSpec, case_dir: str | Path, *, n_procs: int = 1) -> Pat
 
 
 def topo_set_dict(spec: CaseSpec) -> str:
-    """topoSetDict of the central wall: the internal faces whose centres lie on y = 0 (within a thousandth of a
-    cell; the nearest other face centres are half a cell away), as the face zone ``compartmentWall``."""
+    """topoSetDict of the compartment walls: the internal faces whose centres lie on a wall's plane y = w (within
+    a thousandth of a cell; a wall is a line of mesh faces, and the nearest other face centres are about half a
+    cell away), together as the face zone ``compartmentWall``."""
     sim = spec.similarity
     eps = 1e-3 * float(sim.length(spec.settings.cell_size))
     big = 10 * float(sim.length(max(spec.length, 2 * spec.half_height)))
-    return (_header("dictionary", "topoSetDict", "system") + "actions\n(\n"
-            "    {\n        name compartmentWallFaces;\n        type faceSet;\n        action new;\n"
-            f"        source boxToFace;\n        box ({-big:.12g} {-eps:.12g} {-big:.12g}) ({big:.12g} {eps:.12g} "
-            f"{big:.12g});\n    }}\n"
-            "    {\n        name compartmentWall;\n        type faceZoneSet;\n        action new;\n"
+    boxes = "".join(
+        "    {\n        name compartmentWallFaces;\n        type faceSet;\n"
+        f"        action {'new' if i == 0 else 'add'};\n"
+        f"        source boxToFace;\n        box ({-big:.12g} {w - eps:.12g} {-big:.12g}) ({big:.12g} {w + eps:.12g} "
+        f"{big:.12g});\n    }}\n" for i, w in enumerate(float(sim.length(y)) for y in spec.walls))
+    return (_header("dictionary", "topoSetDict", "system") + "actions\n(\n" + boxes
+            + "    {\n        name compartmentWall;\n        type faceZoneSet;\n        action new;\n"
             "        source setToFaceZone;\n        faceSet compartmentWallFaces;\n    }\n);\n")
 
 
@@ -784,12 +860,14 @@ def clip_below(poly: np.ndarray, level: float) -> np.ndarray:
 
 
 def _chambers(polys: list[np.ndarray], spec: CaseSpec) -> list[np.ndarray]:
-    """Indices of the cells of each chamber: all cells, or those on either side of the central wall."""
+    """Indices of the cells of each chamber, left to right: all cells, or those between consecutive walls (by the
+    cell centroid's lateral position, model units)."""
     index = np.array([i for i, p in enumerate(polys) if len(p)])
     if not spec.walls:
         return [index]
     y = np.array([polygon_centroid(polys[i])[0] for i in index])
-    return [index[y < 0], index[y > 0]]
+    side = np.searchsorted(spec.similarity.length(np.asarray(spec.walls)), y)
+    return [index[side == k] for k in range(len(spec.walls) + 1)]
 
 
 def write_initial_alpha(spec: CaseSpec, case_dir: str | Path) -> float:
@@ -870,22 +948,36 @@ def run_tool(cmd: str, case: Path, *, log: str | Path, foam_bashrc: str = FOAM_B
 
 def mesh_case(spec: CaseSpec, case_dir: str | Path, *, log: str | Path, foam_bashrc: str = FOAM_BASHRC,
               niceness: int = 10, n_procs: int = 1) -> Path:
-    """Write the case (`write_case`), mesh it (``blockMesh``; for an ellipse ``transformPoints -scale
-    (1 s_y s_z)`` about O; for the central wall ``topoSet`` and ``createBaffles -overwrite``) and write
-    ``0/alpha.water`` (`write_initial_alpha`): everything before the solver.
-    Starts `log` afresh. Returns the case directory."""
+    """Write the case (`write_case`), mesh it and write ``0/alpha.water`` (`write_initial_alpha`): everything
+    before the solver. Starts `log` afresh. Returns the case directory.
+
+    The O-grid: ``blockMesh``; for an ellipse ``transformPoints -scale (1 s_y s_z)`` about O; for the central
+    wall ``topoSet`` and ``createBaffles -overwrite``. A gmsh section: `sloshride.cfd.section_mesh.write_msh`
+    (``section.msh``, model units), ``gmshToFoam`` and the patch types, its walls as the O-grid's, then
+    ``checkMesh`` (its statistics in the log: one region per chamber)."""
     case = write_case(spec, case_dir, n_procs=n_procs)
     Path(log).write_text("")
 
     def tool(cmd: str) -> None:
         run_tool(cmd, case, log=log, foam_bashrc=foam_bashrc, niceness=niceness)
 
-    tool("blockMesh")
+    if spec.gmsh:
+        sim = spec.similarity
+        outlines = section_mesh.chamber_outlines(spec.outline_section, spec.settings.cell_size)
+        msh = section_mesh.write_msh([sim.length(o) for o in outlines], case / "section.msh",
+                                     cell_size=float(sim.length(spec.settings.cell_size)),
+                                     thickness=float(sim.length(spec.length)))
+        tool(f"gmshToFoam {msh.resolve()}")
+        section_mesh.set_patch_types(case / "constant" / "polyMesh" / "boundary")
+    else:
+        tool("blockMesh")
     if spec.stretched:
         tool(f"transformPoints -scale '(1 {spec.stretch[0]:.15g} {spec.stretch[1]:.15g})'")
     if spec.walls:
         tool("topoSet")
         tool("createBaffles -overwrite")
+    if spec.gmsh:
+        tool("checkMesh")
     write_initial_alpha(spec, case)
     return case
 

@@ -24,7 +24,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import curve_fit
+from numpy.typing import ArrayLike
+from scipy.optimize import curve_fit, least_squares
 
 from sloshride.cfd.case import (
     CaseSpec,
@@ -261,6 +262,48 @@ def free_decay_fit(t: np.ndarray, moment: np.ndarray, *, t_start: float
     return float(abs(omega)), float(sigma), float(abs(a))
 
 
+def modal_frequencies(t: np.ndarray, moment: np.ndarray, guesses: ArrayLike, *, t_start: float) -> np.ndarray:
+    """Angular frequencies (rad/s) of ``K`` free modes in the moment after ``t_start``, by least squares.
+
+    Fits ``c + sum_k exp(-sigma_k tau) (a_k cos omega_k tau + b_k sin omega_k tau)``, ``tau = t - t_start``,
+    by variable projection: for given ``(omega_k, sigma_k)`` the amplitudes ``c, a_k, b_k`` are the linear
+    least-squares solution, and `scipy.optimize.least_squares` moves the ``2 K`` nonlinear parameters from
+    ``omega_k = guesses[k]``, ``sigma_k = 0``. For a tank whose chambers slosh at different frequencies (an
+    off-centre wall), where the zero crossings (`zero_crossing_frequency`) mix them; the guesses are the linear
+    theory's. Each fitted mode must stay nearer its own guess than half the way to any other (and than half its
+    guess) and carry at least ``1e-3`` of the largest amplitude, else ``ValueError``. Returns the fitted
+    frequencies in the order of `guesses`.
+    """
+    guesses = np.asarray(guesses, dtype=float)
+    sel = t > t_start
+    tau, y = t[sel] - t_start, moment[sel]
+
+    def basis(p: np.ndarray) -> np.ndarray:
+        omega, sigma = p[: guesses.size], p[guesses.size:]
+        decay = np.exp(-np.outer(tau, sigma))
+        phase = np.outer(tau, omega)
+        return np.column_stack([np.ones_like(tau), decay * np.cos(phase), decay * np.sin(phase)])
+
+    def residual(p: np.ndarray) -> np.ndarray:
+        phi = basis(p)
+        return phi @ np.linalg.lstsq(phi, y, rcond=None)[0] - y
+
+    x0 = np.concatenate([guesses, np.zeros_like(guesses)])
+    fit = least_squares(residual, x0, bounds=(np.concatenate([0.5 * guesses, np.zeros_like(guesses)]),
+                                              np.concatenate([1.5 * guesses, np.full_like(guesses, np.inf)])),
+                        x_scale=np.concatenate([guesses, np.full_like(guesses, 0.1)]))
+    omega = fit.x[: guesses.size]
+    coef = np.linalg.lstsq(basis(fit.x), y, rcond=None)[0]
+    amplitude = np.hypot(coef[1:1 + guesses.size], coef[1 + guesses.size:])
+    others = np.abs(guesses[:, None] - guesses[None, :]) + np.diag(np.full(guesses.size, np.inf))
+    reach = 0.5 * np.minimum(others.min(axis=1), guesses)
+    if not fit.success or np.any(np.abs(omega - guesses) >= reach) or np.any(amplitude <= 1e-3 * amplitude.max()):
+        raise ValueError(f"modal_frequencies: from {guesses} rad/s the fit found {omega} rad/s with amplitudes "
+                         f"{amplitude}; a mode must stay nearer its own guess than half the way to another's and "
+                         "carry at least 1e-3 of the largest amplitude: no mode separated")
+    return omega
+
+
 def write_raw_dataset(case_dir: str | Path, spec: CaseSpec, out_dir: str | Path, *,
                       log: str | Path) -> dict:
     """Write ``fill_``, ``force_`` and ``surface_`` files for one case; return check numbers.
@@ -305,25 +348,27 @@ def run_summary(log: str | Path, spec: CaseSpec) -> dict:
     """OpenFOAM build, cell count, time-step statistics (physical s) and wall time from a run log."""
     text = Path(log).read_text()
     build = re.search(r"^Build\s*:\s*(.+)$", text, re.M)
-    cells = re.search(r"nCells:\s*(\d+)", text)
+    cells = re.search(r"nCells:\s*(\d+)|^\s*cells:\s*(\d+)", text, re.M)  # blockMesh | checkMesh (gmsh case)
     dts = np.array([float(v) for v in re.findall(r"^deltaT = (\S+)$", text, re.M)])
     clock = re.findall(r"ClockTime = (\S+) s", text)
     if build is None or cells is None or dts.size == 0:
-        raise ValueError(f"{log} does not look like a complete blockMesh + interFoam log")
+        raise ValueError(f"{log} does not look like a complete mesh (blockMesh or checkMesh) + interFoam log")
     root = np.sqrt(spec.settings.scale)
-    return {"openfoam_build": build[1].strip(), "cells": int(cells[1]), "steps": int(dts.size),
+    return {"openfoam_build": build[1].strip(), "cells": int(cells[1] or cells[2]), "steps": int(dts.size),
             "dt_min": float(dts.min() / root), "dt_median": float(np.median(dts) / root),
             "dt_max": float(dts.max() / root),
             "clock_time": float(clock[-1]) if clock else float("nan")}
 
 
 def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tank: dict,
-                     excitations: dict, date: str, stretch: tuple[float, float] = (1.0, 1.0)) -> None:
+                     excitations: dict, date: str, stretch: tuple[float, float] = (1.0, 1.0),
+                     gmsh: bool = False) -> None:
     """Write ``PROVENANCE.md`` of the raw OpenFOAM dataset (titled by its folder's name).
 
     ``cases`` holds one dict per case with keys ``excitation, fill, wall_time``
     and those of `run_summary` and `write_raw_dataset`; ``tank`` is the section
-    block (its ``compartments``: the central wall) and ``stretch`` its `CaseSpec.stretch`.
+    block (its ``compartments``: the walls), ``stretch`` its `CaseSpec.stretch` and ``gmsh`` whether it was
+    meshed by gmsh (`CaseSpec.gmsh`) rather than as the O-grid.
     """
     first = cases[0]
     mapped = ("" if tuple(stretch) == (1.0, 1.0) else
@@ -332,6 +377,13 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
     if tank.get("compartments"):
         mapped += (f", with the compartment wall at y = {tank['compartments']} m (`topoSet` + `createBaffles`: the "
                    "plane of faces at y = 0 made a wall of both chambers, part of the patch `walls`)")
+    mesh = f"blockMesh O-grid of the circular cross-section{mapped}"
+    if gmsh:
+        walls = (f", with the compartment walls at y = {tank['compartments']} m (each a line of faces of the "
+                 "conformal mesh, made a wall of both chambers by `topoSet` + `createBaffles`, part of the patch "
+                 "`walls`)" if tank.get("compartments") else "")
+        mesh = (f"gmsh (sloshride.cfd.section_mesh: quadrilaterals, Frontal-Delaunay for quads + Blossom, curved "
+                f"pieces as chords of at most one cell) of the section, converted by `gmshToFoam`{walls}")
     lines = [
         f"# Provenance of data/raw/{Path(path).parent.name}",
         "",
@@ -343,7 +395,7 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
         f"- Tank: {tank}. Excitations: {excitations} (tank-frame lateral acceleration, "
         "`tabulatedAccelerationSource`; harmonic a = -A (2 pi f)^2 sin(2 pi f t), the derivative "
         "of Eq. 15's velocity).",
-        f"- Mesh: blockMesh O-grid of the circular cross-section{mapped}, one cell thick (front/back "
+        f"- Mesh: {mesh}, one cell thick (front/back "
         f"empty), {first['cells']} cells; settings below.",
         f"- Similarity: run at geometric scale s = {settings.get('scale')}: lengths x s, time x "
         "sqrt(s), kinematic viscosities x s^1.5; forces / s^3 and moments / s^4 map back to the "
@@ -364,7 +416,7 @@ def write_provenance(path: str | Path, cases: list[dict], *, settings: dict, tan
         f"**sloshride moment = {'-' if MOMENT_SIGN < 0 else '+'}{MOMENT_COLUMN}** "
         f"(dataset config: `moment_column: {MOMENT_COLUMN}`, `moment_sign: {MOMENT_SIGN:+.0f}`).",
         "Check: a full tank under the step gives total_x = +m a h_c, i.e. tipping moment -m a h_c "
-        "(= -m0 h0 a with m0 = m, h0 = h_c, the section centre's height: R for the circle).",
+        "(= -m0 h0 a with m0 = m, h0 = h_c, the full section's centroid height: R for the circle).",
         "",
         "## Cases",
         "",
