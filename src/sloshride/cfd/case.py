@@ -971,8 +971,8 @@ def mesh_case(spec: CaseSpec, case_dir: str | Path, *, log: str | Path, foam_bas
         section_mesh.set_patch_types(case / "constant" / "polyMesh" / "boundary")
     else:
         tool("blockMesh")
-    if spec.stretched:
-        tool(f"transformPoints -scale '(1 {spec.stretch[0]:.15g} {spec.stretch[1]:.15g})'")
+        if spec.stretched:
+            tool(f"transformPoints -scale '(1 {spec.stretch[0]:.15g} {spec.stretch[1]:.15g})'")
     if spec.walls:
         tool("topoSet")
         tool("createBaffles -overwrite")
